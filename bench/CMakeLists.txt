@@ -1,0 +1,2 @@
+# Benchmarks print figures; they are not tests. Run them with scripts/bench.sh.
+find_package(benchmark QUIET)

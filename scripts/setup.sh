@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs everything huecap needs to build and test on Debian 12: the Debian packages, and the
+# npm packages the tests use (Khronos glTF validator). Quick when all is already there.
+set -euo pipefail
+here="$(cd "$(dirname "$0")" && pwd)"
+
+packages=(
+  build-essential cmake ninja-build pkg-config ccache
+  libeigen3-dev libopencv-dev libassimp-dev libtinygltf-dev libosmesa6-dev libglm-dev
+  libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
+  ffmpeg blender nodejs npm
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "huecap setup: installing ${missing[*]}"
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo_cmd apt-get update -qq
+  $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+if [ ! -d "$here/node_modules/gltf-validator" ]; then
+  echo "huecap setup: installing the glTF validator (npm)"
+  (cd "$here" && npm ci --no-audit --no-fund --silent)
+fi
+echo "huecap setup: all dependencies present"

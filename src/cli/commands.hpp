@@ -1,0 +1,9 @@
+#pragma once
+// One function per subcommand, each in its own file in src/cli/. A subcommand registers its
+// options and a callback that does the work; errors are thrown as huecap::Error.
+#include <CLI/CLI.hpp>
+
+namespace huecap::cli {
+
+
+}  // namespace huecap::cli

@@ -1,0 +1,31 @@
+# Tests mirror the code: tests/AREA/test_*.cpp. Real recordings are read from ../shared/data
+# (or $HUECAP_DATA); tests that need them skip with a message when they are absent.
+add_library(huecap_test_support STATIC support/test_support.cpp)
+target_include_directories(huecap_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(huecap_test_support PUBLIC huecap_core GTest::gtest)
+target_compile_definitions(huecap_test_support PRIVATE
+  HUECAP_DEFAULT_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  HUECAP_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts"
+  HUECAP_EXE="$<TARGET_FILE:huecap>")
+
+huecap_tests(core      huecap_core)
+huecap_tests(io        huecap_io huecap_exporters)
+huecap_tests(exporters huecap_exporters huecap_io)
+huecap_tests(colour    huecap_colour)
+huecap_tests(detect    huecap_detect huecap_stereo)
+huecap_tests(stereo    huecap_stereo huecap_detect)
+huecap_tests(track     huecap_track huecap_solve)
+huecap_tests(solve     huecap_solve huecap_exporters)
+huecap_tests(import    huecap_import)
+huecap_tests(cli       huecap_io huecap_exporters)
+if(HUECAP_BUILD_RENDER)
+  huecap_tests(render  huecap_render)
+endif()
+
+# The CLI tests run the huecap executable.
+foreach(t ${HUECAP_TESTS_cli})
+  add_dependencies(${t} huecap)
+endforeach()
+
+# What CI also runs under AddressSanitizer and UndefinedBehaviorSanitizer: the parsers.
+add_custom_target(huecap_parser_tests DEPENDS ${HUECAP_TESTS_core} ${HUECAP_TESTS_io})

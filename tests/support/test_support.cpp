@@ -1,0 +1,50 @@
+#include "test_support.hpp"
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <sys/wait.h>
+
+namespace huecap::test {
+
+namespace fs = std::filesystem;
+
+std::optional<fs::path> shared_data_dir() {
+    if (const char* env = std::getenv("HUECAP_DATA"); env && *env && fs::is_directory(env))
+        return fs::path(env);
+    if (fs::is_directory(HUECAP_DEFAULT_DATA)) return fs::path(HUECAP_DEFAULT_DATA);
+    return std::nullopt;
+}
+
+fs::path scripts_dir() { return HUECAP_SCRIPTS_DIR; }
+
+fs::path huecap_exe() { return HUECAP_EXE; }
+
+fs::path scratch_dir(const std::string& name) {
+    const char* build = std::getenv("HUECAP_BUILD_DIR");
+    fs::path dir = fs::path(build && *build ? build : fs::temp_directory_path().string()) /
+                   "Testing" / "scratch" / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+std::string shell_quote(const std::string& arg) {
+    std::string out = "'";
+    for (char c : arg) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+
+CommandResult run_command(const std::string& command_line) {
+    CommandResult result;
+    FILE* pipe = ::popen((command_line + " 2>&1").c_str(), "r");
+    if (!pipe) return result;
+    std::array<char, 4096> buffer{};
+    size_t n;
+    while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) result.output.append(buffer.data(), n);
+    const int status = ::pclose(pipe);
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return result;
+}
+
+}  // namespace huecap::test
