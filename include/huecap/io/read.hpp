@@ -1,0 +1,26 @@
+#pragma once
+// Reading any supported file by its extension: marker files (.c3d, .trc, .csv) and motion files
+// (.bvh). Each format's own reader is in its own header; this is the one the CLI and the
+// solver call.
+#include <filesystem>
+
+#include "huecap/clip.hpp"
+#include "huecap/marker_sequence.hpp"
+
+namespace huecap {
+
+struct MarkerReadOptions {
+    bool zero_is_missing = false;   // C3D: treat an exact (0, 0, 0) sample as missing
+    bool keep_non_markers = false;  // C3D: keep angles, forces, moments, powers, ... points
+    bool strip_prefixes = true;     // C3D: strip SUBJECTS:LABEL_PREFIXES ("Male:LKNE" -> "LKNE")
+};
+
+// By extension (case-insensitive): .c3d, .trc, .csv. Throws ParseError / Error.
+MarkerSequence read_markers(const std::filesystem::path& path, const MarkerReadOptions& options = {});
+// By extension: .bvh (more formats through assimp later). Throws ParseError / Error.
+Clip read_motion(const std::filesystem::path& path);
+
+bool is_marker_file(const std::filesystem::path& path);
+bool is_motion_file(const std::filesystem::path& path);
+
+}  // namespace huecap
