@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libopencv-dev libassimp-dev libtinygltf-dev libosmesa6-dev libglm-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
   ffmpeg blender nodejs npm
+  python3-numpy  # Blender's glTF exporter imports numpy
 )
 
 missing=()
