@@ -1,0 +1,77 @@
+#pragma once
+// Reading the skeletons/*.json documents with errors that name the file and the field, so a
+// user writing their own template or marker set sees what to fix.
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "huecap/error.hpp"
+
+namespace huecap::json_fields {
+
+using nlohmann::json;
+
+inline json parse_document(const std::string& text, const std::string& source) {
+    try {
+        return json::parse(text);
+    } catch (const json::parse_error& e) {
+        throw ParseError(source, at_byte(static_cast<long long>(e.byte)),
+                         std::string("not valid JSON: ") + e.what());
+    }
+}
+
+[[noreturn]] inline void fail(const std::string& source, const std::string& field,
+                              const std::string& what) {
+    throw ParseError(source, "field '" + field + "'", what);
+}
+
+inline std::string string_field(const json& j, const char* key, const std::string& source,
+                                const std::string& path, bool required) {
+    const auto it = j.find(key);
+    if (it == j.end() || it->is_null()) {
+        if (required) fail(source, path + key, "missing (expected a string)");
+        return {};
+    }
+    if (!it->is_string()) fail(source, path + key, "expected a string, found " + it->dump());
+    return it->get<std::string>();
+}
+
+inline double number(const json& j, const std::string& source, const std::string& field) {
+    if (!j.is_number()) fail(source, field, "expected a number, found " + j.dump());
+    return j.get<double>();
+}
+
+inline Eigen::Vector3d vector3(const json& j, const std::string& source, const std::string& field) {
+    if (!j.is_array() || j.size() != 3)
+        fail(source, field, "expected [x, y, z], found " + j.dump());
+    return {number(j[0], source, field), number(j[1], source, field), number(j[2], source, field)};
+}
+
+// A marker name or a list of names (their mean).
+inline std::vector<std::string> names(const json& j, const std::string& source,
+                                      const std::string& field) {
+    std::vector<std::string> out;
+    if (j.is_string()) {
+        out.push_back(j.get<std::string>());
+    } else if (j.is_array() && !j.empty()) {
+        for (const auto& e : j) {
+            if (!e.is_string()) fail(source, field, "expected marker names, found " + e.dump());
+            out.push_back(e.get<std::string>());
+        }
+    } else {
+        fail(source, field, "expected a marker name or a list of names, found " + j.dump());
+    }
+    return out;
+}
+
+inline void check_format(const json& doc, const char* format, const std::string& source) {
+    if (!doc.is_object()) throw ParseError(source, "", "expected a JSON object");
+    const std::string f = string_field(doc, "format", source, "", true);
+    if (f != format) fail(source, "format", "expected \"" + std::string(format) + "\", found \"" + f + "\"");
+    const auto v = doc.find("version");
+    if (v != doc.end() && (!v->is_number_integer() || v->get<int>() != 1))
+        fail(source, "version", "this huecap reads version 1, found " + v->dump());
+}
+
+}  // namespace huecap::json_fields
