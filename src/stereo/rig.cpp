@@ -139,7 +139,8 @@ Eigen::Vector2d StereoRig::rectify(StereoSide side, const Eigen::Vector2d& pixel
     cv::eigen2cv(Eigen::Matrix3d(left ? rect_.R_left : rect_.R_right), R);
     cv::eigen2cv(Eigen::Matrix<double, 3, 4>(left ? rect_.P_left : rect_.P_right), P);
     std::vector<cv::Point2d> in{{pixel.x(), pixel.y()}}, out;
-    cv::undistortPoints(in, out, K, D, R, P);
+    // The default five iterations leave ~0.01 px near the corners of a wide lens.
+    cv::undistortPoints(in, out, K, D, R, P, cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-10));
     return {out[0].x, out[0].y};
 }
 
