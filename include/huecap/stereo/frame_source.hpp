@@ -1,0 +1,33 @@
+#pragma once
+// Where camera frames come from: a video file (OpenCV's FFmpeg backend), a folder of images or
+// a glob of images. Frames are read one at a time, so memory does not grow with the take.
+#include <filesystem>
+#include <memory>
+#include <opencv2/core/mat.hpp>
+#include <string>
+#include <vector>
+
+namespace huecap {
+
+// The images a folder or a glob names, in natural order (left2 before left10). Throws Error
+// naming the pattern when it matches no image.
+std::vector<std::filesystem::path> list_images(const std::string& folder_or_glob);
+
+class FrameSource {
+public:
+    virtual ~FrameSource() = default;
+    // Next frame as 8-bit BGR (grey images are expanded); false at the end. Throws Error on a
+    // file that cannot be decoded.
+    virtual bool read(cv::Mat& bgr) = 0;
+    // Number of frames, or -1 when the container does not say.
+    virtual int frame_count() const = 0;
+    // Frames per second, or 0 when unknown (image sequences).
+    virtual double fps() const = 0;
+    // What the last frame read was, for messages ("left012.png", "take.mp4 frame 12").
+    virtual std::string last_frame_name() const = 0;
+};
+
+// A folder, a glob (containing * ? or [) or a video file. Throws Error when it cannot be opened.
+std::unique_ptr<FrameSource> open_frame_source(const std::string& spec);
+
+}  // namespace huecap

@@ -1,0 +1,148 @@
+#include "huecap/stereo/frame_source.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <glob.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "huecap/error.hpp"
+
+namespace huecap {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+bool is_image(const fs::path& p) {
+    std::string ext = p.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    return ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" ||
+           ext == ".tiff" || ext == ".ppm" || ext == ".pgm" || ext == ".webp";
+}
+
+// Natural order: runs of digits compare as numbers.
+bool natural_less(const std::string& a, const std::string& b) {
+    std::size_t i = 0, j = 0;
+    while (i < a.size() && j < b.size()) {
+        if (std::isdigit(static_cast<unsigned char>(a[i])) && std::isdigit(static_cast<unsigned char>(b[j]))) {
+            std::size_t ie = i, je = j;
+            while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
+            while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
+            const std::string na = a.substr(i, ie - i), nb = b.substr(j, je - j);
+            const std::string ta = na.substr(std::min(na.find_first_not_of('0'), na.size()));
+            const std::string tb = nb.substr(std::min(nb.find_first_not_of('0'), nb.size()));
+            if (ta.size() != tb.size()) return ta.size() < tb.size();
+            if (ta != tb) return ta < tb;
+            i = ie;
+            j = je;
+        } else {
+            if (a[i] != b[j]) return a[i] < b[j];
+            ++i;
+            ++j;
+        }
+    }
+    return a.size() - i < b.size() - j;
+}
+
+bool has_wildcard(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
+
+void to_bgr(cv::Mat& image) {
+    if (image.depth() != CV_8U) {
+        cv::Mat eight;
+        image.convertTo(eight, CV_8U, image.depth() == CV_16U ? 1.0 / 257.0 : 1.0);
+        image = eight;
+    }
+    if (image.channels() == 1) cv::cvtColor(image, image, cv::COLOR_GRAY2BGR);
+    else if (image.channels() == 4) cv::cvtColor(image, image, cv::COLOR_BGRA2BGR);
+}
+
+class ImageSequence : public FrameSource {
+public:
+    explicit ImageSequence(std::vector<fs::path> files) : files_(std::move(files)) {}
+    bool read(cv::Mat& bgr) override {
+        if (next_ >= files_.size()) return false;
+        const fs::path& file = files_[next_++];
+        bgr = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+        if (bgr.empty()) throw Error("cannot decode image " + file.string());
+        to_bgr(bgr);
+        return true;
+    }
+    int frame_count() const override { return static_cast<int>(files_.size()); }
+    double fps() const override { return 0.0; }
+    std::string last_frame_name() const override {
+        return next_ == 0 ? std::string() : files_[next_ - 1].filename().string();
+    }
+
+private:
+    std::vector<fs::path> files_;
+    std::size_t next_ = 0;
+};
+
+class VideoSource : public FrameSource {
+public:
+    explicit VideoSource(const fs::path& file) : file_(file) {
+        if (!capture_.open(file.string(), cv::CAP_FFMPEG) && !capture_.open(file.string()))
+            throw Error("cannot open video " + file.string() + " (not a video OpenCV's FFmpeg backend reads)");
+    }
+    bool read(cv::Mat& bgr) override {
+        if (!capture_.read(bgr) || bgr.empty()) return false;
+        ++frames_read_;
+        to_bgr(bgr);
+        return true;
+    }
+    int frame_count() const override {
+        const double n = capture_.get(cv::CAP_PROP_FRAME_COUNT);
+        return n > 0 ? static_cast<int>(n) : -1;
+    }
+    double fps() const override {
+        const double f = capture_.get(cv::CAP_PROP_FPS);
+        return f > 0 && f < 10000 ? f : 0.0;
+    }
+    std::string last_frame_name() const override {
+        return file_.filename().string() + " frame " + std::to_string(frames_read_ - 1);
+    }
+
+private:
+    fs::path file_;
+    mutable cv::VideoCapture capture_;
+    int frames_read_ = 0;
+};
+
+}  // namespace
+
+std::vector<fs::path> list_images(const std::string& spec) {
+    std::vector<fs::path> files;
+    std::error_code ec;
+    if (fs::is_directory(spec, ec)) {
+        for (const auto& entry : fs::directory_iterator(spec, ec))
+            if (entry.is_regular_file() && is_image(entry.path())) files.push_back(entry.path());
+        if (files.empty()) throw Error("no images (png, jpg, bmp, tif, ppm) in folder " + spec);
+    } else if (has_wildcard(spec)) {
+        glob_t g{};
+        const int rc = ::glob(spec.c_str(), 0, nullptr, &g);
+        for (std::size_t i = 0; rc == 0 && i < g.gl_pathc; ++i)
+            if (is_image(g.gl_pathv[i]) && fs::is_regular_file(g.gl_pathv[i], ec)) files.emplace_back(g.gl_pathv[i]);
+        ::globfree(&g);
+        if (files.empty()) throw Error("no images match " + spec);
+    } else if (fs::is_regular_file(spec, ec) && is_image(spec)) {
+        files.emplace_back(spec);
+    } else {
+        throw Error("no images at " + spec + " (expected a folder, a glob such as 'dir/left*.png' or an image)");
+    }
+    std::sort(files.begin(), files.end(),
+              [](const fs::path& a, const fs::path& b) { return natural_less(a.string(), b.string()); });
+    return files;
+}
+
+std::unique_ptr<FrameSource> open_frame_source(const std::string& spec) {
+    std::error_code ec;
+    if (!has_wildcard(spec) && fs::is_regular_file(spec, ec) && !is_image(spec))
+        return std::make_unique<VideoSource>(spec);
+    if (!has_wildcard(spec) && !fs::exists(spec, ec))
+        throw Error("no such file or folder: " + spec);
+    return std::make_unique<ImageSequence>(list_images(spec));
+}
+
+}  // namespace huecap
