@@ -10,7 +10,8 @@ target_compile_definitions(huecap_test_support PRIVATE
 
 huecap_tests(core      huecap_core)
 huecap_tests(io        huecap_io huecap_exporters)
-huecap_tests(exporters huecap_exporters huecap_io)
+# TinyGLTF before assimp (see the top-level CMakeLists.txt): the tests read glTF with both.
+huecap_tests(exporters huecap_exporters huecap_io TinyGLTF::TinyGLTF assimp::assimp)
 huecap_tests(colour    huecap_colour)
 huecap_tests(detect    huecap_detect huecap_stereo)
 huecap_tests(stereo    huecap_stereo huecap_detect)

@@ -1,0 +1,348 @@
+#include "huecap/exporters/gltf_writer.hpp"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <sstream>
+
+#include "huecap/atomic_file.hpp"
+#include "huecap/error.hpp"
+#include "huecap/rotation.hpp"
+
+namespace huecap {
+
+namespace {
+
+constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
+
+// Appends typed arrays to the model's single buffer, one buffer view per block, each 4-byte
+// aligned as accessors of float, uint32 and matrix data require.
+class BufferBuilder {
+public:
+    explicit BufferBuilder(tinygltf::Model& model) : model_(model) {
+        model_.buffers.emplace_back();
+    }
+
+    // A buffer view over `bytes` (target 0 for animation and skin data, which must not have one).
+    int add_view(const void* bytes, std::size_t size, int target, const std::string& name) {
+        auto& data = model_.buffers[0].data;
+        data.resize((data.size() + 3) & ~std::size_t{3}, 0);
+        tinygltf::BufferView view;
+        view.buffer = 0;
+        view.byteOffset = data.size();
+        view.byteLength = size;
+        view.target = target;
+        view.name = name;
+        const auto* p = static_cast<const unsigned char*>(bytes);
+        data.insert(data.end(), p, p + size);
+        model_.bufferViews.push_back(std::move(view));
+        return static_cast<int>(model_.bufferViews.size() - 1);
+    }
+
+    int add_accessor(int view, std::size_t byte_offset, int component_type, int type, std::size_t count) {
+        tinygltf::Accessor a;
+        a.bufferView = view;
+        a.byteOffset = byte_offset;
+        a.componentType = component_type;
+        a.type = type;
+        a.count = count;
+        model_.accessors.push_back(std::move(a));
+        return static_cast<int>(model_.accessors.size() - 1);
+    }
+
+    // min / max over the float data exactly as stored, as the validator compares them.
+    void set_bounds(int accessor, const float* values, std::size_t count, int components) {
+        std::vector<double> lo(components, 0), hi(components, 0);
+        for (std::size_t i = 0; i < count; ++i)
+            for (int c = 0; c < components; ++c) {
+                const double v = values[i * components + c];
+                lo[c] = i == 0 ? v : std::min(lo[c], v);
+                hi[c] = i == 0 ? v : std::max(hi[c], v);
+            }
+        model_.accessors[accessor].minValues = lo;
+        model_.accessors[accessor].maxValues = hi;
+    }
+
+private:
+    tinygltf::Model& model_;
+};
+
+struct Float32Block {
+    std::vector<float> values;
+    std::size_t byte_offset() const { return values.size() * sizeof(float); }
+};
+
+void check_clip(const Clip& clip) {
+    clip.skeleton.validate();
+    const std::size_t joints = clip.skeleton.joints.size();
+    if (clip.rotations.size() % joints != 0 || clip.translations.size() != clip.rotations.size())
+        throw Error("clip has " + std::to_string(clip.rotations.size()) + " rotations and " +
+                    std::to_string(clip.translations.size()) + " translations for " +
+                    std::to_string(joints) + " joints: expected frames x joints of each");
+    if (clip.frame_count() > 0 && !(std::isfinite(clip.rate) && clip.rate > 0))
+        throw Error("clip has frames but no positive frame rate (" + std::to_string(clip.rate) + ")");
+    for (int f = 0; f < clip.frame_count(); ++f)
+        for (int j = 0; j < clip.joint_count(); ++j) {
+            const auto& q = clip.rotation(f, j);
+            if (!clip.translation(f, j).allFinite() || !q.coeffs().allFinite() || q.norm() < 1e-9)
+                throw Error("clip frame " + std::to_string(f) + ", joint " + clip.skeleton.joints[j].name +
+                            ": non-finite translation or rotation (glTF cannot store missing values)");
+        }
+}
+
+// Joints whose translation moves: the root, joints with position channels and any joint whose
+// per-frame translation leaves its rest offset.
+bool has_translation_track(const Clip& clip, int joint) {
+    if (joint == 0 || clip.skeleton.joints[joint].has_position_channels()) return true;
+    const Eigen::Vector3d& rest = clip.skeleton.joints[joint].offset;
+    for (int f = 0; f < clip.frame_count(); ++f)
+        if (clip.translation(f, joint) != rest) return true;
+    return false;
+}
+
+std::string unique_name(const std::string& wanted, std::set<std::string>& taken) {
+    std::string name = wanted;
+    for (int n = 2; !taken.insert(name).second; ++n) name = wanted + "." + std::to_string(n);
+    return name;
+}
+
+std::vector<double> vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+struct JointNodes {
+    std::vector<int> nodes;                     // skin order: joints, then End Sites
+    std::vector<Eigen::Vector3d> rest_world;    // per skin joint
+};
+
+JointNodes add_joint_nodes(tinygltf::Model& model, const Skeleton& skeleton, bool end_sites) {
+    JointNodes out;
+    std::set<std::string> taken;
+    for (const Joint& j : skeleton.joints) taken.insert(j.name);
+    const auto rest = skeleton.rest_positions();
+    for (int j = 0; j < skeleton.joint_count(); ++j) {
+        tinygltf::Node node;
+        node.name = skeleton.joints[j].name;
+        if (!skeleton.joints[j].offset.isZero(0)) node.translation = vec(skeleton.joints[j].offset);
+        model.nodes.push_back(std::move(node));
+        out.nodes.push_back(j);
+        out.rest_world.push_back(rest[j]);
+        if (j > 0) model.nodes[skeleton.joints[j].parent].children.push_back(j);
+    }
+    if (end_sites)
+        for (int j = 0; j < skeleton.joint_count(); ++j) {
+            const auto& end = skeleton.joints[j].end_site;
+            if (!end) continue;
+            tinygltf::Node node;
+            node.name = unique_name(skeleton.joints[j].name + "_End", taken);
+            if (!end->isZero(0)) node.translation = vec(*end);
+            const int index = static_cast<int>(model.nodes.size());
+            model.nodes.push_back(std::move(node));
+            model.nodes[j].children.push_back(index);
+            out.nodes.push_back(index);
+            out.rest_world.push_back(rest[j] + *end);
+        }
+    return out;
+}
+
+int add_skin(tinygltf::Model& model, BufferBuilder& buffer, const JointNodes& joints) {
+    std::vector<float> ibm;
+    ibm.reserve(16 * joints.nodes.size());
+    for (const auto& p : joints.rest_world) {
+        // Rest rotations are identity, so the inverse bind matrix is a translation by -p
+        // (column-major, as glTF stores matrices).
+        const float m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0,
+                             static_cast<float>(-p.x()), static_cast<float>(-p.y()),
+                             static_cast<float>(-p.z()), 1};
+        ibm.insert(ibm.end(), m, m + 16);
+    }
+    const int view = buffer.add_view(ibm.data(), ibm.size() * sizeof(float), 0, "inverse bind matrices");
+    tinygltf::Skin skin;
+    skin.name = "skeleton";
+    skin.joints = joints.nodes;
+    skin.skeleton = 0;
+    skin.inverseBindMatrices = buffer.add_accessor(view, 0, kFloat, TINYGLTF_TYPE_MAT4, joints.nodes.size());
+    model.skins.push_back(std::move(skin));
+    return static_cast<int>(model.skins.size() - 1);
+}
+
+void add_animation(tinygltf::Model& model, BufferBuilder& buffer, const Clip& clip) {
+    const int frames = clip.frame_count();
+    if (frames == 0) return;
+    Float32Block block;
+    block.values.reserve(static_cast<std::size_t>(frames) * (1 + 7 * clip.joint_count()));
+    for (int f = 0; f < frames; ++f) block.values.push_back(static_cast<float>(f / clip.rate));
+
+    struct Track {
+        int joint;
+        bool rotation;
+        std::size_t byte_offset;
+    };
+    std::vector<Track> tracks;
+    for (int j = 0; j < clip.joint_count(); ++j) {
+        if (has_translation_track(clip, j)) {
+            tracks.push_back({j, false, block.byte_offset()});
+            for (int f = 0; f < frames; ++f)
+                for (int c = 0; c < 3; ++c) block.values.push_back(static_cast<float>(clip.translation(f, j)[c]));
+        }
+        tracks.push_back({j, true, block.byte_offset()});
+        Eigen::Quaterniond previous = Eigen::Quaterniond::Identity();  // w >= 0 at the first key
+        for (int f = 0; f < frames; ++f) {
+            const Eigen::Quaterniond q = same_hemisphere(clip.rotation(f, j).normalized(), previous);
+            previous = q;
+            for (int c = 0; c < 4; ++c) block.values.push_back(static_cast<float>(q.coeffs()[c]));  // x y z w
+        }
+    }
+
+    const int view = buffer.add_view(block.values.data(), block.byte_offset(), 0, "animation");
+    const int times = buffer.add_accessor(view, 0, kFloat, TINYGLTF_TYPE_SCALAR, frames);
+    buffer.set_bounds(times, block.values.data(), frames, 1);
+
+    tinygltf::Animation animation;
+    animation.name = "take";
+    tinygltf::Value::Object extras;
+    extras["frame_rate"] = tinygltf::Value(clip.rate);
+    extras["first_frame"] = tinygltf::Value(clip.first_frame);
+    animation.extras = tinygltf::Value(extras);
+    for (const Track& t : tracks) {
+        tinygltf::AnimationSampler sampler;
+        sampler.input = times;
+        sampler.output = buffer.add_accessor(view, t.byte_offset, kFloat,
+                                             t.rotation ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, frames);
+        sampler.interpolation = "LINEAR";
+        animation.samplers.push_back(std::move(sampler));
+        tinygltf::AnimationChannel channel;
+        channel.sampler = static_cast<int>(animation.samplers.size() - 1);
+        channel.target_node = t.joint;
+        channel.target_path = t.rotation ? "rotation" : "translation";
+        animation.channels.push_back(std::move(channel));
+    }
+    model.animations.push_back(std::move(animation));
+}
+
+template <typename T>
+int add_attribute(BufferBuilder& buffer, const std::vector<T>& data, int component_type, int type,
+                  const std::string& name) {
+    const int view = buffer.add_view(data.data(), data.size() * sizeof(T), TINYGLTF_TARGET_ARRAY_BUFFER, name);
+    return buffer.add_accessor(view, 0, component_type, type, data.size());
+}
+
+template <typename Index>
+int add_indices(BufferBuilder& buffer, const std::vector<std::uint32_t>& indices, int component_type) {
+    const std::vector<Index> narrow(indices.begin(), indices.end());
+    const int view = buffer.add_view(narrow.data(), narrow.size() * sizeof(Index),
+                                     TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER, "indices");
+    return buffer.add_accessor(view, 0, component_type, TINYGLTF_TYPE_SCALAR, narrow.size());
+}
+
+// The body mesh and its node (at the scene root: a skinned mesh ignores its node's transforms).
+// Returns the node, or -1 when the skeleton yields no body.
+int add_body(tinygltf::Model& model, BufferBuilder& buffer, const Skeleton& skeleton,
+             BodyMeshStyle style, int skin, std::size_t skin_joints) {
+    BodyMeshOptions options;
+    options.style = style;
+    const BodyMesh body = build_body_mesh(skeleton, options);
+    if (body.empty()) return -1;
+
+    tinygltf::Primitive primitive;
+    primitive.mode = TINYGLTF_MODE_TRIANGLES;
+    const int position = add_attribute(buffer, body.positions, kFloat, TINYGLTF_TYPE_VEC3, "positions");
+    buffer.set_bounds(position, body.positions[0].data(), body.positions.size(), 3);
+    primitive.attributes["POSITION"] = position;
+    primitive.attributes["NORMAL"] = add_attribute(buffer, body.normals, kFloat, TINYGLTF_TYPE_VEC3, "normals");
+    if (skin_joints <= 256) {
+        std::vector<std::array<std::uint8_t, 4>> joints(body.joints.size());
+        for (std::size_t i = 0; i < joints.size(); ++i)
+            for (int k = 0; k < 4; ++k) joints[i][k] = static_cast<std::uint8_t>(body.joints[i][k]);
+        primitive.attributes["JOINTS_0"] =
+            add_attribute(buffer, joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, "joints");
+    } else {
+        primitive.attributes["JOINTS_0"] =
+            add_attribute(buffer, body.joints, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, TINYGLTF_TYPE_VEC4, "joints");
+    }
+    primitive.attributes["WEIGHTS_0"] = add_attribute(buffer, body.weights, kFloat, TINYGLTF_TYPE_VEC4, "weights");
+    // 0xFFFF is the primitive restart value, so 16-bit indices serve up to 65535 vertices.
+    primitive.indices = body.vertex_count() <= 0xFFFF
+                            ? add_indices<std::uint16_t>(buffer, body.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)
+                            : add_indices<std::uint32_t>(buffer, body.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
+
+    tinygltf::Material material;
+    material.name = "body";
+    material.pbrMetallicRoughness.baseColorFactor = {0.80, 0.62, 0.48, 1.0};
+    material.pbrMetallicRoughness.metallicFactor = 0.0;
+    material.pbrMetallicRoughness.roughnessFactor = 0.7;
+    model.materials.push_back(std::move(material));
+    primitive.material = static_cast<int>(model.materials.size() - 1);
+
+    tinygltf::Mesh mesh;
+    mesh.name = "body";
+    mesh.primitives.push_back(std::move(primitive));
+    model.meshes.push_back(std::move(mesh));
+
+    tinygltf::Node node;
+    node.name = "body";
+    node.mesh = static_cast<int>(model.meshes.size() - 1);
+    node.skin = skin;
+    model.nodes.push_back(std::move(node));
+    return static_cast<int>(model.nodes.size() - 1);
+}
+
+tinygltf::Model build_model(const Clip& clip, const GltfWriteOptions& options) {
+    check_clip(clip);
+    tinygltf::Model model;
+    model.asset.version = "2.0";
+    model.asset.generator = "huecap";
+    BufferBuilder buffer(model);
+
+    const JointNodes joints = add_joint_nodes(model, clip.skeleton, options.end_sites);
+    const int skin = add_skin(model, buffer, joints);
+    add_animation(model, buffer, clip);
+
+    tinygltf::Scene scene;
+    scene.name = "huecap";
+    scene.nodes.push_back(0);
+    const BodyMeshStyle style = options.mesh ? options.mesh_style : BodyMeshStyle::None;
+    if (style != BodyMeshStyle::None) {
+        const int body = add_body(model, buffer, clip.skeleton, style, skin, joints.nodes.size());
+        if (body >= 0) scene.nodes.push_back(body);
+    }
+    model.scenes.push_back(std::move(scene));
+    model.defaultScene = 0;
+    return model;
+}
+
+bool binary_from_extension(const std::filesystem::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext == ".glb") return true;
+    if (ext == ".gltf") return false;
+    throw Error("cannot tell glTF from GLB by the name " + path.string() + ": expected .gltf or .glb");
+}
+
+void write_model(const tinygltf::Model& model, std::ostream& out, bool binary, bool pretty) {
+    tinygltf::TinyGLTF writer;
+    if (!writer.WriteGltfSceneToStream(&model, out, pretty, binary)) throw Error("glTF serialisation failed");
+}
+
+}  // namespace
+
+std::string gltf_to_bytes(const Clip& clip, const GltfWriteOptions& options) {
+    const tinygltf::Model model = build_model(clip, options);
+    std::ostringstream out(std::ios::binary);
+    write_model(model, out, options.binary.value_or(true), options.pretty);
+    return out.str();
+}
+
+void write_gltf(const Clip& clip, const std::filesystem::path& path, const GltfWriteOptions& options) {
+    const bool binary = options.binary ? *options.binary : binary_from_extension(path);
+    const tinygltf::Model model = build_model(clip, options);
+    AtomicFile file(path);
+    write_model(model, file.stream(), binary, options.pretty);
+    file.commit();
+}
+
+void write_gltf(const Clip& clip, const std::filesystem::path& path) { write_gltf(clip, path, GltfWriteOptions{}); }
+
+}  // namespace huecap
