@@ -1,0 +1,139 @@
+// Point names and kinds in a C3D file: labels spread over POINT:LABELS, LABELS2 ..., subject
+// prefixes, and the model outputs (angles, forces, segment axes ...) stored as points.
+#include "c3d_labels.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <set>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace huecap::c3d {
+
+namespace {
+
+std::vector<std::string> all_labels(const ParameterSection& parameters) {
+    std::vector<std::string> labels;
+    for (int part = 1;; ++part) {
+        const std::string name = part == 1 ? "LABELS" : "LABELS" + std::to_string(part);
+        const Parameter* p = parameters.find("POINT", name);
+        if (!p) break;
+        labels.insert(labels.end(), p->strings.begin(), p->strings.end());
+    }
+    return labels;
+}
+
+std::string strip_prefix(const std::string& label, const std::vector<std::string>& prefixes) {
+    std::size_t best = 0;
+    for (const std::string& prefix : prefixes)
+        if (!prefix.empty() && prefix.size() > best && prefix.size() < label.size() &&
+            label.compare(0, prefix.size(), prefix) == 0)
+            best = prefix.size();
+    return label.substr(best);
+}
+
+bool starts_with_nocase(const std::string& s, const std::string& prefix) {
+    return s.size() >= prefix.size() &&
+           std::equal(prefix.begin(), prefix.end(), s.begin(), [](char a, char b) {
+               return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b));
+           });
+}
+
+// Names listed by the parameters that classify points as model outputs.
+std::unordered_set<std::string> listed_non_markers(const ParameterSection& parameters,
+                                                   const std::vector<std::string>& prefixes) {
+    std::set<std::string> lists = {"ANGLES", "FORCES", "MOMENTS", "POWERS", "SCALARS", "REACTIONS"};
+    if (const Parameter* groups = parameters.find("POINT", "TYPE_GROUPS"))
+        for (const std::string& s : groups->strings) lists.insert(s);
+    std::unordered_set<std::string> names;
+    for (const std::string& list : lists) {
+        const Parameter* p = parameters.find("POINT", list);
+        if (!p || p->type != -1 || list == "LABELS" || list == "DESCRIPTIONS" || list == "UNITS") continue;
+        for (const std::string& s : p->strings) {
+            if (s.empty()) continue;
+            names.insert(s);
+            names.insert(strip_prefix(s, prefixes));
+        }
+    }
+    return names;
+}
+
+// Vicon model outputs that no list names: segment axes (a full quartet STEM + O/A/L/P, e.g.
+// PELO PELA PELL PELP) and centre-of-mass points.
+std::vector<bool> segment_or_mass_points(const std::vector<std::string>& names) {
+    const std::unordered_set<std::string> present(names.begin(), names.end());
+    std::vector<bool> result(names.size(), false);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        const std::string& n = names[i];
+        if (starts_with_nocase(n, "CentreOfMass") || starts_with_nocase(n, "CenterOfMass")) {
+            result[i] = true;
+            continue;
+        }
+        if (n.size() != 4 || std::string("OALP").find(n[3]) == std::string::npos) continue;
+        const std::string stem = n.substr(0, 3);
+        result[i] = present.count(stem + 'O') && present.count(stem + 'A') && present.count(stem + 'L') &&
+                    present.count(stem + 'P');
+    }
+    return result;
+}
+
+bool all_unique(const std::vector<std::string>& names) {
+    std::unordered_set<std::string> seen;
+    for (const std::string& n : names)
+        if (!seen.insert(n).second) return false;
+    return true;
+}
+
+void make_unique(std::vector<std::string>& names) {
+    std::unordered_set<std::string> taken(names.begin(), names.end());
+    std::unordered_set<std::string> seen;
+    std::unordered_map<std::string, int> next_suffix;
+    for (std::string& n : names) {
+        if (seen.insert(n).second) continue;
+        int& k = next_suffix.try_emplace(n, 2).first->second;
+        std::string candidate;
+        while (taken.count(candidate = n + "_" + std::to_string(k))) ++k;
+        taken.insert(candidate);
+        seen.insert(candidate);
+        n = candidate;
+    }
+}
+
+}  // namespace
+
+PointSelection select_points(const ParameterSection& parameters, std::size_t used,
+                             const MarkerReadOptions& options) {
+    std::vector<std::string> raw = all_labels(parameters);
+    raw.resize(std::min(raw.size(), used));
+    for (std::size_t i = 0; i < used; ++i) {
+        if (i >= raw.size()) raw.emplace_back();
+        if (raw[i].empty()) raw[i] = "unlabelled_" + std::to_string(i + 1);
+    }
+    std::vector<std::string> prefixes;
+    if (const Parameter* p = parameters.find("SUBJECTS", "LABEL_PREFIXES")) prefixes = p->strings;
+    std::vector<std::string> stripped;
+    stripped.reserve(raw.size());
+    for (const std::string& label : raw) stripped.push_back(strip_prefix(label, prefixes));
+
+    PointSelection selection;
+    std::vector<bool> model_point(raw.size(), false);
+    if (!options.keep_non_markers) {
+        const auto listed = listed_non_markers(parameters, prefixes);
+        const auto segments = segment_or_mass_points(stripped);
+        for (std::size_t i = 0; i < raw.size(); ++i)
+            model_point[i] = listed.count(raw[i]) || listed.count(stripped[i]) || segments[i];
+    }
+    std::vector<std::string> kept_raw, kept_stripped;
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+        if (model_point[i]) continue;
+        selection.points.push_back(i);
+        kept_raw.push_back(raw[i]);
+        kept_stripped.push_back(stripped[i]);
+    }
+    // Two subjects with the same marker set: their prefixes are what tells them apart.
+    selection.names = options.strip_prefixes && all_unique(kept_stripped) ? kept_stripped : kept_raw;
+    make_unique(selection.names);
+    return selection;
+}
+
+}  // namespace huecap::c3d
