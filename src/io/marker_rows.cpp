@@ -1,0 +1,39 @@
+#include "marker_rows.hpp"
+
+#include <set>
+
+namespace huecap::io_detail {
+
+void make_names_unique(std::vector<std::string>& names, const std::function<void(const std::string&)>& note) {
+    std::set<std::string> seen(names.begin(), names.end());
+    if (seen.size() == names.size()) return;
+    std::set<std::string> used;
+    for (std::string& name : names) {
+        if (used.insert(name).second) continue;
+        int k = 2;
+        std::string renamed;
+        do renamed = name + "_" + std::to_string(k++);
+        while (seen.count(renamed) || used.count(renamed));
+        note("marker name " + name + " repeats; the repeat is called " + renamed);
+        used.insert(renamed);
+        name = renamed;
+    }
+}
+
+std::optional<double> rate_from_times(const std::vector<double>& times) {
+    std::size_t first = times.size(), last = times.size();
+    for (std::size_t i = 0; i < times.size(); ++i)
+        if (std::isfinite(times[i])) {
+            if (first == times.size()) first = i;
+            last = i;
+        }
+    if (first == times.size() || last == first) return std::nullopt;
+    const double span = times[last] - times[first];
+    if (!(span > 0)) return std::nullopt;
+    double rate = static_cast<double>(last - first) / span;
+    const double whole = std::round(rate);
+    if (whole > 0 && std::abs(rate - whole) <= 5e-4 * whole) rate = whole;
+    return rate;
+}
+
+}  // namespace huecap::io_detail

@@ -1,0 +1,40 @@
+#include "huecap/io/units.hpp"
+
+#include "text_scan.hpp"
+
+namespace huecap {
+
+namespace {
+struct UnitName {
+    std::string_view name;
+    std::string_view canonical;
+    double metres;
+};
+// CMU skeletons are in inches scaled by 0.45 (ASF "length 0.45"): 1 unit = 2.54 cm / 0.45.
+constexpr UnitName kUnits[] = {
+    {"m", "m", 1.0},           {"metre", "m", 1.0},       {"metres", "m", 1.0},
+    {"meter", "m", 1.0},       {"meters", "m", 1.0},      {"cm", "cm", 0.01},
+    {"centimetres", "cm", 0.01}, {"centimeters", "cm", 0.01}, {"mm", "mm", 0.001},
+    {"millimetres", "mm", 0.001}, {"millimeters", "mm", 0.001}, {"in", "in", 0.0254},
+    {"inch", "in", 0.0254},    {"inches", "in", 0.0254},  {"cmu", "cmu", 0.0254 / 0.45},
+};
+
+const UnitName* lookup(std::string_view name) {
+    name = io_detail::trim(name);
+    for (const UnitName& u : kUnits)
+        if (io_detail::equals_nocase(name, u.name)) return &u;
+    return nullptr;
+}
+}  // namespace
+
+std::optional<double> metres_per_unit(std::string_view name) {
+    if (const UnitName* u = lookup(name)) return u->metres;
+    return std::nullopt;
+}
+
+std::string_view canonical_unit_name(std::string_view name) {
+    if (const UnitName* u = lookup(name)) return u->canonical;
+    return {};
+}
+
+}  // namespace huecap

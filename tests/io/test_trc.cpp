@@ -1,0 +1,220 @@
+// TRC reader: the real OpenSim and Motek files, and the header and row variants other writers
+// produce, checked against expectations computed here independently of the reader.
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "huecap/error.hpp"
+#include "huecap/io/read.hpp"
+#include "huecap/io/trc.hpp"
+#include "support/test_support.hpp"
+
+namespace {
+
+using huecap::MarkerSequence;
+using huecap::ParseError;
+using huecap::parse_trc;
+
+// Counts from ../shared/data/SOURCES.md.
+struct TrcFact {
+    const char* file;
+    int frames;
+    double rate;
+    int markers;
+    const char* first_name;
+};
+const TrcFact kFacts[] = {
+    {"trc/subject01_walk1.trc", 151, 60.0, 41, "R.ASIS"},
+    {"trc/subject01_static.trc", 300, 60.0, 49, "R.ASIS"},
+    {"trc/motek_T_pose_cmu41.trc", 89, 30.0, 41, "RFHD"},
+};
+
+// A plain, slow reading of a tab-separated TRC body: row r, column c (0-based) as a number, or
+// NaN for an empty or absent cell.
+std::vector<std::vector<double>> naive_rows(const std::filesystem::path& path, int skip_lines) {
+    std::ifstream in(path);
+    std::string line;
+    std::vector<std::vector<double>> rows;
+    for (int i = 0; i < skip_lines; ++i) std::getline(in, line);
+    while (std::getline(in, line)) {
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (line.find_first_not_of(" \t") == std::string::npos) continue;
+        std::vector<double> row;
+        std::stringstream s(line);
+        std::string cell;
+        while (std::getline(s, cell, '\t')) row.push_back(cell.empty() ? NAN : std::stod(cell));
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+TEST(TrcReader, EveryRealFileLoadsWithTheDocumentedCounts) {
+    for (const TrcFact& fact : kFacts) {
+        SCOPED_TRACE(fact.file);
+        HUECAP_REQUIRE_DATA(path, fact.file);
+        std::vector<std::string> warnings;
+        const MarkerSequence seq = huecap::read_trc(path, &warnings);
+        EXPECT_EQ(seq.frame_count(), fact.frames);
+        EXPECT_DOUBLE_EQ(seq.rate, fact.rate);
+        EXPECT_EQ(seq.marker_count(), fact.markers);
+        EXPECT_EQ(seq.names.front(), fact.first_name);
+        EXPECT_EQ(seq.first_frame, 1);
+        EXPECT_EQ(seq.source_units, "mm");
+        EXPECT_EQ(seq.source_up_axis, "Y");
+        EXPECT_TRUE(warnings.empty()) << warnings.front();
+        // The dispatcher gives the same.
+        EXPECT_EQ(huecap::read_markers(path).positions.size(), seq.positions.size());
+    }
+}
+
+TEST(TrcReader, RealFilePositionsMatchAPlainReadingInMetres) {
+    for (const TrcFact& fact : kFacts) {
+        SCOPED_TRACE(fact.file);
+        HUECAP_REQUIRE_DATA(path, fact.file);
+        const MarkerSequence seq = huecap::read_trc(path);
+        const auto rows = naive_rows(path, 5);
+        ASSERT_EQ(static_cast<int>(rows.size()), seq.frame_count());
+        int compared = 0;
+        for (int f = 0; f < seq.frame_count(); ++f) {
+            EXPECT_EQ(static_cast<int>(rows[f][0]), seq.first_frame + f);
+            for (int m = 0; m < seq.marker_count(); ++m)
+                for (int k = 0; k < 3; ++k) {
+                    const std::size_t c = 2 + 3 * m + k;
+                    const double expected = c < rows[f].size() ? rows[f][c] / 1000.0 : NAN;
+                    if (std::isnan(expected)) {
+                        EXPECT_TRUE(seq.is_missing(f, m));
+                        continue;
+                    }
+                    ASSERT_NEAR(seq.at(f, m)[k], expected, 1e-6 * std::abs(expected) + 1e-9);
+                    ++compared;
+                }
+        }
+        EXPECT_EQ(compared, fact.frames * fact.markers * 3);  // these files have no gaps
+    }
+}
+
+const char* kHeader =
+    "PathFileType\t4\t(X/Y/Z)\tsmall.trc\n"
+    "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n";
+
+TEST(TrcReader, BlankCellsAreMissingAndFirstFrameComesFromTheRows) {
+    const std::string text = std::string(kHeader) +
+                             "100\t100\t3\t2\tmm\t100\t1\t3\n"
+                             "Frame#\tTime\tA\t\t\tB\t\t\n"
+                             "\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n\n"
+                             "7\t0.00\t1\t2\t3\t4\t5\t6\n"
+                             "8\t0.01\t\t\t\t4\t5\t6\n"
+                             "9\t0.02\t1\t\t3\t4\t5\n";  // y of A empty, row ends early
+    const MarkerSequence seq = parse_trc(text, "small.trc");
+    ASSERT_EQ(seq.frame_count(), 3);
+    EXPECT_EQ(seq.first_frame, 7);
+    EXPECT_DOUBLE_EQ(seq.rate, 100.0);
+    EXPECT_FLOAT_EQ(seq.at(0, 1).z(), 0.006f);
+    EXPECT_TRUE(seq.is_missing(1, 0));
+    EXPECT_FALSE(seq.is_missing(1, 1));
+    EXPECT_TRUE(seq.is_missing(2, 0));  // one empty coordinate makes the marker missing
+    EXPECT_TRUE(std::isnan(seq.at(2, 0).x()));  // in all three coordinates
+    EXPECT_TRUE(seq.is_missing(2, 1));  // z absent: the row stops early
+    EXPECT_EQ(seq.missing_count(0), 2);
+}
+
+TEST(TrcReader, SpacesCrlfAndOtherUnits) {
+    const std::string text =
+        "PathFileType 4 (X/Y/Z) spaces.trc\r\n"
+        "DataRate CameraRate NumFrames NumMarkers Units\r\n"
+        "50 50 2 2 cm\r\n"
+        "Frame# Time Left Right\r\n"
+        "X1 Y1 Z1 X2 Y2 Z2\r\n"
+        "1 0 10 20 30 -1 -2 -3\r\n"
+        "2 0.02 11 21 31 +1.5 .5 -0.25\r\n";
+    const MarkerSequence seq = parse_trc(text, "spaces.trc");
+    ASSERT_EQ(seq.marker_count(), 2);
+    EXPECT_EQ(seq.names[1], "Right");
+    ASSERT_EQ(seq.frame_count(), 2);
+    EXPECT_EQ(seq.source_units, "cm");
+    EXPECT_FLOAT_EQ(seq.at(0, 0).y(), 0.20f);
+    EXPECT_FLOAT_EQ(seq.at(1, 1).x(), 0.015f);
+    EXPECT_FLOAT_EQ(seq.at(1, 1).y(), 0.005f);
+
+    std::string metres = text;
+    metres.replace(metres.find(" cm"), 3, " m");
+    EXPECT_FLOAT_EQ(parse_trc(metres, "m.trc").at(0, 0).y(), 20.0f);
+}
+
+TEST(TrcReader, TrustsTheNamesOverNumMarkersAndSaysSo) {
+    const std::string text = std::string(kHeader) +
+                             "30\t30\t1\t5\tmm\t30\t1\t1\n"
+                             "Frame#\tTime\tA\t\t\tB\t\t\n"
+                             "\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n"
+                             "1\t0\t1\t2\t3\t4\t5\t6\t\n";
+    std::vector<std::string> warnings;
+    const MarkerSequence seq = parse_trc(text, "count.trc", &warnings);
+    EXPECT_EQ(seq.marker_count(), 2);
+    ASSERT_EQ(warnings.size(), 1u);
+    EXPECT_NE(warnings[0].find("NumMarkers 5"), std::string::npos) << warnings[0];
+}
+
+TEST(TrcReader, CoordinateLabelsBeyondTheNamesBecomeUnnamedMarkers) {
+    const std::string text = std::string(kHeader) +
+                             "30\t30\t1\t2\tmm\t30\t1\t1\n"
+                             "Frame#\tTime\tA\t\t\n"
+                             "\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n"
+                             "1\t0\t1\t2\t3\t4\t5\t6\n";
+    std::vector<std::string> warnings;
+    const MarkerSequence seq = parse_trc(text, "labels.trc", &warnings);
+    ASSERT_EQ(seq.marker_count(), 2);
+    EXPECT_EQ(seq.names[1], "unnamed_2");
+    EXPECT_FLOAT_EQ(seq.at(0, 1).x(), 0.004f);
+    EXPECT_FALSE(warnings.empty());
+}
+
+TEST(TrcReader, RepeatedNamesAreMadeUnique) {
+    const std::string text = std::string(kHeader) +
+                             "30\t30\t1\t2\tmm\t30\t1\t1\n"
+                             "Frame#\tTime\tA\t\t\tA\t\t\n"
+                             "1\t0\t1\t2\t3\t4\t5\t6\n";
+    std::vector<std::string> warnings;
+    const MarkerSequence seq = parse_trc(text, "repeat.trc", &warnings);
+    EXPECT_EQ(seq.names[0], "A");
+    EXPECT_EQ(seq.names[1], "A_2");
+    EXPECT_EQ(warnings.size(), 1u);
+}
+
+// The error names the file and the line.
+void expect_parse_error(const std::string& text, const std::string& where, const std::string& what) {
+    try {
+        parse_trc(text, "bad.trc");
+        ADD_FAILURE() << "no error for:\n" << text;
+    } catch (const ParseError& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find("bad.trc: " + where), std::string::npos) << message;
+        EXPECT_NE(message.find(what), std::string::npos) << message;
+    }
+}
+
+TEST(TrcReader, MalformedFilesGiveTheLineAndWhatWasExpected) {
+    const std::string good_head = std::string(kHeader) + "30\t30\t2\t1\tmm\t30\t1\t2\nFrame#\tTime\tA\t\t\n\t\tX1\tY1\tZ1\n";
+    expect_parse_error("", "line 1", "PathFileType");
+    expect_parse_error("Hello\tworld\n", "line 1", "PathFileType");
+    expect_parse_error("PathFileType\t4\n", "line 2", "header keys");
+    expect_parse_error(std::string(kHeader) + "30\t30\t2\t1\tinches\n", "line 3", "Units");
+    expect_parse_error(std::string(kHeader) + "fast\t30\t2\t1\tmm\n", "line 3", "DataRate");
+    expect_parse_error(std::string(kHeader) + "30\t30\t2\t1\tmm\nTime\tA\n", "line 4", "Frame#");
+    expect_parse_error(good_head + "1\t0\t1\t2\t3\n2\t0.03\t1\tabc\t3\n", "line 7", "column 4 (A Y)");
+    expect_parse_error(good_head + "1\t0\t1\t2\t3\n", "line", "NumFrames 2");  // truncated
+    expect_parse_error(good_head + "1\t0\t1\t2\t3\n2\t0.03\t1\t2\t3\t9\n", "line 7", "at most 5 columns");
+    expect_parse_error(good_head + "1\t0\t1\t2\t3\nx\t0.03\t1\t2\t3\n", "line 7", "frame number");
+    expect_parse_error(good_head + "1\t0\t1\t2\t3\n2\t0.03\t1\t2", "line 7", "truncated");
+    expect_parse_error(std::string(kHeader) + "30\t30\t2\t1\tmm\nFrame#\tTime\n1\t0\n", "line 4", "marker name");
+}
+
+TEST(TrcReader, MissingFileIsAnErrorNamingIt) {
+    try {
+        huecap::read_trc("/nonexistent/take.trc");
+        FAIL();
+    } catch (const huecap::Error& e) {
+        EXPECT_NE(std::string(e.what()).find("/nonexistent/take.trc"), std::string::npos);
+    }
+}
+
+}  // namespace
