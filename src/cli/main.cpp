@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", "huecap 0.1.0");
     app.require_subcommand(1);
     // Subcommands (one file each in src/cli/).
+    huecap::cli::add_calibrate_command(app);
+    huecap::cli::add_rig_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
