@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "huecap/error.hpp"
+#include "huecap/io/builtin_motions.hpp"
 #include "huecap/io/bvh.hpp"
 #include "huecap/io/c3d.hpp"
 #include "huecap/io/csv.hpp"
@@ -35,6 +36,7 @@ MarkerSequence read_markers(const std::filesystem::path& path, const MarkerReadO
 Clip read_motion(const std::filesystem::path& path) { return read_motion(path, MotionReadOptions{}); }
 
 Clip read_motion(const std::filesystem::path& path, const MotionReadOptions& options) {
+    if (is_builtin_motion_spec(path.string())) return builtin_motion_from_spec(path.string());
     if (lower_extension(path) == ".bvh") return read_bvh(path, BvhReadOptions{options.scale});
     throw Error(path.string() + ": not a motion file huecap reads (expected .bvh)");
 }

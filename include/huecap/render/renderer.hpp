@@ -1,0 +1,48 @@
+#pragma once
+// Off-screen OpenGL renderer on OSMesa (no display, no GPU): a 3.3 core context with shaders,
+// multisampled framebuffer, optional supersampling, read back as an 8-bit BGR image (OpenCV's
+// order, ready for cv::imwrite and video writers). One Renderer per thread.
+#include <memory>
+#include <opencv2/core/mat.hpp>
+#include <vector>
+
+#include "huecap/render/camera.hpp"
+#include "huecap/render/scene.hpp"
+
+namespace huecap::render {
+
+struct RenderQuality {
+    int msaa_samples = 4;  // 1 (off), 2 or 4 on llvmpipe
+    int supersample = 1;   // render s times larger and average s x s blocks (area filter)
+    int sphere_segments = 32;
+};
+
+// Per marker sphere (in Scene::spheres order, markers only): how much of it the camera sees.
+struct MarkerVisibility {
+    double visible_pixels = 0.0;  // not hidden by anything else in the scene
+    double total_pixels = 0.0;    // its whole silhouette inside the image
+    double fraction() const { return total_pixels > 0 ? visible_pixels / total_pixels : 0.0; }
+};
+
+class Renderer {
+public:
+    // Creates the OSMesa context. Throws Error when OSMesa or the shaders fail.
+    explicit Renderer(const RenderQuality& quality = {});
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    // Draws the scene through the camera: a camera.height x camera.width CV_8UC3 BGR image.
+    cv::Mat render(const Scene& scene, const Camera& camera);
+    // Counts each marker sphere's visible and whole silhouette pixels (at the camera's size,
+    // without anti-aliasing), with occlusion queries.
+    std::vector<MarkerVisibility> marker_visibility(const Scene& scene, const Camera& camera);
+
+    const RenderQuality& quality() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace huecap::render
