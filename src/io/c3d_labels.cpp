@@ -84,7 +84,9 @@ bool all_unique(const std::vector<std::string>& names) {
     return true;
 }
 
-void make_unique(std::vector<std::string>& names) {
+// Returns how many names were renamed.
+std::size_t make_unique(std::vector<std::string>& names) {
+    std::size_t renamed = 0;
     std::unordered_set<std::string> taken(names.begin(), names.end());
     std::unordered_set<std::string> seen;
     std::unordered_map<std::string, int> next_suffix;
@@ -96,7 +98,9 @@ void make_unique(std::vector<std::string>& names) {
         taken.insert(candidate);
         seen.insert(candidate);
         n = candidate;
+        ++renamed;
     }
+    return renamed;
 }
 
 }  // namespace
@@ -105,17 +109,24 @@ PointSelection select_points(const ParameterSection& parameters, std::size_t use
                              const MarkerReadOptions& options) {
     std::vector<std::string> raw = all_labels(parameters);
     raw.resize(std::min(raw.size(), used));
+    PointSelection selection;
+    std::size_t unlabelled = 0;
     for (std::size_t i = 0; i < used; ++i) {
         if (i >= raw.size()) raw.emplace_back();
-        if (raw[i].empty()) raw[i] = "unlabelled_" + std::to_string(i + 1);
+        if (raw[i].empty()) {
+            raw[i] = "unlabelled_" + std::to_string(i + 1);
+            ++unlabelled;
+        }
     }
+    if (unlabelled > 0)
+        selection.notes.push_back(std::to_string(unlabelled) + " of " + std::to_string(used) +
+                                  " points have no POINT:LABELS entry; named unlabelled_N");
     std::vector<std::string> prefixes;
     if (const Parameter* p = parameters.find("SUBJECTS", "LABEL_PREFIXES")) prefixes = p->strings;
     std::vector<std::string> stripped;
     stripped.reserve(raw.size());
     for (const std::string& label : raw) stripped.push_back(strip_prefix(label, prefixes));
 
-    PointSelection selection;
     std::vector<bool> model_point(raw.size(), false);
     if (!options.keep_non_markers) {
         const auto listed = listed_non_markers(parameters, prefixes);
@@ -125,14 +136,21 @@ PointSelection select_points(const ParameterSection& parameters, std::size_t use
     }
     std::vector<std::string> kept_raw, kept_stripped;
     for (std::size_t i = 0; i < raw.size(); ++i) {
-        if (model_point[i]) continue;
+        if (model_point[i]) {
+            ++selection.skipped;
+            continue;
+        }
         selection.points.push_back(i);
         kept_raw.push_back(raw[i]);
         kept_stripped.push_back(stripped[i]);
     }
     // Two subjects with the same marker set: their prefixes are what tells them apart.
-    selection.names = options.strip_prefixes && all_unique(kept_stripped) ? kept_stripped : kept_raw;
-    make_unique(selection.names);
+    const bool strip = options.strip_prefixes && kept_stripped != kept_raw;
+    if (strip && !all_unique(kept_stripped))
+        selection.notes.push_back("subject prefixes kept: without them two markers would share a name");
+    selection.names = strip && all_unique(kept_stripped) ? kept_stripped : kept_raw;
+    if (const std::size_t renamed = make_unique(selection.names))
+        selection.notes.push_back(std::to_string(renamed) + " repeated labels renamed NAME_2, NAME_3 ...");
     return selection;
 }
 

@@ -11,6 +11,8 @@ namespace huecap::c3d {
 struct PointSelection {
     std::vector<std::size_t> points;  // stored point indices, in file order
     std::vector<std::string> names;   // unique
+    std::size_t skipped = 0;          // non-marker points left out
+    std::vector<std::string> notes;   // names made up, prefixes kept, repeats renamed
 };
 
 // `used` is POINT:USED. See c3d.hpp for the rules (labels, prefixes, non-marker points).

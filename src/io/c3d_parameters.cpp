@@ -112,10 +112,18 @@ ParameterSection parse_parameters(const Bytes& bytes, std::size_t start, std::si
         std::size_t q = pointer_at + 2;  // the record's body
 
         auto read_description = [&](std::size_t at) {
-            if (at >= limit) return std::string();
+            if (at >= limit) {
+                section.repairs.push_back("byte " + std::to_string(at) + ": " + name +
+                                          " has no description-length byte before the next record; read as empty");
+                return std::string();
+            }
             const std::size_t length = bytes.u8(at, "a description length");
             // A length that overruns the next record is a writer's mistake: keep what fits.
             const std::size_t fits = std::min(length, limit - at - 1);
+            if (fits < length)
+                section.repairs.push_back("byte " + std::to_string(at) + ": the description of " + name + " claims " +
+                                          std::to_string(length) + " bytes but only " + std::to_string(fits) +
+                                          " fit before the next record; kept those");
             return std::string(bytes.text(at + 1, fits, "a description"));
         };
 

@@ -51,11 +51,15 @@ FrameRange frame_range(const Header& header, const ParameterSection& parameters)
 }
 
 // The stated unit as metres per unit and its canonical name; mm when the file says nothing.
-std::pair<double, std::string> length_unit(const Bytes& bytes, const ParameterSection& parameters) {
+std::pair<double, std::string> length_unit(const Bytes& bytes, const ParameterSection& parameters,
+                                           std::vector<std::string>& notes) {
     const Parameter* p = parameters.find("POINT", "UNITS");
     std::string stated = p ? p->text() : std::string();
     while (!stated.empty() && std::isspace(static_cast<unsigned char>(stated.front()))) stated.erase(stated.begin());
-    if (stated.empty()) return {0.001, "mm"};
+    if (stated.empty()) {
+        notes.push_back("no POINT:UNITS; assumed mm, the C3D convention");
+        return {0.001, "mm"};
+    }
     const auto factor = metres_per_unit(stated);
     const std::string name(canonical_unit_name(stated));
     if (!factor || name == "cmu")
@@ -64,14 +68,13 @@ std::pair<double, std::string> length_unit(const Bytes& bytes, const ParameterSe
 }
 
 // The up axis named by POINT:Y_SCREEN ("+Z", "-Z", "+Y" ...), Z when absent or unreadable.
-char up_axis(const ParameterSection& parameters) {
-    if (const Parameter* p = parameters.find("POINT", "Y_SCREEN")) {
-        const std::string s = p->text();
-        if (!s.empty()) {
-            const char axis = static_cast<char>(std::toupper(static_cast<unsigned char>(s.back())));
-            if (axis == 'X' || axis == 'Y' || axis == 'Z') return axis;
-        }
-    }
+char up_axis(const ParameterSection& parameters, std::vector<std::string>& notes) {
+    const Parameter* p = parameters.find("POINT", "Y_SCREEN");
+    const std::string s = p ? p->text() : std::string();
+    const char axis = s.empty() ? '\0' : static_cast<char>(std::toupper(static_cast<unsigned char>(s.back())));
+    if (axis == 'X' || axis == 'Y' || axis == 'Z') return axis;
+    notes.push_back(p ? "POINT:Y_SCREEN '" + s + "' names no axis; assumed Z up"
+                      : "no POINT:Y_SCREEN; assumed Z up, the C3D convention");
     return 'Z';
 }
 
@@ -133,8 +136,9 @@ MarkerSequence read_c3d_bytes(std::string_view data, const std::string& name_for
     const FrameRange frames = frame_range(header, parameters);
     if (frames.first > INT_MAX)
         bytes.fail(6, "first frame " + std::to_string(frames.first) + " is too large");
-    const auto [metres, unit_name] = length_unit(bytes, parameters);
-    const char up = up_axis(parameters);
+    std::vector<std::string> notes = parameters.repairs;
+    const auto [metres, unit_name] = length_unit(bytes, parameters, notes);
+    const char up = up_axis(parameters, notes);
 
     PointLayout layout;
     layout.data_start = (data_block - 1) * kBlockSize;
@@ -159,6 +163,14 @@ MarkerSequence read_c3d_bytes(std::string_view data, const std::string& name_for
     out.source_units = unit_name;
     out.source_up_axis = std::string(1, up);
     decode_points(bytes, layout, decoding, out);
+
+    if (selection.skipped > 0)
+        notes.push_back("left out " + std::to_string(selection.skipped) +
+                        " non-marker points (model angles, forces, moments, powers, segment axes ...); "
+                        "keep_non_markers keeps them");
+    notes.insert(notes.end(), selection.notes.begin(), selection.notes.end());
+    if (options.warnings)
+        for (const std::string& note : notes) options.warnings->push_back(name_for_errors + ": " + note);
     return out;
 }
 

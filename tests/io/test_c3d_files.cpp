@@ -213,4 +213,26 @@ TEST(C3dFiles, OptiTrackSurvivesItsMalformedLabelDescription) {
     for (const std::string& name : m.names) EXPECT_EQ(name.rfind("Skeleton_", 0), 0u) << name;
     EXPECT_EQ(m.names.front(), "Skeleton_Hip2");
     EXPECT_EQ(m.names.back(), "Skeleton_RFoot2");
+
+    // The repair is reported, with where it happened.
+    std::vector<std::string> warnings;
+    MarkerReadOptions options;
+    options.warnings = &warnings;
+    (void)read_c3d(path, options);
+    bool reported = false;
+    for (const std::string& w : warnings)
+        reported |= w.find("LABELS") != std::string::npos && w.find("byte ") != std::string::npos &&
+                    w.find("description") != std::string::npos;
+    EXPECT_TRUE(reported) << ::testing::PrintToString(warnings);
+}
+
+TEST(C3dFiles, WarningsSayWhatWasLeftOut) {
+    HUECAP_REQUIRE_DATA(path, "c3d/PiG_Motion-FlatFoot-Full.c3d");
+    std::vector<std::string> warnings;
+    MarkerReadOptions options;
+    options.warnings = &warnings;
+    (void)read_c3d(path, options);
+    bool reported = false;
+    for (const std::string& w : warnings) reported |= w.find("left out 158 non-marker points") != std::string::npos;
+    EXPECT_TRUE(reported) << ::testing::PrintToString(warnings);
 }

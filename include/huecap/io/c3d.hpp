@@ -25,6 +25,7 @@
 // - Up axis: the axis named by POINT:Y_SCREEN (the screen's vertical), default Z. Its sign is
 //   ignored: Qualisys QTM writes "-Z" for Z-up data with the floor at z = 0. Converted to the
 //   internal right-handed Y-up by a rotation: Z-up (x, y, z) -> (x, z, -y), X-up -> (-y, x, z).
+// What was assumed or repaired goes to options.warnings when set ("file: text" lines).
 // Every failure is a ParseError naming the file, the byte offset and what was expected; all
 // offsets and counts are checked against the file size before anything is allocated.
 #include <cstddef>
@@ -115,6 +116,7 @@ struct ParameterSection {
     std::size_t start = 0;         // byte offset of the section
     std::size_t block_count = 0;   // as its header states
     std::vector<Parameter> parameters;
+    std::vector<std::string> repairs;  // malformed records survived, "byte N: what"
 
     // Case-insensitive lookup; nullptr when absent.
     const Parameter* find(std::string_view group, std::string_view name) const;
