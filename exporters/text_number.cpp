@@ -5,6 +5,7 @@
 namespace huecap::export_detail {
 
 void append_number(std::string& out, double value, int precision) {
+    if (value == 0) value = 0;  // "-0" reads back the same but puzzles people
     char buf[40];
     const auto r = std::to_chars(buf, buf + sizeof buf, value, std::chars_format::general, precision);
     out.append(buf, r.ptr);

@@ -190,7 +190,7 @@ MarkerSequence parse_trc(std::string_view text, const std::string& file,
             gap_noted = true;
         }
         previous_frame = frame_number;
-        append_xyz_cells(cells, 2, markers, static_cast<float>(*unit), seq.positions,
+        append_xyz_cells(cells, 2, markers, *unit, seq.positions,
                          [&](std::size_t c, std::string_view cell) {
                              return ParseError(file, at_line(line_no),
                                                "column " + std::to_string(c + 1) + " (" + seq.names[(c - 2) / 3] +

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "huecap/error.hpp"
+#include "huecap/exporters/marker_writers.hpp"
 #include "huecap/io/read.hpp"
 #include "huecap/io/trc.hpp"
 #include "support/test_support.hpp"
@@ -178,6 +179,37 @@ TEST(TrcReader, RepeatedNamesAreMadeUnique) {
     EXPECT_EQ(seq.names[0], "A");
     EXPECT_EQ(seq.names[1], "A_2");
     EXPECT_EQ(warnings.size(), 1u);
+}
+
+TEST(TrcWriter, RealFileWrittenAndReadBackIsExactWithGapsKept) {
+    HUECAP_REQUIRE_DATA(path, "trc/subject01_walk1.trc");
+    MarkerSequence seq = huecap::read_trc(path);
+    for (int f = 10; f < 40; ++f) seq.at(f, 3) = huecap::missing_position();  // a gap
+    seq.first_frame = 148;
+    const auto dir = huecap::test::scratch_dir("trc_writer");
+    huecap::write_trc(seq, dir / "walk.trc");
+    std::vector<std::string> warnings;
+    const MarkerSequence back = huecap::read_trc(dir / "walk.trc", &warnings);
+    EXPECT_TRUE(warnings.empty());
+    EXPECT_EQ(back.names, seq.names);
+    EXPECT_EQ(back.first_frame, 148);
+    EXPECT_DOUBLE_EQ(back.rate, 60.0);
+    EXPECT_EQ(back.source_units, "mm");
+    ASSERT_EQ(back.frame_count(), seq.frame_count());
+    for (int f = 0; f < seq.frame_count(); ++f)
+        for (int m = 0; m < seq.marker_count(); ++m) {
+            ASSERT_EQ(back.is_missing(f, m), seq.is_missing(f, m));
+            if (!seq.is_missing(f, m)) {
+                ASSERT_EQ(back.at(f, m), seq.at(f, m)) << f << " " << m;
+            }
+        }
+    EXPECT_EQ(back.missing_count(3), 30);
+    // Metre sources stay in metres.
+    seq.source_units = "m";
+    huecap::write_trc(seq, dir / "walk_m.trc");
+    const MarkerSequence metres = huecap::read_trc(dir / "walk_m.trc");
+    EXPECT_EQ(metres.source_units, "m");
+    EXPECT_EQ(metres.at(0, 0), seq.at(0, 0));
 }
 
 // The error names the file and the line.
