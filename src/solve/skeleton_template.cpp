@@ -5,7 +5,7 @@
 #include <map>
 
 #include "huecap/atomic_file.hpp"
-#include "huecap/io/read.hpp"
+#include "huecap/io/bvh.hpp"
 #include "huecap/io/units.hpp"
 #include "huecap/solve/marker_set.hpp"
 #include "json_fields.hpp"
@@ -194,8 +194,7 @@ static bool has_extension(const fs::path& p, const char* ext) {
 
 SkeletonTemplate load_skeleton_template(const fs::path& file) {
     if (has_extension(file, ".bvh")) {
-        const Clip clip = read_motion(file);
-        return template_from_skeleton(clip.skeleton, file.stem().string());
+        return template_from_skeleton(read_bvh_skeleton(file), file.stem().string());
     }
     return parse_skeleton_template(read_file(file), file.string());
 }

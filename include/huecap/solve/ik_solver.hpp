@@ -1,0 +1,119 @@
+#pragma once
+// Per-frame inverse kinematics: the pose of a skeleton (root translation and every joint's local
+// rotation) that brings its joints onto their targets.
+//
+// Cost minimised in each frame:
+//
+//     E(x, q) = sum_j  w_j * || p_j(x, q) - t_j ||^2
+//
+// over the root position x and the local rotations q of all joints, where p_j is joint j's world
+// position by forward kinematics, t_j its target (from the marker set) and w_j the marker set's
+// weight for j, or 0 when the target is missing in this frame (NaN markers drop out). Hinge
+// joints (knees, elbows) rotate only about their axis, within their range (the only joint
+// limits); a joint with no target below it keeps its warm-start rotation.
+//
+// Method: an analytic first guess, then Levenberg-Marquardt.
+//  - Guess, root to leaves: each joint's rotation maps its rest vectors to the nearest targeted
+//    descendants onto the observed ones (weighted Kabsch/SVD with two or more, e.g. the pelvis
+//    from both hips and the spine; the shortest swing from the warm start with one). A joint
+//    whose single child is a hinge is twisted so the hinge axis is normal to the plane of the
+//    three joints (hip-knee-ankle, shoulder-elbow-wrist) when the limb is bent by more than 6 deg.
+//    A hinge takes the angle that best aligns its rest vectors about its axis.
+//  - LM on world-frame rotation increments d_k at every joint and the root translation: with
+//    a = p_i - p_k the Jacobian of p_i is -[a]x for each descendant i of k, so J^T W J and J^T W r
+//    follow in closed form from per-subtree weighted moments (sum w, sum w p, sum w p p^T,
+//    sum w p x r, sum w r). The normal equations have the tree's sparsity (joint k couples only
+//    with its ancestors); they are solved by block elimination from the leaves up, O(joints *
+//    depth^2) 3x3 products, with no allocation. Marquardt damping lambda * trace(H_kk)/3 on each
+//    block keeps the solution unique where the targets leave rotations free (bone twist with one
+//    child), so those stay at the warm start.
+//  - The previous frame's pose is the warm start; quaternions are kept in its hemisphere.
+#include <Eigen/Geometry>
+#include <optional>
+#include <vector>
+
+#include "huecap/skeleton.hpp"
+#include "huecap/solve/skeleton_template.hpp"
+
+namespace huecap {
+
+struct SkeletonPose {
+    Eigen::Vector3d root_position = Eigen::Vector3d::Zero();
+    std::vector<Eigen::Quaterniond> rotations;  // local to the parent, one per joint
+    std::vector<double> hinge_angles;           // radians; used for hinge joints only
+
+    // The rest pose of `joints` joints at the origin.
+    static SkeletonPose rest(int joints);
+};
+
+struct IkOptions {
+    bool analytic_guess = true;
+    int max_iterations = 8;
+    double step_tolerance = 1e-7;      // stop when no increment exceeds this (radians, metres)
+    double initial_damping = 1e-4;     // lambda relative to each block's trace
+    double cost_tolerance = 1e-14;     // stop when the cost (m^2) falls below this
+};
+
+struct FrameFit {
+    double cost = 0.0;      // E at the solution, m^2 (weighted)
+    int targets = 0;        // targets seen this frame
+    int iterations = 0;     // LM iterations taken
+};
+
+class IkSolver {
+public:
+    // `weights`: per joint, the weight of its target (0 for joints without one). Throws Error
+    // when sizes disagree or no weight is positive.
+    IkSolver(const Skeleton& skeleton, const std::vector<std::optional<Hinge>>& hinges,
+             const std::vector<double>& weights, const IkOptions& options = {});
+
+    // Solves one frame. `targets` holds joint_count() positions (NaN = missing); `pose` is the
+    // warm start on entry and the solution on return. No allocation.
+    FrameFit solve(const Eigen::Vector3d* targets, SkeletonPose& pose);
+
+    // World joint positions of the pose last solved.
+    const std::vector<Eigen::Vector3d>& positions() const { return p_; }
+    int joint_count() const { return n_; }
+
+private:
+    void forward(const SkeletonPose& pose);
+    double cost(const Eigen::Vector3d* targets) const;
+    void guess(const Eigen::Vector3d* targets, SkeletonPose& pose);
+    void build_normal_equations(const Eigen::Vector3d* targets);
+    void solve_normal_equations(double lambda);
+    void apply_step(const SkeletonPose& from, SkeletonPose& to) const;
+
+    int n_ = 0;
+    IkOptions options_;
+    std::vector<int> parent_;
+    std::vector<Eigen::Vector3d> offset_;
+    std::vector<char> hinge_;
+    std::vector<Eigen::Vector3d> axis_;
+    std::vector<double> min_angle_, max_angle_;
+    std::vector<double> weight_;
+    // Guess: per joint the nearest targeted descendants with a non-zero rest vector (CSR).
+    std::vector<int> guide_begin_, guide_joint_;
+    std::vector<Eigen::Vector3d> guide_rest_;
+    std::vector<int> twist_hinge_;  // the hinge child that fixes this joint's twist, or -1
+    // Normal equations: node 0 is the root translation, node j + 1 joint j's rotation; each node
+    // lists its ancestor nodes from the top (CSR), and the off-diagonal blocks follow that list.
+    std::vector<int> anc_begin_, anc_;
+    int max_depth_ = 0;
+    // Per-frame work space.
+    std::vector<double> w_;                       // effective weights this frame
+    std::vector<Eigen::Matrix3d> R_;              // world rotations
+    std::vector<Eigen::Matrix3d> R_base_;         // world rotations of the pose a step starts from
+    std::vector<Eigen::Vector3d> p_;              // world positions
+    std::vector<Eigen::Vector3d> r_;              // residuals p - t
+    std::vector<double> mW_;                      // strict-descendant moments per joint
+    std::vector<Eigen::Vector3d> mM_, mN_, mR_;
+    std::vector<Eigen::Matrix3d> mS_;
+    std::vector<char> active_;                    // per node
+    std::vector<Eigen::Matrix3d> Hd_, Hoff_, Hd0_, Hoff0_, Dinv_, L_;
+    std::vector<Eigen::Vector3d> g_, g0_, delta_, hinge_world_axis_;
+    SkeletonPose trial_;
+    std::vector<Eigen::Vector3d> guide_u_, guide_r_;
+    std::vector<double> guide_w_;
+};
+
+}  // namespace huecap

@@ -1,0 +1,59 @@
+#pragma once
+// Joint targets: the marker set applied to a take, giving per frame the position each joint
+// of the skeleton should reach (NaN where the markers are missing or the joint has no formula).
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "huecap/marker_sequence.hpp"
+#include "huecap/skeleton.hpp"
+#include "huecap/solve/marker_set.hpp"
+
+namespace huecap {
+
+// A marker set tied to the columns of one file and the joints of one skeleton.
+struct MarkerBinding {
+    struct Term {
+        int joint = -1;                  // skeleton joint index
+        const JointFormula* formula = nullptr;
+        std::vector<int> mean_columns;   // file columns of formula->markers
+        std::vector<double> mean_weights;
+        std::vector<int> x_from, x_to, y_from, y_to, width_from, width_to;
+    };
+    std::vector<Term> terms;
+    std::vector<std::string> unused_markers;     // labelled file markers the set does not read
+    std::vector<std::string> skipped_joints;     // optional joints whose markers are absent
+};
+
+// Matches file labels to the set's marker names (case-insensitive, subject prefixes such as
+// "Male:" removed, unlabelled "*12" points ignored). Throws Error naming what is missing: a
+// formula joint the skeleton lacks, or markers a required joint needs that the file lacks.
+// `set` must outlive the binding.
+MarkerBinding bind_marker_set(const MarkerSet& set, const Skeleton& skeleton,
+                              const std::vector<std::string>& file_labels);
+
+// A marker set for a skeleton whose joints the file's markers are named after (case-insensitive,
+// prefixes removed): one marker per joint. Throws Error when no label matches any joint.
+MarkerSet marker_set_from_joint_names(const Skeleton& skeleton, const std::vector<std::string>& file_labels);
+
+struct JointTargets {
+    int frames = 0;
+    int joints = 0;
+    double rate = 0.0;
+    int first_frame = 1;
+    std::vector<Eigen::Vector3d> positions;  // frame-major; NaN when missing
+    std::vector<double> weights;             // per joint: cost weight, 0 for joints without a formula
+    std::vector<std::string> sources;        // per joint: the markers it is made of, "" for none
+
+    Eigen::Vector3d& at(int frame, int joint) { return positions[static_cast<std::size_t>(frame) * joints + joint]; }
+    const Eigen::Vector3d& at(int frame, int joint) const {
+        return positions[static_cast<std::size_t>(frame) * joints + joint];
+    }
+    bool has(int frame, int joint) const { return at(frame, joint).allFinite(); }
+    bool targeted(int joint) const { return weights[joint] > 0; }
+};
+
+JointTargets compute_joint_targets(const MarkerBinding& binding, const MarkerSequence& markers,
+                                   int joint_count);
+
+}  // namespace huecap

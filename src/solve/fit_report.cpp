@@ -1,0 +1,88 @@
+#include "huecap/solve/fit_report.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "huecap/atomic_file.hpp"
+
+namespace huecap {
+
+std::string fit_report_json(const FitReport& r) {
+    using nlohmann::ordered_json;
+    ordered_json j;
+    j["markers_file"] = r.markers_file;
+    j["marker_set"] = r.marker_set;
+    j["skeleton"] = r.skeleton;
+    j["frames"] = r.frames;
+    j["joints"] = r.joints;
+    j["solved_frames"] = r.solved_frames;
+    j["unsolved_frames"] = r.unsolved_frames;
+    j["mean_residual_mm"] = r.mean_residual_mm;
+    j["max_residual_mm"] = r.max_residual_mm;
+    j["rms_residual_mm"] = r.rms_residual_mm;
+    j["lowpass_hz"] = r.lowpass_hz;
+    j["max_gap_frames"] = r.max_gap_frames;
+    j["solve_seconds"] = r.solve_seconds;
+    ordered_json per = ordered_json::array();
+    for (const auto& t : r.per_target)
+        per.push_back({{"joint", t.joint}, {"markers", t.markers}, {"frames_seen", t.frames_seen},
+                       {"mean_mm", t.mean_mm}, {"max_mm", t.max_mm}});
+    j["per_marker"] = per;
+    ordered_json gaps = ordered_json::array();
+    for (const auto& g : r.gaps)
+        gaps.push_back({{"joint", g.joint}, {"first_frame", g.first_frame}, {"last_frame", g.last_frame},
+                        {"frames", g.last_frame - g.first_frame + 1}, {"filled", g.filled}});
+    j["gaps"] = gaps;
+    ordered_json bones = ordered_json::object();
+    for (const auto& [name, length] : r.bone_lengths_m) bones[name] = length;
+    j["bone_lengths_m"] = bones;
+    j["unused_markers"] = r.unused_markers;
+    j["skipped_joints"] = r.skipped_joints;
+    return j.dump(2) + "\n";
+}
+
+void write_fit_report(const FitReport& r, const std::filesystem::path& path) {
+    write_file_atomically(path, fit_report_json(r));
+}
+
+std::string fit_report_summary(const FitReport& r) {
+    std::string s;
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "solved %d of %d frames, %d joints: residual mean %.1f mm, max %.1f mm\n",
+                  r.solved_frames, r.frames, r.joints, r.mean_residual_mm, r.max_residual_mm);
+    s += buf;
+    std::vector<TargetFit> worst = r.per_target;
+    std::sort(worst.begin(), worst.end(), [](const TargetFit& a, const TargetFit& b) { return a.mean_mm > b.mean_mm; });
+    s += "  per target (mean / max mm):";
+    for (const auto& t : worst) {
+        std::snprintf(buf, sizeof buf, " %s %.1f/%.1f", t.joint.c_str(), t.mean_mm, t.max_mm);
+        s += buf;
+    }
+    s += "\n";
+    int filled = 0, open = 0;
+    for (const auto& g : r.gaps) (g.filled ? filled : open)++;
+    std::snprintf(buf, sizeof buf, "  gaps: %d bridged (up to %d frames), %d left open", filled, r.max_gap_frames, open);
+    s += buf;
+    int listed = 0;
+    for (const auto& g : r.gaps) {
+        if (g.filled || listed++ >= 8) continue;
+        std::snprintf(buf, sizeof buf, "%s %s %d-%d", listed == 1 ? ":" : ",", g.joint.c_str(), g.first_frame, g.last_frame);
+        s += buf;
+    }
+    s += "\n  bone lengths (m):";
+    for (const auto& [name, length] : r.bone_lengths_m) {
+        if (length <= 0) continue;
+        std::snprintf(buf, sizeof buf, " %s %.3f", name.c_str(), length);
+        s += buf;
+    }
+    s += "\n";
+    if (!r.unused_markers.empty()) {
+        s += "  markers not used by the marker set:";
+        for (const auto& m : r.unused_markers) s += " " + m;
+        s += "\n";
+    }
+    return s;
+}
+
+}  // namespace huecap

@@ -1,0 +1,302 @@
+#include "huecap/solve/ik_solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "huecap/error.hpp"
+
+namespace huecap {
+
+namespace {
+
+Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& v) {
+    Eigen::Matrix3d m;
+    m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+    return m;
+}
+
+// Rotation by the vector w (axis times angle).
+Eigen::Quaterniond exp_map(const Eigen::Vector3d& w) {
+    const double angle = w.norm();
+    if (angle < 1e-12) return Eigen::Quaterniond(1, 0.5 * w.x(), 0.5 * w.y(), 0.5 * w.z()).normalized();
+    return Eigen::Quaterniond(Eigen::AngleAxisd(angle, w / angle));
+}
+
+}  // namespace
+
+SkeletonPose SkeletonPose::rest(int joints) {
+    SkeletonPose p;
+    p.rotations.assign(joints, Eigen::Quaterniond::Identity());
+    p.hinge_angles.assign(joints, 0.0);
+    return p;
+}
+
+IkSolver::IkSolver(const Skeleton& skeleton, const std::vector<std::optional<Hinge>>& hinges,
+                   const std::vector<double>& weights, const IkOptions& options)
+    : n_(skeleton.joint_count()), options_(options) {
+    skeleton.validate();
+    if (static_cast<int>(weights.size()) != n_ || static_cast<int>(hinges.size()) != n_)
+        throw Error("IK solver: one weight and one hinge entry per joint expected");
+    if (std::none_of(weights.begin(), weights.end(), [](double w) { return w > 0; }))
+        throw Error("IK solver: no joint has a target");
+    for (const auto& j : skeleton.joints) {
+        parent_.push_back(j.parent);
+        offset_.push_back(j.offset);
+    }
+    weight_ = weights;
+    for (int j = 0; j < n_; ++j) {
+        const bool h = hinges[j].has_value() && j > 0;
+        hinge_.push_back(h);
+        axis_.push_back(h ? hinges[j]->axis : Eigen::Vector3d::UnitX());
+        min_angle_.push_back(h ? hinges[j]->min_degrees * M_PI / 180 : -M_PI);
+        max_angle_.push_back(h ? hinges[j]->max_degrees * M_PI / 180 : M_PI);
+    }
+
+    // Guides: walk each joint's subtree, stopping at targeted joints away from it.
+    const double tiny = 1e-9 * std::max(1.0, skeleton.rest_height());
+    const auto children = [&](int j) { return skeleton.children(j); };
+    guide_begin_.push_back(0);
+    for (int k = 0; k < n_; ++k) {
+        std::vector<std::pair<int, Eigen::Vector3d>> stack;
+        for (int c : children(k)) stack.emplace_back(c, offset_[c]);
+        while (!stack.empty()) {
+            const auto [j, rest] = stack.back();
+            stack.pop_back();
+            if (weight_[j] > 0 && rest.norm() > tiny) {
+                guide_joint_.push_back(j);
+                guide_rest_.push_back(rest);
+                continue;
+            }
+            for (int c : children(j)) stack.emplace_back(c, rest + offset_[c]);
+        }
+        guide_begin_.push_back(static_cast<int>(guide_joint_.size()));
+    }
+    // A joint whose only guide is a hinge child that has a guide of its own is twisted by the
+    // plane the three make.
+    twist_hinge_.assign(n_, -1);
+    for (int k = 0; k < n_; ++k) {
+        if (guide_begin_[k + 1] - guide_begin_[k] != 1) continue;
+        const int c = guide_joint_[guide_begin_[k]];
+        if (parent_[c] == k && hinge_[c] && guide_begin_[c + 1] > guide_begin_[c]) twist_hinge_[k] = c;
+    }
+    // Ancestor lists of the nodes (node 0: translation, node j + 1: joint j).
+    anc_begin_.push_back(0);
+    anc_begin_.push_back(0);  // node 0 has no ancestors
+    for (int j = 0; j < n_; ++j) {
+        std::vector<int> path;
+        for (int a = parent_[j]; a >= 0; a = parent_[a]) path.push_back(a + 1);
+        path.push_back(0);
+        std::reverse(path.begin(), path.end());
+        anc_.insert(anc_.end(), path.begin(), path.end());
+        anc_begin_.push_back(static_cast<int>(anc_.size()));
+        max_depth_ = std::max(max_depth_, static_cast<int>(path.size()));
+    }
+    const int nodes = n_ + 1;
+    w_.assign(n_, 0.0);
+    R_.assign(n_, Eigen::Matrix3d::Identity());
+    R_base_ = R_;
+    p_.assign(n_, Eigen::Vector3d::Zero());
+    r_.assign(n_, Eigen::Vector3d::Zero());
+    mW_.assign(n_, 0.0);
+    mM_.assign(n_, Eigen::Vector3d::Zero());
+    mN_ = mR_ = mM_;
+    mS_.assign(n_, Eigen::Matrix3d::Zero());
+    active_.assign(nodes, 0);
+    Hd_.assign(nodes, Eigen::Matrix3d::Zero());
+    Hd0_ = Dinv_ = Hd_;
+    Hoff_.assign(anc_.size(), Eigen::Matrix3d::Zero());
+    Hoff0_ = Hoff_;
+    L_.assign(max_depth_, Eigen::Matrix3d::Zero());
+    g_.assign(nodes, Eigen::Vector3d::Zero());
+    g0_ = delta_ = g_;
+    hinge_world_axis_.assign(n_, Eigen::Vector3d::UnitX());
+    trial_ = SkeletonPose::rest(n_);
+    const int max_guides = static_cast<int>(guide_joint_.size());
+    guide_u_.assign(max_guides + 1, Eigen::Vector3d::Zero());
+    guide_r_ = guide_u_;
+    guide_w_.assign(max_guides + 1, 0.0);
+}
+
+void IkSolver::forward(const SkeletonPose& pose) {
+    for (int j = 0; j < n_; ++j) {
+        const Eigen::Matrix3d local = pose.rotations[j].toRotationMatrix();
+        const int a = parent_[j];
+        if (a < 0) {
+            p_[j] = pose.root_position;
+            R_[j] = local;
+        } else {
+            p_[j] = p_[a] + R_[a] * offset_[j];
+            R_[j] = R_[a] * local;
+        }
+    }
+}
+
+double IkSolver::cost(const Eigen::Vector3d* t) const {
+    double e = 0;
+    for (int j = 0; j < n_; ++j)
+        if (w_[j] > 0) e += w_[j] * (p_[j] - t[j]).squaredNorm();
+    return e;
+}
+
+void IkSolver::build_normal_equations(const Eigen::Vector3d* t) {
+    // Subtree moments, leaves first: the m*_ of joint j sum over its strict descendants.
+    double W_all = 0;
+    Eigen::Vector3d R_all = Eigen::Vector3d::Zero();
+    for (int j = 0; j < n_; ++j) {
+        mW_[j] = 0;
+        mM_[j].setZero(), mN_[j].setZero(), mR_[j].setZero();
+        mS_[j].setZero();
+    }
+    for (int j = n_ - 1; j >= 0; --j) {
+        const int a = parent_[j];
+        double W = mW_[j];
+        Eigen::Vector3d M = mM_[j], N = mN_[j], Rs = mR_[j];
+        Eigen::Matrix3d S = mS_[j];
+        if (w_[j] > 0) {
+            const double w = w_[j];
+            r_[j] = p_[j] - t[j];
+            W += w;
+            M += w * p_[j];
+            S.noalias() += w * p_[j] * p_[j].transpose();
+            N += w * p_[j].cross(r_[j]);
+            Rs += w * r_[j];
+            W_all += w;
+            R_all += w * r_[j];
+        }
+        if (a >= 0) {
+            mW_[a] += W, mM_[a] += M, mS_[a] += S, mN_[a] += N, mR_[a] += Rs;
+        }
+    }
+    active_[0] = W_all > 0;
+    Hd0_[0] = W_all * Eigen::Matrix3d::Identity();
+    g0_[0] = R_all;
+    for (int k = 0; k < n_; ++k) {
+        const int node = k + 1;
+        active_[node] = mW_[k] > 0;
+        if (!active_[node]) continue;
+        const double W = mW_[k];
+        const Eigen::Vector3d& M = mM_[k];
+        const Eigen::Matrix3d& S = mS_[k];
+        const Eigen::Vector3d& ck = p_[k];
+        // H_kl = tr(Y) I - Y, Y = sum w (p - c_l)(p - c_k)^T over the descendants of k.
+        auto block = [&](const Eigen::Vector3d& cl) {
+            const Eigen::Matrix3d Y = S - M * ck.transpose() - cl * M.transpose() + W * cl * ck.transpose();
+            return Eigen::Matrix3d(Y.trace() * Eigen::Matrix3d::Identity() - Y);
+        };
+        Hd0_[node] = block(ck);
+        g0_[node] = mN_[k] - ck.cross(mR_[k]);
+        const int b = anc_begin_[node], e = anc_begin_[node + 1];
+        for (int i = b; i < e; ++i) {
+            const int an = anc_[i];
+            Hoff0_[i] = an == 0 ? cross_matrix(M - W * ck) : block(p_[an - 1]);
+        }
+        if (hinge_[k]) hinge_world_axis_[k] = R_[k] * axis_[k];
+    }
+}
+
+void IkSolver::solve_normal_equations(double lambda) {
+    const int nodes = n_ + 1;
+    for (int node = 0; node < nodes; ++node) {
+        if (!active_[node]) continue;
+        Hd_[node] = Hd0_[node];
+        Hd_[node].diagonal().array() += lambda * Hd0_[node].trace() / 3 + 1e-12;
+        g_[node] = g0_[node];
+        for (int i = anc_begin_[node]; i < anc_begin_[node + 1]; ++i) Hoff_[i] = Hoff0_[i];
+    }
+    // Eliminate from the leaves up: every node couples only with its ancestors.
+    for (int node = nodes - 1; node >= 0; --node) {
+        if (!active_[node]) continue;
+        const int k = node - 1;
+        if (node > 0 && hinge_[k]) {
+            const Eigen::Vector3d& a = hinge_world_axis_[k];
+            Dinv_[node] = a * a.transpose() / std::max(a.dot(Hd_[node] * a), 1e-300);
+        } else {
+            Dinv_[node] = Hd_[node].inverse();
+        }
+        const int b = anc_begin_[node], d = anc_begin_[node + 1] - b;
+        for (int j = 0; j < d; ++j) L_[j].noalias() = Hoff_[b + j].transpose() * Dinv_[node];
+        for (int j = 0; j < d; ++j) {
+            const int aj = anc_[b + j];
+            for (int i = 0; i < j; ++i) Hoff_[anc_begin_[aj] + i].noalias() -= L_[j] * Hoff_[b + i];
+            Hd_[aj].noalias() -= L_[j] * Hoff_[b + j];
+            g_[aj].noalias() -= L_[j] * g_[node];
+        }
+    }
+    for (int node = 0; node < nodes; ++node) {
+        if (!active_[node]) {
+            delta_[node].setZero();
+            continue;
+        }
+        Eigen::Vector3d rhs = -g_[node];
+        for (int i = anc_begin_[node]; i < anc_begin_[node + 1]; ++i) rhs.noalias() -= Hoff_[i] * delta_[anc_[i]];
+        delta_[node].noalias() = Dinv_[node] * rhs;
+    }
+}
+
+void IkSolver::apply_step(const SkeletonPose& from, SkeletonPose& to) const {
+    to.root_position = from.root_position + delta_[0];
+    for (int k = 0; k < n_; ++k) {
+        const Eigen::Vector3d& d = delta_[k + 1];
+        if (!active_[k + 1]) {
+            to.rotations[k] = from.rotations[k];
+            to.hinge_angles[k] = from.hinge_angles[k];
+        } else if (hinge_[k]) {
+            const double angle = std::clamp(from.hinge_angles[k] + hinge_world_axis_[k].dot(d), min_angle_[k], max_angle_[k]);
+            to.hinge_angles[k] = angle;
+            to.rotations[k] = Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis_[k]));
+        } else {
+            // A world-frame increment at joint k, expressed in the parent's frame.
+            const Eigen::Vector3d local = parent_[k] < 0 ? d : Eigen::Vector3d(R_base_[parent_[k]].transpose() * d);
+            to.rotations[k] = (exp_map(local) * from.rotations[k]).normalized();
+            to.hinge_angles[k] = from.hinge_angles[k];
+        }
+    }
+}
+
+FrameFit IkSolver::solve(const Eigen::Vector3d* targets, SkeletonPose& pose) {
+    FrameFit fit;
+    for (int j = 0; j < n_; ++j) {
+        w_[j] = targets[j].allFinite() ? weight_[j] : 0.0;
+        fit.targets += w_[j] > 0;
+    }
+    if (fit.targets == 0) {
+        forward(pose);
+        return fit;
+    }
+    if (options_.analytic_guess) guess(targets, pose);
+    forward(pose);
+    double e = cost(targets);
+    double lambda = options_.initial_damping;
+    for (int it = 0; it < options_.max_iterations && e > options_.cost_tolerance; ++it) {
+        build_normal_equations(targets);
+        R_base_ = R_;
+        bool accepted = false;
+        double largest = 0;
+        for (int attempt = 0; attempt < 6 && !accepted; ++attempt) {
+            solve_normal_equations(lambda);
+            largest = 0;
+            for (const auto& d : delta_) largest = std::max(largest, d.cwiseAbs().maxCoeff());
+            apply_step(pose, trial_);
+            forward(trial_);
+            const double e_trial = cost(targets);
+            if (e_trial <= e) {
+                accepted = true;
+                e = e_trial;
+                std::swap(pose.root_position, trial_.root_position);
+                std::swap(pose.rotations, trial_.rotations);
+                std::swap(pose.hinge_angles, trial_.hinge_angles);
+                lambda = std::max(lambda * 0.1, 1e-9);
+            } else {
+                lambda *= 10;
+            }
+            if (largest < options_.step_tolerance) break;
+        }
+        fit.iterations = it + 1;
+        if (!accepted || largest < options_.step_tolerance) break;
+    }
+    forward(pose);
+    fit.cost = e;
+    return fit;
+}
+
+}  // namespace huecap

@@ -1,0 +1,166 @@
+#include "huecap/solve/joint_targets.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <limits>
+#include <map>
+
+#include "huecap/error.hpp"
+
+namespace huecap {
+
+static std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+    return s;
+}
+
+static std::string joined(const std::vector<std::string>& v, std::size_t limit = 60) {
+    std::string s;
+    for (std::size_t i = 0; i < v.size() && i < limit; ++i) s += (i ? ", " : "") + v[i];
+    if (v.size() > limit) s += ", ... (" + std::to_string(v.size()) + " in all)";
+    return s;
+}
+
+// Lower-case stripped label -> first file column carrying it.
+static std::map<std::string, int> label_columns(const std::vector<std::string>& labels) {
+    std::map<std::string, int> out;
+    for (int i = 0; i < static_cast<int>(labels.size()); ++i)
+        if (!is_unlabelled(labels[i])) out.emplace(lower(strip_subject_prefix(labels[i])), i);
+    return out;
+}
+
+MarkerBinding bind_marker_set(const MarkerSet& set, const Skeleton& skeleton,
+                              const std::vector<std::string>& file_labels) {
+    const auto columns = label_columns(file_labels);
+    MarkerBinding b;
+    std::vector<char> used(file_labels.size(), 0);
+    std::vector<std::string> problems;
+    for (const JointFormula& f : set.joints) {
+        const int joint = skeleton.find(f.joint);
+        if (joint < 0) {
+            if (f.optional) continue;
+            throw Error("marker set " + set.name + " defines joint '" + f.joint +
+                        "', which the skeleton does not have (joints: " + joined([&] {
+                            std::vector<std::string> n;
+                            for (const auto& j : skeleton.joints) n.push_back(j.name);
+                            return n;
+                        }()) + ")");
+        }
+        std::vector<std::string> absent;
+        for (const auto& m : f.all_markers())
+            if (!columns.count(lower(m))) absent.push_back(m);
+        if (!absent.empty()) {
+            if (f.optional) {
+                b.skipped_joints.push_back(f.joint);
+                continue;
+            }
+            problems.push_back("joint " + f.joint + " needs " + joined(absent));
+            continue;
+        }
+        MarkerBinding::Term t;
+        t.joint = joint;
+        t.formula = &f;
+        auto cols = [&](const std::vector<std::string>& names) {
+            std::vector<int> c;
+            for (const auto& n : names) {
+                c.push_back(columns.at(lower(n)));
+                used[c.back()] = 1;
+            }
+            return c;
+        };
+        t.mean_columns = cols(f.markers);
+        double total = 0;
+        for (double w : f.weights) total += w;
+        for (double w : f.weights) t.mean_weights.push_back(w / total);
+        if (f.frame) {
+            t.x_from = cols(f.frame->x_from), t.x_to = cols(f.frame->x_to);
+            t.y_from = cols(f.frame->y_from), t.y_to = cols(f.frame->y_to);
+            t.width_from = cols(f.width_from), t.width_to = cols(f.width_to);
+        }
+        b.terms.push_back(std::move(t));
+    }
+    if (!problems.empty()) {
+        std::vector<std::string> present;
+        for (const auto& [name, col] : columns) present.push_back(file_labels[col]);
+        throw Error("marker set " + set.name + " cannot define every joint from this file's markers: " +
+                    joined(problems, 20) + " (not in the file; the file has " + joined(present) + ")");
+    }
+    if (b.terms.empty()) throw Error("marker set " + set.name + " defines no joint from this file's markers");
+    for (std::size_t i = 0; i < file_labels.size(); ++i)
+        if (!used[i] && !is_unlabelled(file_labels[i])) b.unused_markers.push_back(file_labels[i]);
+    return b;
+}
+
+MarkerSet marker_set_from_joint_names(const Skeleton& skeleton, const std::vector<std::string>& file_labels) {
+    const auto columns = label_columns(file_labels);
+    MarkerSet set;
+    set.name = "joint names";
+    set.description = "one marker per joint, named after the joint";
+    for (const auto& j : skeleton.joints) {
+        const auto it = columns.find(lower(j.name));
+        if (it == columns.end()) continue;
+        JointFormula f;
+        f.joint = j.name;
+        f.markers = {strip_subject_prefix(file_labels[it->second])};
+        f.weights = {1.0};
+        set.joints.push_back(f);
+        set.markers.push_back({f.markers[0], "", j.name, false});
+    }
+    if (set.joints.empty()) {
+        std::vector<std::string> joints;
+        for (const auto& j : skeleton.joints) joints.push_back(j.name);
+        throw Error("no marker is named after a joint of the skeleton: markers " + joined(file_labels) +
+                    "; joints " + joined(joints) + " (give --markerset to say how markers define joints)");
+    }
+    return set;
+}
+
+// Mean of the given columns at one frame, NaN when any is missing.
+static Eigen::Vector3d mean_of(const MarkerSequence& m, int frame, const std::vector<int>& cols) {
+    Eigen::Vector3d s = Eigen::Vector3d::Zero();
+    for (int c : cols) s += m.at(frame, c).cast<double>();
+    return s / static_cast<double>(cols.size());
+}
+
+JointTargets compute_joint_targets(const MarkerBinding& b, const MarkerSequence& markers, int joint_count) {
+    JointTargets t;
+    t.frames = markers.frame_count();
+    t.joints = joint_count;
+    t.rate = markers.rate;
+    t.first_frame = markers.first_frame;
+    t.positions.assign(static_cast<std::size_t>(t.frames) * joint_count,
+                       Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+    t.weights.assign(joint_count, 0.0);
+    t.sources.assign(joint_count, "");
+    for (const auto& term : b.terms) {
+        t.weights[term.joint] = term.formula->weight;
+        std::string src;
+        for (const auto& n : term.formula->all_markers()) src += (src.empty() ? "" : " ") + n;
+        t.sources[term.joint] = src;
+    }
+    for (int f = 0; f < t.frames; ++f) {
+        for (const auto& term : b.terms) {
+            Eigen::Vector3d p = Eigen::Vector3d::Zero();
+            for (std::size_t i = 0; i < term.mean_columns.size(); ++i)
+                p += term.mean_weights[i] * markers.at(f, term.mean_columns[i]).cast<double>();
+            const JointFormula& fm = *term.formula;
+            if (fm.frame) {
+                const Eigen::Vector3d x = mean_of(markers, f, term.x_to) - mean_of(markers, f, term.x_from);
+                const Eigen::Vector3d y = mean_of(markers, f, term.y_to) - mean_of(markers, f, term.y_from);
+                const Eigen::Vector3d ex = x.normalized();
+                const Eigen::Vector3d ez = ex.cross(y).normalized();
+                const Eigen::Vector3d ey = ez.cross(ex);
+                Eigen::Vector3d local = fm.offset;
+                if (!term.width_from.empty())
+                    local += fm.offset_per_width *
+                             (mean_of(markers, f, term.width_to) - mean_of(markers, f, term.width_from)).norm();
+                p += local.x() * ex + local.y() * ey + local.z() * ez;
+            }
+            // A degenerate frame (coincident frame markers) gives NaN too.
+            t.at(f, term.joint) = p.allFinite() ? p : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+        }
+    }
+    return t;
+}
+
+}  // namespace huecap

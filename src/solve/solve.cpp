@@ -1,0 +1,118 @@
+#include "huecap/solve/solve.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "huecap/error.hpp"
+#include "huecap/solve/butterworth.hpp"
+#include "huecap/solve/calibration.hpp"
+
+namespace huecap {
+
+static JointTargets targets_for(const MarkerSequence& markers, const MarkerSet& set, const Skeleton& skeleton,
+                                MarkerBinding* binding_out) {
+    MarkerBinding binding = bind_marker_set(set, skeleton, markers.names);
+    JointTargets t = compute_joint_targets(binding, markers, skeleton.joint_count());
+    if (binding_out) *binding_out = std::move(binding);
+    return t;
+}
+
+SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, const SkeletonTemplate& skeleton,
+                          const SolveOptions& options, const MarkerSequence* static_trial) {
+    const auto started = std::chrono::steady_clock::now();
+    if (input.frame_count() == 0) throw Error("the take has no frames");
+    MarkerSequence markers = input;
+    if (options.lowpass_hz > 0) lowpass_markers(markers, options.lowpass_hz);
+
+    SolveResult out;
+    MarkerBinding binding;
+    out.targets = targets_for(markers, set, skeleton.skeleton, &binding);
+    JointTargets& targets = out.targets;
+    std::vector<char> measured(targets.positions.size());
+    int usable = 0;
+    for (int f = 0; f < targets.frames; ++f) {
+        bool any = false;
+        for (int j = 0; j < targets.joints; ++j) {
+            const bool m = targets.targeted(j) && targets.has(f, j);
+            measured[static_cast<std::size_t>(f) * targets.joints + j] = m;
+            any = any || m;
+        }
+        usable += any;
+    }
+    if (usable == 0) {
+        std::string need;
+        for (const auto& term : binding.terms) need += (need.empty() ? "" : "; ") + term.formula->joint;
+        throw Error("no usable frames: in every frame the markers of every joint (" + need + ") are missing");
+    }
+    const int max_gap = options.max_gap_frames >= 0
+                            ? options.max_gap_frames
+                            : static_cast<int>(std::lround(options.max_gap_seconds * (markers.rate > 0 ? markers.rate : 0)));
+    const std::vector<TargetGap> gaps = fill_target_gaps(targets, max_gap);
+
+    // Bone lengths: from the static trial, or from the take itself.
+    out.skeleton = skeleton;
+    if (options.calibrate) {
+        if (static_trial) {
+            MarkerSequence st = *static_trial;
+            if (options.lowpass_hz > 0 && st.rate > 2.5 * options.lowpass_hz) lowpass_markers(st, options.lowpass_hz);
+            const JointTargets static_targets = targets_for(st, set, skeleton.skeleton, nullptr);
+            out.skeleton.skeleton = calibrate_bone_lengths(skeleton.skeleton, static_targets).skeleton;
+        } else {
+            out.skeleton.skeleton = calibrate_bone_lengths(skeleton.skeleton, targets).skeleton;
+        }
+    }
+    Clip& clip = out.clip;
+    clip.skeleton = out.skeleton.skeleton;
+    clip.rate = markers.rate;
+    clip.first_frame = markers.first_frame;
+    clip.resize(targets.frames);
+    const std::vector<FrameFit> fits =
+        solve_frames(targets, out.skeleton.hinges, options.ik, options.threads, clip, options.progress);
+
+    // Report.
+    FitReport& r = out.report;
+    r.marker_set = set.name;
+    r.skeleton = skeleton.name;
+    r.frames = targets.frames;
+    r.joints = clip.joint_count();
+    r.lowpass_hz = options.lowpass_hz;
+    r.max_gap_frames = max_gap;
+    std::vector<double> sum(r.joints, 0.0), peak(r.joints, 0.0);
+    std::vector<int> seen(r.joints, 0);
+    double total = 0, total_sq = 0;
+    long count = 0;
+    for (int f = 0; f < targets.frames; ++f) {
+        if (fits[f].targets == 0) {
+            r.unsolved_frames.push_back(targets.first_frame + f);
+            continue;
+        }
+        ++r.solved_frames;
+        const auto p = world_positions(clip, f);
+        for (int j = 0; j < r.joints; ++j) {
+            if (!measured[static_cast<std::size_t>(f) * targets.joints + j]) continue;
+            const double d = (p[j] - targets.at(f, j)).norm() * 1000.0;
+            sum[j] += d, peak[j] = std::max(peak[j], d), ++seen[j];
+            total += d, total_sq += d * d, ++count;
+            r.max_residual_mm = std::max(r.max_residual_mm, d);
+        }
+    }
+    r.mean_residual_mm = count ? total / count : 0.0;
+    r.rms_residual_mm = count ? std::sqrt(total_sq / count) : 0.0;
+    for (int j = 0; j < r.joints; ++j) {
+        if (!targets.targeted(j)) continue;
+        r.per_target.push_back({clip.skeleton.joints[j].name, targets.sources[j], seen[j],
+                                seen[j] ? sum[j] / seen[j] : 0.0, peak[j]});
+    }
+    for (const auto& g : gaps)
+        r.gaps.push_back({clip.skeleton.joints[g.joint].name, targets.first_frame + g.first,
+                          targets.first_frame + g.last, g.filled});
+    for (int j = 1; j < r.joints; ++j)
+        r.bone_lengths_m.emplace_back(clip.skeleton.joints[j].name, clip.skeleton.joints[j].offset.norm());
+    r.unused_markers = binding.unused_markers;
+    r.skipped_joints = binding.skipped_joints;
+    out.angles = compute_bend_angles(clip, out.skeleton.roles);
+    r.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return out;
+}
+
+}  // namespace huecap

@@ -1,0 +1,74 @@
+// The per-frame IK over a take: each thread solves a contiguous chunk with its own solver,
+// starting a few frames early so its warm start has settled when its own frames begin.
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
+
+#include "huecap/error.hpp"
+#include "huecap/solve/solve.hpp"
+
+namespace huecap {
+
+namespace {
+
+constexpr int kRunIn = 16;  // frames solved before a chunk's first, to warm the solver up
+
+void solve_chunk(const JointTargets& targets, const std::vector<std::optional<Hinge>>& hinges,
+                 const IkOptions& options, int begin, int end, Clip& clip, std::vector<FrameFit>& fits,
+                 std::atomic<int>& done) {
+    IkSolver solver(clip.skeleton, hinges, targets.weights, options);
+    const int n = targets.joints;
+    SkeletonPose pose = SkeletonPose::rest(n);
+    const int start = std::max(0, begin - kRunIn);
+    for (int f = start; f < end; ++f) {
+        const FrameFit fit = solver.solve(&targets.positions[static_cast<std::size_t>(f) * n], pose);
+        if (f < begin) continue;
+        fits[f] = fit;
+        clip.translation(f, 0) = pose.root_position;
+        for (int j = 0; j < n; ++j) clip.rotation(f, j) = pose.rotations[j];
+        if ((f & 255) == 0) done.fetch_add(256 > end - f ? end - f : 256, std::memory_order_relaxed);
+    }
+}
+
+}  // namespace
+
+std::vector<FrameFit> solve_frames(const JointTargets& targets, const std::vector<std::optional<Hinge>>& hinges,
+                                   const IkOptions& options, int threads, Clip& clip,
+                                   const std::function<void(int, int)>& progress) {
+    if (clip.frame_count() != targets.frames || clip.joint_count() != targets.joints)
+        throw Error("solve_frames: the clip must have the targets' frames and joints");
+    std::vector<FrameFit> fits(targets.frames);
+    if (targets.frames == 0) return fits;
+    if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    threads = std::min(threads, std::max(1, targets.frames / (4 * kRunIn)));
+    std::atomic<int> done{0};
+    if (threads == 1) {
+        solve_chunk(targets, hinges, options, 0, targets.frames, clip, fits, done);
+    } else {
+        std::vector<std::thread> pool;
+        std::vector<std::exception_ptr> errors(threads);
+        for (int t = 0; t < threads; ++t) {
+            const int begin = static_cast<int>(static_cast<long long>(targets.frames) * t / threads);
+            const int end = static_cast<int>(static_cast<long long>(targets.frames) * (t + 1) / threads);
+            pool.emplace_back([&, t, begin, end] {
+                try {
+                    solve_chunk(targets, hinges, options, begin, end, clip, fits, done);
+                } catch (...) {
+                    errors[t] = std::current_exception();
+                }
+            });
+        }
+        for (auto& th : pool) th.join();
+        for (auto& e : errors)
+            if (e) std::rethrow_exception(e);
+    }
+    // Quaternions continuous across the whole take (chunks may start in the other hemisphere).
+    for (int f = 1; f < targets.frames; ++f)
+        for (int j = 0; j < targets.joints; ++j)
+            clip.rotation(f, j) = same_hemisphere(clip.rotation(f, j), clip.rotation(f - 1, j));
+    if (progress) progress(targets.frames, targets.frames);
+    return fits;
+}
+
+}  // namespace huecap
