@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <set>
-#include <sstream>
+#include <streambuf>
 
 #include "huecap/atomic_file.hpp"
 #include "huecap/error.hpp"
@@ -23,8 +23,10 @@ constexpr int kFloat = TINYGLTF_COMPONENT_TYPE_FLOAT;
 // aligned as accessors of float, uint32 and matrix data require.
 class BufferBuilder {
 public:
-    explicit BufferBuilder(tinygltf::Model& model) : model_(model) {
+    // `expected_bytes`: a size to reserve, so that appending never reallocates and copies.
+    BufferBuilder(tinygltf::Model& model, std::size_t expected_bytes) : model_(model) {
         model_.buffers.emplace_back();
+        model_.buffers[0].data.reserve(expected_bytes);
     }
 
     // A buffer view over `bytes` (target 0 for animation and skin data, which must not have one).
@@ -289,12 +291,27 @@ int add_body(tinygltf::Model& model, BufferBuilder& buffer, const Skeleton& skel
     return static_cast<int>(model.nodes.size() - 1);
 }
 
+// An upper bound of the buffer's size: keys (time, translation, rotation per joint), inverse
+// bind matrices, and a capsule body's vertices and indices, with alignment padding.
+std::size_t expected_buffer_bytes(const Clip& clip, const GltfWriteOptions& options) {
+    const std::size_t frames = clip.frame_count(), joints = clip.joint_count();
+    std::size_t bytes = 4 * frames * (1 + 7 * joints) + 64 * 2 * joints + 64;
+    if (options.mesh && options.mesh_style != BodyMeshStyle::None) {
+        const BodyMeshOptions body;
+        const std::size_t shapes = 2 * joints;  // bones to children and End Sites
+        const std::size_t vertices = shapes * (2 + 2 * body.cap_rings * body.segments);
+        const std::size_t triangles = shapes * 2 * body.segments * 2 * body.cap_rings;
+        bytes += vertices * (12 + 12 + 8 + 16) + 3 * 4 * triangles + 64;
+    }
+    return bytes;
+}
+
 tinygltf::Model build_model(const Clip& clip, const GltfWriteOptions& options) {
     check_clip(clip);
     tinygltf::Model model;
     model.asset.version = "2.0";
     model.asset.generator = "huecap";
-    BufferBuilder buffer(model);
+    BufferBuilder buffer(model, expected_buffer_bytes(clip, options));
 
     const JointNodes joints = add_joint_nodes(model, clip.skeleton, options.end_sites);
     const int skin = add_skin(model, buffer, joints);
@@ -326,13 +343,37 @@ void write_model(const tinygltf::Model& model, std::ostream& out, bool binary, b
     if (!writer.WriteGltfSceneToStream(&model, out, pretty, binary)) throw Error("glTF serialisation failed");
 }
 
+// An output stream's target that appends to a string: unlike std::ostringstream it can be
+// reserved, and needs no copy at the end (large fresh allocations cost page faults).
+class StringSink : public std::streambuf {
+public:
+    explicit StringSink(std::string& out) : out_(out) {}
+
+protected:
+    std::streamsize xsputn(const char* s, std::streamsize n) override {
+        out_.append(s, static_cast<std::size_t>(n));
+        return n;
+    }
+    int_type overflow(int_type c) override {
+        if (!traits_type::eq_int_type(c, traits_type::eof())) out_.push_back(traits_type::to_char_type(c));
+        return traits_type::not_eof(c);
+    }
+
+private:
+    std::string& out_;
+};
+
 }  // namespace
 
 std::string gltf_to_bytes(const Clip& clip, const GltfWriteOptions& options) {
     const tinygltf::Model model = build_model(clip, options);
-    std::ostringstream out(std::ios::binary);
+    std::string bytes;
+    // Room for the buffer (base64 in .gltf) and the JSON, so the string grows once.
+    bytes.reserve(model.buffers[0].data.size() * 4 / 3 + 64 * 1024 + 200 * model.accessors.size());
+    StringSink sink(bytes);
+    std::ostream out(&sink);
     write_model(model, out, options.binary.value_or(true), options.pretty);
-    return out.str();
+    return bytes;
 }
 
 void write_gltf(const Clip& clip, const std::filesystem::path& path, const GltfWriteOptions& options) {

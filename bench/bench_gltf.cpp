@@ -1,0 +1,91 @@
+// GLB write throughput for the 31-joint CMU skeleton (cmu_131_01.bvh, 994 frames at 120 Hz):
+// frames per second of motion written, with the capsule body and without (`--mesh none`),
+// to memory and through AtomicFile to disk. (In memory, each call's fresh megabyte-sized
+// allocations can cost page faults that a file write streamed through a small buffer does not.)
+//
+//   huecap_bench_gltf [path/to/cmu_131_01.bvh] [--seconds S]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+#include "huecap/exporters/gltf_writer.hpp"
+#include "huecap/io/bvh.hpp"
+#include "huecap/io/units.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct Figures {
+    double frames_per_s, mb_per_s, ms_per_file;
+    std::size_t bytes;
+};
+
+// Repeats `write` for at least `seconds` (and at least 3 times); returns throughput figures.
+template <typename Write>
+Figures measure(const huecap::Clip& clip, double seconds, Write write) {
+    std::size_t bytes = write();  // warm-up
+    int runs = 0;
+    const auto start = Clock::now();
+    double elapsed = 0;
+    while (runs < 3 || elapsed < seconds) {
+        bytes = write();
+        ++runs;
+        elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    }
+    return {clip.frame_count() * runs / elapsed, bytes * runs / elapsed / 1e6, 1000 * elapsed / runs, bytes};
+}
+
+void print(const char* what, const Figures& f) {
+    std::printf("%-34s %10.0f frames/s %8.1f MB/s %8.2f ms/file %9zu bytes\n", what, f.frames_per_s, f.mb_per_s,
+                f.ms_per_file, f.bytes);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    fs::path bvh = fs::path(HUECAP_SOURCE_DIR) / ".." / "shared" / "data" / "bvh" / "cmu_131_01.bvh";
+    if (const char* data = std::getenv("HUECAP_DATA"); data && *data) bvh = fs::path(data) / "bvh" / "cmu_131_01.bvh";
+    double seconds = 1.0;
+    for (int i = 1; i < argc; ++i) {
+        if (std::strcmp(argv[i], "--seconds") == 0 && i + 1 < argc)
+            seconds = std::atof(argv[++i]);
+        else
+            bvh = argv[i];
+    }
+    if (!fs::exists(bvh)) {
+        std::fprintf(stderr, "bench_gltf: %s not found (pass the path or set HUECAP_DATA)\n", bvh.string().c_str());
+        return 1;
+    }
+    try {
+        huecap::BvhReadOptions read;
+        read.scale = *huecap::metres_per_unit("cmu");
+        const huecap::Clip clip = huecap::read_bvh(bvh, read);
+        std::printf("GLB write, %s: %d joints, %d frames at %.0f Hz\n", bvh.filename().string().c_str(),
+                    clip.joint_count(), clip.frame_count(), clip.rate);
+
+        huecap::GltfWriteOptions body, none;
+        body.binary = none.binary = true;
+        none.mesh = false;
+        print("GLB in memory, capsule body", measure(clip, seconds, [&] { return huecap::gltf_to_bytes(clip, body).size(); }));
+        print("GLB in memory, --mesh none", measure(clip, seconds, [&] { return huecap::gltf_to_bytes(clip, none).size(); }));
+
+        const fs::path out = fs::temp_directory_path() / ("huecap_bench_gltf_" + std::to_string(::getpid()) + ".glb");
+        auto to_disk = [&](const huecap::GltfWriteOptions& o) {
+            huecap::write_gltf(clip, out, o);
+            return static_cast<std::size_t>(fs::file_size(out));
+        };
+        print("GLB file (AtomicFile), capsule body", measure(clip, seconds, [&] { return to_disk(body); }));
+        print("GLB file (AtomicFile), --mesh none", measure(clip, seconds, [&] { return to_disk(none); }));
+        fs::remove(out);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_gltf: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}
