@@ -1,0 +1,83 @@
+#pragma once
+// Frame-by-frame labelling of triangulated colour points into named markers.
+//
+// Per frame, per colour class:
+// 1. markers tracked in the last few frames are predicted (constant velocity) and matched to
+//    that class's points by one minimum-cost assignment with a gate around each prediction;
+// 2. markers lost for longer (or never seen) are predicted from where they were last seen,
+//    carried along by the body's motion since then (or, never seen, from the rest pose placed
+//    on the labelled markers), and matched to the points step 1 left over, with a wider gate;
+// 3. with no marker tracked at all (the first frame, or after losing everyone) the rest pose
+//    is aligned to the cloud (align_template).
+// A marker with no point inside its gate is a gap (NaN) for that frame: occlusions become gaps,
+// never another marker's point. Each sample gets a confidence in (0, 1]: the point's detector
+// confidence times how well it agrees with the prediction; re-acquired and first-frame samples
+// get at most half.
+#include <vector>
+
+#include "huecap/marker_sequence.hpp"
+#include "huecap/track/template_alignment.hpp"
+#include "huecap/track/tracker_model.hpp"
+
+namespace huecap {
+
+struct TrackerOptions {
+    double rate = 30.0;  // frames per second of the take
+    // Gate around a constant-velocity prediction: gate_m plus depth_sigma_px eq. 11 steps (the
+    // measurement's own depth uncertainty) plus growth_m_per_frame per frame since last seen.
+    double gate_m = 0.10;
+    double depth_sigma_px = 0.5;
+    double growth_m_per_frame = 0.03;
+    int coast_frames = 3;            // frames a track is predicted by its velocity before it counts as lost
+    double reacquire_gate_m = 0.30;  // gate for lost markers
+    double max_speed_m_s = 8.0;      // velocities are clamped to this
+    AlignmentOptions alignment;
+    // Start (or restart) needs this fraction of the model's markers labelled by the alignment.
+    double min_start_fraction = 0.6;
+};
+
+struct TrackedFrame {
+    std::vector<Eigen::Vector3f> positions;  // per marker; NaN for a gap
+    std::vector<float> confidence;           // per marker; NaN for a gap
+    std::vector<int> point_of_marker;        // per marker: index into the frame's points, or -1
+};
+
+class MarkerTracker {
+public:
+    // Throws Error when the model is invalid.
+    MarkerTracker(TrackerModel model, TrackerOptions options = {});
+
+    // Labels the next frame's points.
+    TrackedFrame track(const std::vector<FramePoint>& points);
+
+    const TrackerModel& model() const { return model_; }
+    int frames_tracked() const { return frame_; }
+
+private:
+    struct Track {
+        bool ever_seen = false;
+        int missing = 0;  // frames since last seen
+        Eigen::Vector3d position = Eigen::Vector3d::Zero();  // last seen
+        Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // per frame
+        Eigen::Vector3d body_at_last_seen = Eigen::Vector3d::Zero();
+    };
+
+    TrackedFrame start(const std::vector<FramePoint>& points);
+
+    TrackerModel model_;
+    TrackerOptions options_;
+    std::vector<Track> tracks_;
+    Eigen::Vector3d body_ = Eigen::Vector3d::Zero();  // accumulated body translation
+    Eigen::Vector3d body_velocity_ = Eigen::Vector3d::Zero();  // per frame
+    int frame_ = 0;
+};
+
+// A whole take at once: one MarkerSequence (names from the model, confidence in residuals,
+// source_format "capture").
+MarkerSequence track_take(const TrackerModel& model, const std::vector<std::vector<FramePoint>>& frames,
+                          const TrackerOptions& options = {});
+
+// Appends one tracked frame to a sequence whose names are the model's (resizes by one frame).
+void append_frame(MarkerSequence& sequence, const TrackedFrame& frame);
+
+}  // namespace huecap

@@ -1,0 +1,34 @@
+#pragma once
+// What the tracker knows about the markers: names, the colour class of each and a rough rest
+// pose. Deliberately small, so tracking does not depend on how marker sets or skeletons are
+// stored; the capture command fills it from a marker set and its skeleton template.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace huecap {
+
+struct TrackerMarker {
+    std::string name;
+    int colour_class = -1;  // the detector's class index
+    // Where the marker sits on the actor standing upright (metres, Y up, any origin and any
+    // facing). Used to tell same-colour markers apart when tracking starts or a marker is
+    // found again; a rough pose (arms down, legs straight) is enough.
+    Eigen::Vector3d rest_position = Eigen::Vector3d::Zero();
+};
+
+struct TrackerModel {
+    std::vector<TrackerMarker> markers;
+    // Throws Error when empty, names repeat or a colour class is negative.
+    void validate() const;
+};
+
+// A triangulated point of one frame: what the link table hands to the tracker.
+struct FramePoint {
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();  // world, metres, Y up
+    int colour_class = -1;
+    double depth_resolution_m = 0.0;  // eq. 11 at this point (widens the gates far away)
+    double confidence = 1.0;          // 0..1, from the detector
+};
+
+}  // namespace huecap

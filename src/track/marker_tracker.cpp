@@ -1,0 +1,235 @@
+#include "huecap/track/marker_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "huecap/error.hpp"
+#include "huecap/stereo/assignment.hpp"
+
+namespace huecap {
+
+namespace {
+
+// One assignment problem: some markers of one class, their predictions and gates, and the
+// class's points still free.
+struct Candidates {
+    std::vector<int> markers;
+    std::vector<Eigen::Vector3d> predicted;
+    std::vector<double> gate_base;  // before the point's own depth uncertainty
+};
+
+// Costs are squared distances over the gate (0..1 inside it); leaving a marker and a point
+// unpaired costs 0.5 each, so a lone marker takes any point in its gate, but a marker is never
+// pushed onto a far point just so that another marker can take its near one.
+std::vector<int> match(const Candidates& c, const std::vector<FramePoint>& points, const std::vector<int>& free_points,
+                       double depth_sigma_px, std::vector<double>& normalised_distance) {
+    Eigen::MatrixXd cost(static_cast<Eigen::Index>(c.markers.size()), static_cast<Eigen::Index>(free_points.size()));
+    for (std::size_t a = 0; a < c.markers.size(); ++a)
+        for (std::size_t b = 0; b < free_points.size(); ++b) {
+            const FramePoint& p = points[static_cast<std::size_t>(free_points[b])];
+            const double gate = c.gate_base[a] + depth_sigma_px * p.depth_resolution_m;
+            const double r = (p.position - c.predicted[a]).norm() / gate;
+            cost(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = r <= 1.0 ? r * r : kForbidden;
+        }
+    const std::vector<int> m = assign_min_cost(cost, 0.5);
+    normalised_distance.assign(c.markers.size(), 0.0);
+    for (std::size_t a = 0; a < m.size(); ++a)
+        if (m[a] >= 0) normalised_distance[a] = std::sqrt(cost(static_cast<Eigen::Index>(a), m[a]));
+    return m;
+}
+
+TrackedFrame empty_frame(std::size_t markers) {
+    TrackedFrame f;
+    f.positions.assign(markers, missing_position());
+    f.confidence.assign(markers, kMissing);
+    f.point_of_marker.assign(markers, -1);
+    return f;
+}
+
+void label(TrackedFrame& f, std::size_t marker, int point_index, const FramePoint& p, double confidence) {
+    f.positions[marker] = p.position.cast<float>();
+    f.confidence[marker] = static_cast<float>(std::clamp(confidence, 1e-3, 1.0));
+    f.point_of_marker[marker] = point_index;
+}
+
+}  // namespace
+
+MarkerTracker::MarkerTracker(TrackerModel model, TrackerOptions options)
+    : model_(std::move(model)), options_(options) {
+    model_.validate();
+    if (!(options_.rate > 0)) throw Error("tracker: the frame rate must be positive");
+    tracks_.resize(model_.markers.size());
+}
+
+TrackedFrame MarkerTracker::start(const std::vector<FramePoint>& points) {
+    const std::size_t n = model_.markers.size();
+    TrackedFrame frame = empty_frame(n);
+    const TemplateFit fit = align_template(model_, points, options_.alignment);
+    if (fit.labelled < std::max(1.0, options_.min_start_fraction * static_cast<double>(n))) return frame;
+    for (std::size_t m = 0; m < n; ++m) {
+        const int p = fit.point_of_marker[m];
+        if (p < 0) {
+            tracks_[m].missing = tracks_[m].ever_seen ? tracks_[m].missing + 1 : 0;
+            continue;
+        }
+        const FramePoint& pt = points[static_cast<std::size_t>(p)];
+        const double d = (pt.position - fit.place(model_.markers[m].rest_position)).norm();
+        const double agreement = 1.0 - 0.5 * std::min(1.0, d / options_.alignment.max_distance_m);
+        label(frame, m, p, pt, 0.5 * pt.confidence * agreement);
+        Track& t = tracks_[m];
+        t.ever_seen = true;
+        t.missing = 0;
+        t.position = pt.position;
+        t.velocity.setZero();
+        t.body_at_last_seen = body_;
+    }
+    return frame;
+}
+
+TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
+    ++frame_;
+    const std::size_t n = model_.markers.size();
+    // Points the model can use: finite, of a class some marker has.
+    std::vector<FramePoint> points;
+    std::vector<int> original_index;
+    for (std::size_t i = 0; i < all_points.size(); ++i) {
+        const FramePoint& p = all_points[i];
+        if (!p.position.allFinite()) continue;
+        if (std::none_of(model_.markers.begin(), model_.markers.end(),
+                         [&](const TrackerMarker& m) { return m.colour_class == p.colour_class; }))
+            continue;
+        points.push_back(p);
+        original_index.push_back(static_cast<int>(i));
+    }
+    auto to_original = [&](TrackedFrame& f) {
+        for (int& p : f.point_of_marker)
+            if (p >= 0) p = original_index[static_cast<std::size_t>(p)];
+        return f;
+    };
+
+    const bool any_active = std::any_of(tracks_.begin(), tracks_.end(), [&](const Track& t) {
+        return t.ever_seen && t.missing <= options_.coast_frames;
+    });
+    if (!any_active) {
+        TrackedFrame f = start(points);
+        return to_original(f);
+    }
+
+    TrackedFrame frame = empty_frame(n);
+    std::vector<char> point_used(points.size(), 0);
+    const double max_step = options_.max_speed_m_s / options_.rate;
+
+    auto run_stage = [&](const std::map<int, Candidates>& by_class, double confidence_scale) {
+        for (const auto& [cls, cand] : by_class) {
+            std::vector<int> free_points;
+            for (std::size_t p = 0; p < points.size(); ++p)
+                if (!point_used[p] && points[p].colour_class == cls) free_points.push_back(static_cast<int>(p));
+            if (free_points.empty()) continue;
+            std::vector<double> distance;
+            const std::vector<int> m = match(cand, points, free_points, options_.depth_sigma_px, distance);
+            for (std::size_t a = 0; a < m.size(); ++a) {
+                if (m[a] < 0) continue;
+                const int p = free_points[static_cast<std::size_t>(m[a])];
+                point_used[static_cast<std::size_t>(p)] = 1;
+                const FramePoint& pt = points[static_cast<std::size_t>(p)];
+                const double agreement = 1.0 - 0.5 * distance[a] * distance[a];
+                label(frame, static_cast<std::size_t>(cand.markers[a]), p, pt, confidence_scale * pt.confidence * agreement);
+            }
+        }
+    };
+
+    // Stage 1: markers tracked until recently, by constant velocity.
+    std::map<int, Candidates> active;
+    for (std::size_t m = 0; m < n; ++m) {
+        const Track& t = tracks_[m];
+        if (!t.ever_seen || t.missing > options_.coast_frames) continue;
+        Candidates& c = active[model_.markers[m].colour_class];
+        c.markers.push_back(static_cast<int>(m));
+        c.predicted.push_back(t.position + t.velocity * (t.missing + 1));
+        c.gate_base.push_back(options_.gate_m + options_.growth_m_per_frame * t.missing);
+    }
+    run_stage(active, 1.0);
+
+    // The body's motion this frame, from markers seen in both frames.
+    Eigen::Vector3d delta = Eigen::Vector3d::Zero();
+    int moved = 0;
+    for (std::size_t m = 0; m < n; ++m)
+        if (frame.point_of_marker[m] >= 0 && tracks_[m].ever_seen && tracks_[m].missing == 0) {
+            delta += frame.positions[m].cast<double>() - tracks_[m].position;
+            ++moved;
+        }
+    delta = moved > 0 ? Eigen::Vector3d(delta / moved) : body_velocity_;
+    if (delta.norm() > max_step) delta *= max_step / delta.norm();
+    body_velocity_ = delta;
+    body_ += delta;
+
+    // Stage 2: markers lost for longer or never seen, from the points left.
+    std::vector<Eigen::Vector3d> labelled(n, Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+    for (std::size_t m = 0; m < n; ++m)
+        if (frame.point_of_marker[m] >= 0) labelled[m] = frame.positions[m].cast<double>();
+    const TemplateFit fit = fit_template(model_, labelled, options_.alignment);
+    const long long long_gap = static_cast<long long>(2 * options_.rate);
+    std::map<int, Candidates> lost;
+    for (std::size_t m = 0; m < n; ++m) {
+        const Track& t = tracks_[m];
+        if (frame.point_of_marker[m] >= 0 || (t.ever_seen && t.missing <= options_.coast_frames)) continue;
+        Eigen::Vector3d predicted;
+        if (t.ever_seen && t.missing <= long_gap) predicted = t.position + (body_ - t.body_at_last_seen);
+        else if (fit.labelled >= 3) predicted = fit.place(model_.markers[m].rest_position);
+        else continue;
+        Candidates& c = lost[model_.markers[m].colour_class];
+        c.markers.push_back(static_cast<int>(m));
+        c.predicted.push_back(predicted);
+        c.gate_base.push_back(options_.reacquire_gate_m);
+    }
+    run_stage(lost, 0.5);
+
+    // Update the tracks.
+    for (std::size_t m = 0; m < n; ++m) {
+        Track& t = tracks_[m];
+        if (frame.point_of_marker[m] < 0) {
+            ++t.missing;
+            continue;
+        }
+        const Eigen::Vector3d now = frame.positions[m].cast<double>();
+        if (t.ever_seen && t.missing == 0) {
+            Eigen::Vector3d v = 0.6 * (now - t.position) + 0.4 * t.velocity;
+            if (v.norm() > max_step) v *= max_step / v.norm();
+            t.velocity = v;
+        } else {
+            t.velocity = body_velocity_;  // re-acquired: its own velocity is unknown
+        }
+        t.position = now;
+        t.ever_seen = true;
+        t.missing = 0;
+        t.body_at_last_seen = body_;
+    }
+    return to_original(frame);
+}
+
+void append_frame(MarkerSequence& sequence, const TrackedFrame& frame) {
+    if (frame.positions.size() != sequence.names.size())
+        throw Error("append_frame: the frame has " + std::to_string(frame.positions.size()) +
+                    " markers, the sequence " + std::to_string(sequence.names.size()));
+    if (sequence.residuals.size() != sequence.positions.size())
+        sequence.residuals.resize(sequence.positions.size(), kMissing);
+    sequence.positions.insert(sequence.positions.end(), frame.positions.begin(), frame.positions.end());
+    sequence.residuals.insert(sequence.residuals.end(), frame.confidence.begin(), frame.confidence.end());
+}
+
+MarkerSequence track_take(const TrackerModel& model, const std::vector<std::vector<FramePoint>>& frames,
+                          const TrackerOptions& options) {
+    MarkerTracker tracker(model, options);
+    MarkerSequence seq;
+    for (const TrackerMarker& m : model.markers) seq.names.push_back(m.name);
+    seq.rate = options.rate;
+    seq.first_frame = 1;
+    seq.source_format = "capture";
+    seq.source_units = "m";
+    seq.source_up_axis = "Y";
+    for (const auto& points : frames) append_frame(seq, tracker.track(points));
+    return seq;
+}
+
+}  // namespace huecap

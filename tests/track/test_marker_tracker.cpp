@@ -1,0 +1,182 @@
+// The tracker on a synthetic walk: labels from the rest pose at the first frame, no swaps
+// while same-colour markers cross, gaps (not other markers) while a marker is hidden, and
+// re-acquisition afterwards.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "huecap/error.hpp"
+#include "huecap/track/marker_tracker.hpp"
+#include "synthetic_walk.hpp"
+
+using namespace huecap;
+using namespace huecap::test;
+
+namespace {
+
+struct Scenario {
+    std::vector<std::vector<Eigen::Vector3d>> truth;
+    std::vector<std::vector<char>> hidden;  // per frame, per marker
+    std::vector<std::vector<FramePoint>> points;
+};
+
+int index_of(const char* name) {
+    for (std::size_t i = 0; i < walk_markers().size(); ++i)
+        if (std::string(walk_markers()[i].name) == name) return static_cast<int>(i);
+    return -1;
+}
+
+// Noisy points (isotropic 8 mm plus 15 mm along the view axis, as a far stereo rig gives),
+// shuffled, with random 2% dropouts, one false point a frame near the actor, and the given
+// occlusions.
+Scenario make_scenario(const WalkSettings& s, int frames, const std::vector<std::tuple<const char*, int, int>>& occlusions,
+                       unsigned seed) {
+    Scenario sc;
+    sc.truth = synthetic_walk(frames, s);
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> n8(0, 0.008), n15(0, 0.015);
+    std::uniform_real_distribution<double> u(0, 1);
+    std::uniform_int_distribution<int> colour(0, 5);
+    for (int f = 0; f < frames; ++f) {
+        std::vector<char> hidden(16, 0);
+        for (const auto& [name, from, to] : occlusions)
+            if (f >= from && f <= to) hidden[static_cast<std::size_t>(index_of(name))] = 1;
+        if (f > 0)
+            for (auto& h : hidden)
+                if (u(rng) < 0.02) h = 1;
+        std::vector<FramePoint> pts;
+        for (std::size_t m = 0; m < 16; ++m) {
+            if (hidden[m]) continue;
+            FramePoint p;
+            p.position = sc.truth[static_cast<std::size_t>(f)][m] + Eigen::Vector3d(n8(rng), n8(rng), n8(rng) + n15(rng));
+            p.colour_class = walk_markers()[m].colour;
+            p.depth_resolution_m = 0.10;
+            p.confidence = 0.9;
+            pts.push_back(p);
+        }
+        FramePoint ghost;
+        ghost.position = sc.truth[static_cast<std::size_t>(f)][0] +
+                         Eigen::Vector3d(u(rng) - 0.5, 2 * u(rng) - 1, u(rng) - 0.5).normalized() * (0.55 + 0.5 * u(rng));
+        ghost.colour_class = colour(rng);
+        ghost.depth_resolution_m = 0.10;
+        ghost.confidence = 0.5;
+        pts.push_back(ghost);
+        std::shuffle(pts.begin(), pts.end(), rng);
+        sc.points.push_back(pts);
+        sc.hidden.push_back(hidden);
+    }
+    return sc;
+}
+
+struct Score {
+    int visible = 0, labelled = 0, wrong = 0, hidden = 0, hidden_labelled = 0;
+};
+
+Score score(const Scenario& sc, const MarkerSequence& seq) {
+    Score s;
+    for (int f = 0; f < seq.frame_count(); ++f)
+        for (int m = 0; m < 16; ++m) {
+            const bool missing = seq.is_missing(f, m);
+            if (sc.hidden[static_cast<std::size_t>(f)][static_cast<std::size_t>(m)]) {
+                ++s.hidden;
+                if (!missing) ++s.hidden_labelled;
+                continue;
+            }
+            ++s.visible;
+            if (missing) continue;
+            ++s.labelled;
+            const double err = (seq.at(f, m).cast<double>() - sc.truth[static_cast<std::size_t>(f)][static_cast<std::size_t>(m)]).norm();
+            if (err > 0.08) {
+                ++s.wrong;
+                ADD_FAILURE() << "frame " << f << " marker " << walk_markers()[static_cast<std::size_t>(m)].name
+                              << " is " << err << " m from its truth";
+            }
+        }
+    return s;
+}
+
+}  // namespace
+
+TEST(MarkerTracker, WalkWithCrossingAndOcclusions) {
+    WalkSettings s;
+    s.heading_rad = 2.1;  // an arbitrary direction, not the rest pose's facing
+    s.scale = 1.08;
+    s.cross_from = 40;
+    s.cross_to = 80;
+    // A wrist hidden for 10 frames just after the crossing; a knee hidden for 10 frames while
+    // the other knee passes it; the head hidden while the wrists (same colour) are near.
+    const Scenario sc = make_scenario(s, 240, {{"l_wrist", 84, 93}, {"r_knee", 120, 129}, {"head", 58, 67}}, 11);
+    TrackerOptions options;
+    const MarkerSequence seq = track_take(walk_tracker_model(), sc.points, options);
+    ASSERT_EQ(seq.frame_count(), 240);
+    ASSERT_EQ(seq.marker_count(), 16);
+    ASSERT_EQ(seq.residuals.size(), seq.positions.size());
+    const Score r = score(sc, seq);
+    std::printf("walk: %d of %d visible samples labelled, %d wrong, %d of %d hidden samples labelled\n", r.labelled,
+                r.visible, r.wrong, r.hidden_labelled, r.hidden);
+    EXPECT_EQ(r.wrong, 0);
+    EXPECT_EQ(r.hidden_labelled, 0);
+    EXPECT_GE(r.labelled, 0.99 * r.visible);
+    // Gaps exactly where hidden, found again right after.
+    const int lw = index_of("l_wrist"), rk = index_of("r_knee");
+    for (int f = 84; f <= 93; ++f) EXPECT_TRUE(seq.is_missing(f, lw));
+    EXPECT_FALSE(seq.is_missing(94, lw) && !sc.hidden[94][static_cast<std::size_t>(lw)]);
+    EXPECT_FALSE(seq.is_missing(130, rk) && !sc.hidden[130][static_cast<std::size_t>(rk)]);
+    // Confidence: present where labelled, NaN in gaps, lower right after a gap.
+    for (int f = 0; f < seq.frame_count(); ++f)
+        for (int m = 0; m < 16; ++m) {
+            const float c = seq.residuals[static_cast<std::size_t>(f * 16 + m)];
+            if (seq.is_missing(f, m)) EXPECT_TRUE(std::isnan(c));
+            else EXPECT_TRUE(c > 0 && c <= 1) << c;
+        }
+    EXPECT_LT(seq.residuals[static_cast<std::size_t>(94 * 16 + lw)], seq.residuals[static_cast<std::size_t>(100 * 16 + lw)]);
+}
+
+TEST(MarkerTracker, FirstFrameLabelsAnyFacing) {
+    // One frame at several headings: the rest-pose alignment alone must label all 16.
+    for (double heading : {0.0, 0.8, 1.6, 3.1, -2.3}) {
+        WalkSettings s;
+        s.heading_rad = heading;
+        s.scale = 0.93;
+        const auto truth = synthetic_walk(7, s);
+        std::vector<FramePoint> pts;
+        for (std::size_t m = 0; m < 16; ++m) pts.push_back({truth[6][m], walk_markers()[m].colour, 0.05, 1.0});
+        std::reverse(pts.begin(), pts.end());
+        MarkerTracker tracker(walk_tracker_model());
+        const TrackedFrame f = tracker.track(pts);
+        for (std::size_t m = 0; m < 16; ++m) {
+            ASSERT_EQ(f.point_of_marker[m], static_cast<int>(15 - m)) << "heading " << heading << " marker " << walk_markers()[m].name;
+            EXPECT_LE(f.confidence[m], 0.5f);
+        }
+    }
+}
+
+TEST(MarkerTracker, WaitsForEnoughMarkersToStartAndRecoversAfterLosingAll) {
+    WalkSettings s;
+    const auto truth = synthetic_walk(60, s);
+    MarkerTracker tracker(walk_tracker_model());
+    auto all_points = [&](int f) {
+        std::vector<FramePoint> pts;
+        for (std::size_t m = 0; m < 16; ++m)
+            pts.push_back({truth[static_cast<std::size_t>(f)][m], walk_markers()[m].colour, 0.05, 1.0});
+        return pts;
+    };
+    // Two points only: no start, all gaps.
+    std::vector<FramePoint> few = {all_points(0)[0], all_points(0)[1]};
+    TrackedFrame f = tracker.track(few);
+    for (int p : f.point_of_marker) EXPECT_EQ(p, -1);
+    for (int k = 1; k < 20; ++k) tracker.track(all_points(k));
+    for (int k = 20; k < 40; ++k) tracker.track({});  // everything hidden for 20 frames
+    f = tracker.track(all_points(40));
+    for (std::size_t m = 0; m < 16; ++m) EXPECT_EQ(f.point_of_marker[m], static_cast<int>(m));
+}
+
+TEST(MarkerTracker, RejectsBadModels) {
+    EXPECT_THROW(MarkerTracker(TrackerModel{}), Error);
+    TrackerModel twice = walk_tracker_model();
+    twice.markers[1].name = twice.markers[0].name;
+    EXPECT_THROW(MarkerTracker{twice}, Error);
+    TrackerModel uncoloured = walk_tracker_model();
+    uncoloured.markers[3].colour_class = -1;
+    EXPECT_THROW(MarkerTracker{uncoloured}, Error);
+}
