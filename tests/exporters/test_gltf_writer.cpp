@@ -487,8 +487,35 @@ TEST(GltfWriterExternal, ValidatorAndAssimpAcceptEveryVariant) {
     files.push_back({dir / "still.glb", true});
     write_gltf(make_chain_clip(300, 3), dir / "chain300.glb");
     files.push_back({dir / "chain300.glb", true});
+    // No frames at all: the skeleton and body in the rest pose, no animation.
+    Clip rest = make_mixed_clip(0);
+    rest.rate = 0;
+    write_gltf(rest, dir / "rest.gltf");
+    files.push_back({dir / "rest.gltf", true});
+    EXPECT_TRUE(parse_gltf_file(dir / "rest.gltf").animations.empty());
     expect_valid(files);
     for (int i = 0; i < 4; ++i) expect_assimp_loads(files[i], clip);
+}
+
+// The harness itself must be able to fail: a file the validator rejects makes the script exit
+// 1 with the errors in its summary, and an unreadable file makes it exit 2.
+TEST(GltfWriterExternal, ValidatorScriptReportsBrokenFiles) {
+    const fs::path dir = test::scratch_dir("gltf_validate_broken");
+    GltfWriteOptions o;
+    o.binary = false;
+    std::string text = gltf_to_bytes(make_mixed_clip(4), o);
+    const std::string version = "\"version\":\"2.0\"";
+    ASSERT_NE(text.find(version), std::string::npos);
+    text.replace(text.find(version), version.size(), "\"version\":\"3.0\"");
+    write_file_atomically(dir / "broken.gltf", text);
+    const std::string script = "node " + test::shell_quote((test::scripts_dir() / "validate_gltf.mjs").string());
+    const auto broken = test::run_command(script + " " + test::shell_quote((dir / "broken.gltf").string()));
+    EXPECT_EQ(broken.exit_code, 1) << broken.output;
+    const auto summary = nlohmann::json::parse(broken.output, nullptr, false);
+    ASSERT_FALSE(summary.is_discarded()) << broken.output;
+    EXPECT_GT(summary["numErrors"].get<int>(), 0) << broken.output;
+    const auto missing = test::run_command(script + " " + test::shell_quote((dir / "missing.glb").string()));
+    EXPECT_EQ(missing.exit_code, 2) << missing.output;
 }
 
 TEST(GltfWriterExternal, CmuWalkIsValidAndMatchesForwardKinematics) {
