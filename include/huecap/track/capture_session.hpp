@@ -1,0 +1,64 @@
+#pragma once
+// One take through the stereo front end, frame by frame: left and right blobs -> link table ->
+// triangulated points -> labelled markers, with the figures a user needs to judge the take.
+// Image reading and detection stay outside (the capture command does them), so this runs on
+// blobs from any detector or from a test.
+#include <vector>
+
+#include "huecap/detect/blob.hpp"
+#include "huecap/marker_sequence.hpp"
+#include "huecap/stereo/link.hpp"
+#include "huecap/stereo/rig.hpp"
+#include "huecap/track/marker_tracker.hpp"
+
+namespace huecap {
+
+struct CaptureOptions {
+    LinkOptions link;
+    TrackerOptions tracker;  // tracker.rate is the take's frame rate
+};
+
+struct CaptureStats {
+    int frames = 0;
+    long left_blobs = 0, right_blobs = 0;  // summed over frames
+    long points = 0;                       // triangulated links, summed
+    long labelled = 0;                     // labelled marker samples, summed
+    double abs_row_mismatch_px = 0.0;      // summed over links
+    double depth_resolution_m = 0.0;       // eq. 11, summed over links
+    std::vector<int> missing;  // per marker: frames without a sample
+    std::vector<int> gaps;     // per marker: runs of missing frames (leading and trailing included)
+
+    double mean_row_mismatch_px() const { return points > 0 ? abs_row_mismatch_px / points : 0.0; }
+    double mean_depth_resolution_m() const { return points > 0 ? depth_resolution_m / points : 0.0; }
+    double markers_per_frame() const { return frames > 0 ? static_cast<double>(labelled) / frames : 0.0; }
+};
+
+class CaptureSession {
+public:
+    // Throws Error when the model is invalid.
+    CaptureSession(StereoRig rig, TrackerModel model, CaptureOptions options = {});
+
+    // Links, triangulates and labels one stereo frame. A point's confidence is the lower of
+    // its two blobs' (halved when a blob touches the image border).
+    const TrackedFrame& add_frame(const std::vector<Blob>& left, const std::vector<Blob>& right);
+
+    const std::vector<StereoLink>& last_links() const { return links_; }
+    const TrackedFrame& last_frame() const { return frame_; }
+    const CaptureStats& stats() const { return stats_; }
+    const MarkerSequence& sequence() const { return sequence_; }
+    // The take so far; markers in `drop_if_never_seen` (by name) that never got a sample are
+    // left out (optional markers the actor did not wear).
+    MarkerSequence result(const std::vector<std::string>& drop_if_never_seen = {}) const;
+
+private:
+    StereoRig rig_;
+    CaptureOptions options_;
+    MarkerTracker tracker_;
+    MarkerSequence sequence_;
+    CaptureStats stats_;
+    std::vector<StereoLink> links_;
+    TrackedFrame frame_;
+    std::vector<char> was_missing_;
+};
+
+}  // namespace huecap

@@ -1,0 +1,79 @@
+#include "huecap/track/capture_session.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace huecap {
+
+CaptureSession::CaptureSession(StereoRig rig, TrackerModel model, CaptureOptions options)
+    : rig_(std::move(rig)), options_(options), tracker_(std::move(model), options.tracker) {
+    const TrackerModel& m = tracker_.model();
+    for (const TrackerMarker& marker : m.markers) sequence_.names.push_back(marker.name);
+    sequence_.rate = options_.tracker.rate;
+    sequence_.first_frame = 1;
+    sequence_.source_format = "capture";
+    sequence_.source_units = "m";
+    sequence_.source_up_axis = "Y";
+    stats_.missing.assign(m.markers.size(), 0);
+    stats_.gaps.assign(m.markers.size(), 0);
+    was_missing_.assign(m.markers.size(), 0);
+}
+
+const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, const std::vector<Blob>& right) {
+    links_ = link_blobs(rig_, left, right, options_.link);
+    std::vector<FramePoint> points;
+    points.reserve(links_.size());
+    for (const StereoLink& l : links_) {
+        const Blob& a = left[static_cast<std::size_t>(l.left)];
+        const Blob& b = right[static_cast<std::size_t>(l.right)];
+        FramePoint p;
+        p.position = l.point.world;
+        p.colour_class = l.colour_class;
+        p.depth_resolution_m = l.point.depth_resolution_m;
+        p.confidence = std::clamp(std::min(a.confidence, b.confidence), 0.0, 1.0) * (a.clipped || b.clipped ? 0.5 : 1.0);
+        if (!(p.confidence > 0)) p.confidence = 0.01;
+        points.push_back(p);
+        stats_.abs_row_mismatch_px += std::abs(l.point.row_mismatch_px);
+        stats_.depth_resolution_m += l.point.depth_resolution_m;
+    }
+    frame_ = tracker_.track(points);
+    append_frame(sequence_, frame_);
+    ++stats_.frames;
+    stats_.left_blobs += static_cast<long>(left.size());
+    stats_.right_blobs += static_cast<long>(right.size());
+    stats_.points += static_cast<long>(links_.size());
+    for (std::size_t m = 0; m < frame_.point_of_marker.size(); ++m) {
+        const bool missing = frame_.point_of_marker[m] < 0;
+        if (missing) {
+            ++stats_.missing[m];
+            if (!was_missing_[m]) ++stats_.gaps[m];
+        } else {
+            ++stats_.labelled;
+        }
+        was_missing_[m] = missing;
+    }
+    return frame_;
+}
+
+MarkerSequence CaptureSession::result(const std::vector<std::string>& drop_if_never_seen) const {
+    std::vector<int> keep;
+    for (int m = 0; m < sequence_.marker_count(); ++m) {
+        const bool droppable = std::find(drop_if_never_seen.begin(), drop_if_never_seen.end(),
+                                         sequence_.names[static_cast<std::size_t>(m)]) != drop_if_never_seen.end();
+        if (!(droppable && stats_.missing[static_cast<std::size_t>(m)] == stats_.frames)) keep.push_back(m);
+    }
+    if (keep.size() == sequence_.names.size()) return sequence_;
+    MarkerSequence out = sequence_;
+    out.names.clear();
+    for (int m : keep) out.names.push_back(sequence_.names[static_cast<std::size_t>(m)]);
+    out.positions.clear();
+    out.residuals.clear();
+    for (int f = 0; f < sequence_.frame_count(); ++f)
+        for (int m : keep) {
+            out.positions.push_back(sequence_.at(f, m));
+            out.residuals.push_back(sequence_.residuals[static_cast<std::size_t>(f * sequence_.marker_count() + m)]);
+        }
+    return out;
+}
+
+}  // namespace huecap

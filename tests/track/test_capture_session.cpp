@@ -1,0 +1,96 @@
+// The whole front end on blobs: a synthetic walk projected through the paper's rig, with
+// sub-pixel noise, dropouts and a 10-frame occlusion in one view, linked, triangulated and
+// tracked.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "huecap/stereo/triangulate.hpp"
+#include "huecap/track/capture_session.hpp"
+#include "synthetic_walk.hpp"
+
+using namespace huecap;
+using namespace huecap::test;
+
+TEST(CaptureSession, WalkThroughThePapersRig) {
+    StereoRig rig = StereoRig::paper();
+    rig.pose = RigPose::looking_at({0, 1.0, 0}, {0, 0.9, -6});
+    WalkSettings s;
+    s.heading_rad = M_PI / 2;  // walking across the view, knees passing each other on one row
+    s.start = {-1.4, 0, -6.0};
+    s.cross_from = 20;
+    s.cross_to = 50;
+    const int frames = 70;
+    const auto truth = synthetic_walk(frames, s);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> noise(-0.25, 0.25), u(0, 1);
+    const int l_knee = 11;
+    CaptureSession session(rig, walk_tracker_model(), {});
+    std::vector<std::vector<char>> hidden(frames, std::vector<char>(16, 0));
+    for (int f = 0; f < frames; ++f) {
+        std::vector<Blob> left, right;
+        for (std::size_t m = 0; m < 16; ++m) {
+            const StereoProjection p = project(rig, truth[static_cast<std::size_t>(f)][m]);
+            const bool occluded = (m == static_cast<std::size_t>(l_knee) && f >= 30 && f < 40) || (f > 0 && u(rng) < 0.01);
+            if (!p.visible() || occluded) {
+                hidden[static_cast<std::size_t>(f)][m] = 1;
+                if (occluded && u(rng) < 0.5) continue;  // sometimes still seen by the right camera
+            }
+            Blob b;
+            b.colour_class = walk_markers()[m].colour;
+            b.area = 30;
+            b.confidence = 0.9;
+            b.centre = p.left + Eigen::Vector2d(noise(rng), noise(rng));
+            if (!hidden[static_cast<std::size_t>(f)][m]) left.push_back(b);
+            b.centre = p.right + Eigen::Vector2d(noise(rng), noise(rng));
+            right.push_back(b);
+        }
+        std::shuffle(left.begin(), left.end(), rng);
+        std::shuffle(right.begin(), right.end(), rng);
+        session.add_frame(left, right);
+    }
+    const MarkerSequence seq = session.result();
+    ASSERT_EQ(seq.frame_count(), frames);
+    int wrong = 0, visible = 0, labelled = 0, beyond_resolution = 0;
+    double sum_sq = 0;
+    for (int f = 0; f < frames; ++f)
+        for (int m = 0; m < 16; ++m) {
+            if (hidden[static_cast<std::size_t>(f)][static_cast<std::size_t>(m)]) {
+                EXPECT_TRUE(seq.is_missing(f, m)) << "frame " << f << " marker " << m;
+                continue;
+            }
+            ++visible;
+            if (seq.is_missing(f, m)) continue;
+            ++labelled;
+            const Eigen::Vector3d t = truth[static_cast<std::size_t>(f)][static_cast<std::size_t>(m)];
+            const Eigen::Vector3d e = seq.at(f, m).cast<double>() - t;
+            if (e.norm() > 0.15) ++wrong;
+            sum_sq += e.squaredNorm();
+            // Depth error along the rig's axis within the eq. 11 one-pixel step (the noise is at
+            // most half a pixel of disparity).
+            const Eigen::Vector3d rig_err = rig.pose.rotation.transpose() * e;
+            if (std::abs(rig_err.z()) > depth_resolution(rig, rig.world_to_rig(t).z())) ++beyond_resolution;
+        }
+    const CaptureStats& st = session.stats();
+    std::printf("capture: %d/%d visible samples labelled, %d wrong, %d beyond eq. 11; %.1f markers/frame, "
+                "row mismatch %.3f px, depth resolution %.0f mm, 3-D RMS %.1f mm\n",
+                labelled, visible, wrong, beyond_resolution, st.markers_per_frame(), st.mean_row_mismatch_px(),
+                1000 * st.mean_depth_resolution_m(), 1000 * std::sqrt(sum_sq / labelled));
+    EXPECT_EQ(wrong, 0);
+    EXPECT_EQ(beyond_resolution, 0);
+    EXPECT_GE(labelled, 0.98 * visible);
+    EXPECT_EQ(st.frames, frames);
+    EXPECT_GE(st.gaps[static_cast<std::size_t>(l_knee)], 1);
+    EXPECT_GE(st.missing[static_cast<std::size_t>(l_knee)], 10);
+    EXPECT_LT(st.mean_row_mismatch_px(), 0.3);
+    EXPECT_NEAR(st.mean_depth_resolution_m(), depth_resolution(rig, 6.0), 0.03);
+}
+
+TEST(CaptureSession, DropsOptionalMarkersNeverSeen) {
+    TrackerModel model = walk_tracker_model();
+    model.markers.push_back({"l_toe", blue, {0.09, 0.0, 0.15}});
+    CaptureSession session(StereoRig::paper(), model, {});
+    session.add_frame({}, {});
+    EXPECT_EQ(session.result({"l_toe"}).marker_count(), 16);
+    EXPECT_EQ(session.result().marker_count(), 17);
+}
