@@ -10,6 +10,10 @@ struct Blob {
     int colour_class = -1;   // index into the detector's colour classes
     double area = 0.0;       // pixels
     double confidence = 0.0; // 0..1
+    // sqrt(minor / major) of the blob's second moments: 1 for a disc.
+    double roundness = 0.0;
+    // The blob reaches the image border: part of the marker is outside, so its centre is biased.
+    bool clipped = false;
 };
 
 }  // namespace huecap

@@ -1,0 +1,75 @@
+#pragma once
+// Per-pixel classification as one memory read: a table over every 8-bit RGB triple (2^24
+// entries, 16 MB) giving the marker class, built once per colour model and class set. For the
+// paper's detector a second table gives a coarse wavelength code per triple.
+//
+// The index is the pixel's three bytes in OpenCV's BGR order read as a little-endian number:
+// index = b | g << 8 | r << 16.
+#include <cstdint>
+#include <vector>
+
+#include "huecap/colour/marker_colour_class.hpp"
+
+namespace huecap {
+
+class MarkerClassLut {
+public:
+    static constexpr std::uint8_t kNoClass = 255;
+    // Wavelength codes: 1..160 dominant 380..700 nm in 2 nm bins, 161..240 complementary
+    // 380..700 nm in 4 nm bins; 0 no hue: below the purity or luminance floor of every class, or
+    // a hue whose code falls in a class's window that the class's own floors reject.
+    static constexpr std::uint8_t kNoWavelength = 0;
+    static constexpr int kDominantCodes = 160;
+    static constexpr int kComplementaryCodes = 80;
+
+    // `threads` 0: all hardware threads.
+    MarkerClassLut(std::vector<MarkerColourClass> classes, const ColourModel& model = {},
+                   bool with_wavelength_codes = false, unsigned threads = 0);
+
+    static std::uint32_t index(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+        return std::uint32_t(b) | std::uint32_t(g) << 8 | std::uint32_t(r) << 16;
+    }
+    std::uint8_t class_of(std::uint8_t r, std::uint8_t g, std::uint8_t b) const { return class_[index(r, g, b)]; }
+    const std::uint8_t* class_table() const { return class_.data(); }
+
+    bool has_wavelength_codes() const { return !code_.empty(); }
+    std::uint8_t wavelength_code(std::uint8_t r, std::uint8_t g, std::uint8_t b) const { return code_[index(r, g, b)]; }
+    const std::uint8_t* wavelength_table() const { return code_.data(); }
+    // Class whose window holds the centre of a wavelength code's bin (the paper's detector judges
+    // the mode of a neighbourhood by it), or kNoClass.
+    std::uint8_t class_of_code(std::uint8_t code) const { return class_of_code_[code]; }
+    static std::uint8_t code_of(const DominantWavelength& hue);
+    static double code_centre_nm(std::uint8_t code, bool& complementary);
+
+    // The smallest max(r, g, b) - min(r, g, b) of any triple that belongs to a class: a pixel
+    // below it cannot be a marker, which lets the detector skip neutral image areas without
+    // reading the table.
+    int min_marker_chroma() const { return min_marker_chroma_; }
+    // The same bound for a non-zero wavelength code.
+    int min_code_chroma() const { return min_code_chroma_; }
+
+    // A tighter bound that grows with brightness (saturated colours need more chroma when
+    // bright): every marker triple has chroma >= (max >> shift) + offset, max = max(r, g, b).
+    struct ChromaBound {
+        int shift = 8;
+        int offset = 0;
+        bool admits(int max_channel, int chroma) const { return chroma >= (max_channel >> shift) + offset; }
+    };
+    const ChromaBound& marker_chroma_bound() const { return marker_bound_; }
+    const ChromaBound& code_chroma_bound() const { return code_bound_; }
+
+    const std::vector<MarkerColourClass>& classes() const { return classes_; }
+    const ColourModel& model() const { return model_; }
+
+private:
+    std::vector<MarkerColourClass> classes_;
+    ColourModel model_;
+    std::vector<std::uint8_t> class_;
+    std::vector<std::uint8_t> code_;
+    std::vector<std::uint8_t> class_of_code_;
+    int min_marker_chroma_ = 0;
+    int min_code_chroma_ = 0;
+    ChromaBound marker_bound_, code_bound_;
+};
+
+}  // namespace huecap

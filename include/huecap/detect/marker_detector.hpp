@@ -1,0 +1,114 @@
+#pragma once
+// Finds colour markers in one 8-bit BGR image. Built once (classes, options, the 16 MB class
+// table, which detectors may share), then called per frame: a call allocates nothing once its
+// buffers have grown to the image's needs.
+//
+// Two ways to find centres:
+// - `components` (default): connected components (8-connected) of each class mask, from row
+//   runs; each centre is the coverage-weighted centroid over the blob and a 2-pixel fringe
+//   around it, where a pixel's weight is its estimated marker coverage (its colour unmixed
+//   between the local background and the nearest fully-covered marker pixels), so anti-aliased
+//   edges count by how much of the pixel the marker covers. Area, roundness and border limits
+//   reject what is not a marker; each blob gets a confidence.
+// - `paper`: the paper's method (section 5.1): the mode of the wavelength histogram over each
+//   pixel's n x n neighbourhood as its dominant wavelength, then the marker table, steps 1-7,
+//   with the eq. 8 distance, the threshold d_thr and the eq. 9 update L = (L + I) / 2.
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "huecap/colour/marker_class_lut.hpp"
+#include "huecap/detect/blob.hpp"
+#include "huecap/detect/class_runs.hpp"
+#include "huecap/detect/marker_colours_file.hpp"
+
+namespace huecap {
+
+enum class CentreMethod { components, paper };
+CentreMethod centre_method_by_name(const std::string& name);  // "components" or "paper"
+const char* centre_method_name(CentreMethod method);
+
+struct DetectorOptions {
+    CentreMethod centres = CentreMethod::components;
+    double min_area = 4.0;        // class-mask pixels; fewer is noise
+    double max_area = 200000.0;   // class-mask pixels; more is a coloured wall, not a marker
+    double min_roundness = 0.5;   // sqrt(minor / major second moment); not applied to clipped blobs
+    int fringe_px = 2;            // how far outside the mask partial coverage is looked for
+    // Mean colour difference of the blob from its local background in the opponent plane
+    // (8-bit units): below it a "blob" is noise on a surface of nearly the class's hue.
+    double min_contrast = 15.0;
+    // The paper's method.
+    int paper_window = 3;                       // n of the n x n neighbourhood (odd)
+    double paper_distance_threshold_px = 16.0;  // d_thr: see paper_distance_threshold()
+};
+
+// d_thr for the paper's marker table from the rig: half the image distance between two markers
+// `marker_spacing_mm` apart at `distance_mm` through focal length `focal_mm` on a sensor of
+// `pixels_per_mm` (N / alpha).
+double paper_distance_threshold(double marker_spacing_mm, double distance_mm, double focal_mm, double pixels_per_mm);
+
+class MarkerDetector {
+public:
+    // Builds the class table for the colour set (about a second on two cores); with the paper
+    // method it also holds the wavelength codes.
+    explicit MarkerDetector(const MarkerColourSet& colours, DetectorOptions options = {});
+    // Shares an existing table (it must have wavelength codes for the paper method).
+    MarkerDetector(std::shared_ptr<const MarkerClassLut> lut, DetectorOptions options = {});
+
+    // Blobs of every class, in row order of their first pixel. Throws huecap::Error unless the
+    // image is 8-bit BGR.
+    void detect(const cv::Mat& bgr, std::vector<Blob>& blobs);
+    std::vector<Blob> detect(const cv::Mat& bgr);
+
+    const MarkerClassLut& lut() const { return *lut_; }
+    const std::shared_ptr<const MarkerClassLut>& shared_lut() const { return lut_; }
+    const std::vector<MarkerColourClass>& classes() const { return lut_->classes(); }
+    const DetectorOptions& options() const { return options_; }
+
+private:
+    struct Component {
+        int root = 0, colour_class = 0;
+        long count = 0;
+        int x0 = 0, x1 = 0, y0 = 0, y1 = 0;  // inclusive bounding box
+        int first_run = 0;                   // into runs_by_component_
+        int run_count = 0;
+    };
+
+    void detect_components(const cv::Mat& bgr, std::vector<Blob>& blobs);
+    void detect_paper(const cv::Mat& bgr, std::vector<Blob>& blobs);
+    void label_runs();
+    bool measure(const cv::Mat& bgr, const Component& c, Blob& blob);
+
+    std::shared_ptr<const MarkerClassLut> lut_;
+    DetectorOptions options_;
+
+    // Per-frame buffers, reused.
+    std::vector<ClassRun> runs_;
+    std::vector<int> row_first_run_;
+    std::vector<int> parent_;
+    std::vector<int> component_of_root_;
+    std::vector<Component> components_;
+    std::vector<int> runs_by_component_;
+    std::vector<int> fill_;
+    std::vector<std::uint8_t> local_mask_;  // 0 outside, 1 blob, 2 deep interior
+    std::vector<float> local_ref_;          // reference marker colour per local pixel (opponent plane)
+    std::vector<std::uint8_t> local_known_;
+    std::vector<std::uint8_t> local_distance_;  // chessboard distance to the blob
+    std::vector<std::array<double, 5>> ring_;  // x, y, q (2), used
+    std::vector<double> residual_, sorted_residual_;
+    std::vector<Eigen::Vector3d> bin_q_;  // background per direction: q (2), count
+    // Paper method.
+    cv::Mat codes_;
+    std::vector<std::uint8_t> row_has_code_;
+    struct TableEntry {
+        double h, v;
+        long pixels;
+    };
+    std::vector<std::vector<TableEntry>> tables_;
+};
+
+}  // namespace huecap
