@@ -45,6 +45,9 @@ inline float dec_value(std::uint32_t bits) {
     const bool negative = (bits >> 31) != 0;
     if (exponent == 0)  // zero, or with the sign bit the "reserved operand" (no value)
         return negative ? std::numeric_limits<float>::quiet_NaN() : 0.0f;
+    // The same bits as IEEE are 4x the value: lowering the exponent by 2 is exact when the
+    // result stays normal, which is every value but the tiniest.
+    if (exponent > 2) return ieee_from_bits(bits - (2u << 23));
     const double fraction = 0.5 + static_cast<double>(bits & 0x7fffffu) / 16777216.0;
     const double value = std::ldexp(fraction, static_cast<int>(exponent) - 128);
     return static_cast<float>(negative ? -value : value);

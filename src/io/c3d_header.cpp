@@ -16,7 +16,10 @@ Header read_header(const Bytes& bytes) {
         bytes.fail(0, "expected the parameter section's block number (2 or more), found " +
                           std::to_string(h.parameter_block));
     const std::size_t parameters = (h.parameter_block - 1) * kBlockSize;
-    bytes.require(parameters, 4, "the parameter section header at block " + std::to_string(h.parameter_block));
+    if (parameters + 4 > bytes.size())
+        bytes.fail(0, "the parameter section pointer (block " + std::to_string(h.parameter_block) + ", byte " +
+                          std::to_string(parameters) + ") lies past the end of the file (" +
+                          std::to_string(bytes.size()) + " bytes)");
     h.processor = read_processor(bytes, parameters);
     const Processor p = h.processor;
     h.point_count = bytes.u16(2, p, "the point count");

@@ -1,6 +1,7 @@
 // The C3D parameter section: a chain of group and parameter records, each pointing to the next.
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <map>
 
 #include "huecap/io/c3d.hpp"
@@ -58,7 +59,8 @@ std::size_t Parameter::element_count() const {
 }
 
 long long Parameter::count_value(long long fallback) const {
-    if (numbers.empty()) return fallback;
+    // A float (or fuzzed) value outside any sensible count is no count at all.
+    if (numbers.empty() || !(std::fabs(numbers.front()) < 4.3e9)) return fallback;
     auto v = static_cast<long long>(numbers.front());
     if (type == 2 && v < 0) v += 65536;
     return v;

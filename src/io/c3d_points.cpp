@@ -47,7 +47,9 @@ void decode_all(const Bytes& bytes, const PointLayout& layout, const PointDecodi
         const unsigned char* frame = bytes.at(layout.data_start + f * layout.frame_bytes());
         for (std::size_t m = 0; m < markers; ++m) {
             const Sample s = read_sample<P, Float>(frame + decoding.source_points[m] * point_bytes, layout.scale);
-            if (!s.valid || !std::isfinite(s.x) || !std::isfinite(s.y) || !std::isfinite(s.z)) continue;
+            // Beyond float range (a huge POINT:SCALE) is as unusable as not finite.
+            constexpr double kLimit = 1e30;
+            if (!s.valid || !(std::fabs(s.x) < kLimit && std::fabs(s.y) < kLimit && std::fabs(s.z) < kLimit)) continue;
             if (decoding.zero_is_missing && s.x == 0 && s.y == 0 && s.z == 0) continue;
             const std::size_t i = f * markers + m;
             out.positions[i] = Eigen::Vector3f(static_cast<float>(t[0][0] * s.x + t[0][1] * s.y + t[0][2] * s.z),

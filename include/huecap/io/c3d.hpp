@@ -106,6 +106,7 @@ struct Parameter {
     // The first number, or `fallback` when there is none.
     double number(double fallback) const { return numbers.empty() ? fallback : numbers.front(); }
     // A 16-bit count stored signed by writers that passed 32767: read as unsigned.
+    // `fallback` when there is no number or it is out of any count's range.
     long long count_value(long long fallback) const;
     // Strings joined (a 1-D char parameter), or the first string.
     std::string text() const { return strings.empty() ? std::string() : strings.front(); }
