@@ -53,7 +53,7 @@ TEST(BodyMesh, CapsuleSurroundsTheBoneAtOneRadius) {
     const double length = 0.5;
     BodyMeshOptions o;
     const BodyMesh m = build_body_mesh(one_bone(length), o);
-    // size = 0.5, radius = clamp(0.14 * 0.5, 0.012 * 0.5, 0.035 * 0.5) = 0.0175
+    // size = 0.5, radius = clamp(0.16 * 0.5, 0.02 * 0.5, 0.035 * 0.5) = 0.0175
     const double r = 0.035 * length;
     ASSERT_EQ(m.vertex_count(), 2 + 2 * o.cap_rings * o.segments);
     ASSERT_EQ(m.triangle_count(), 2 * o.segments + 2 * o.segments * (2 * o.cap_rings - 1));

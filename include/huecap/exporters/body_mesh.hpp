@@ -21,8 +21,8 @@ struct BodyMeshOptions {
     BodyMeshStyle style = BodyMeshStyle::Capsule;
     // Radius as a fraction of the bone's length, clamped to [min, max] fractions of the
     // skeleton's rest height, so the body looks alike whatever the length unit.
-    double radius_per_length = 0.14;
-    double min_radius_per_height = 0.012;
+    double radius_per_length = 0.16;
+    double min_radius_per_height = 0.02;
     double max_radius_per_height = 0.035;
     // Bones shorter than this fraction of the rest height (zero-length helper joints) get none.
     double min_length_per_height = 0.001;
