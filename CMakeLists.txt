@@ -59,7 +59,7 @@ huecap_library(huecap_import    src/import  huecap_exporters assimp::assimp)
 set(HUECAP_CLI_LIBS huecap_core huecap_io huecap_colour huecap_detect huecap_stereo huecap_track
     huecap_solve huecap_exporters huecap_import)
 if(HUECAP_BUILD_RENDER)
-  huecap_library(huecap_render  render      huecap_solve huecap_exporters huecap_detect glm::glm PkgConfig::OSMESA ${OpenCV_LIBS})
+  huecap_library(huecap_render  render      huecap_solve huecap_exporters huecap_detect huecap_stereo glm::glm PkgConfig::OSMESA ${OpenCV_LIBS})
   list(APPEND HUECAP_CLI_LIBS huecap_render)
 endif()
 

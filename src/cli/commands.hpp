@@ -7,5 +7,6 @@ namespace huecap::cli {
 
 void add_calibrate_command(CLI::App& app);
 void add_rig_command(CLI::App& app);
+void add_synth_command(CLI::App& app);
 
 }  // namespace huecap::cli

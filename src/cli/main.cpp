@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     // Subcommands (one file each in src/cli/).
     huecap::cli::add_calibrate_command(app);
     huecap::cli::add_rig_command(app);
+    huecap::cli::add_synth_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
