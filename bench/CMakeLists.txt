@@ -1,3 +1,7 @@
 # Benchmarks print figures; they are not tests. Run them with scripts/bench.sh.
 find_package(benchmark QUIET)
 huecap_bench(bench_gltf huecap_exporters huecap_io)
+huecap_bench(bench_solve huecap_solve huecap_io)
+huecap_bench(bench_c3d huecap_exporters huecap_io)
+huecap_bench(bench_text_io huecap_exporters huecap_io)
+huecap_bench(bench_frontend huecap_detect huecap_stereo)

@@ -52,4 +52,26 @@ BoneCalibration calibrate_bone_lengths(const Skeleton& skeleton, const JointTarg
     return c;
 }
 
+int refine_bone_lengths(Skeleton& skeleton, const JointTargets& targets, const Clip& solved) {
+    const int n = skeleton.joint_count();
+    std::vector<std::vector<double>> lengths(n);
+    std::vector<Eigen::Isometry3d> world;
+    for (int f = 0; f < targets.frames && f < solved.frame_count(); ++f) {
+        world_transforms(solved, f, world);
+        for (int j = 1; j < n; ++j) {
+            const int p = skeleton.joints[j].parent;
+            if (!targets.targeted(j) || targets.targeted(p) || !targets.has(f, j)) continue;
+            lengths[j].push_back((targets.at(f, j) - world[p].translation()).norm());
+        }
+    }
+    int changed = 0;
+    for (int j = 1; j < n; ++j) {
+        Joint& joint = skeleton.joints[j];
+        if (lengths[j].empty() || joint.offset.norm() < 1e-9) continue;
+        joint.offset = joint.offset.normalized() * median(lengths[j]);
+        ++changed;
+    }
+    return changed;
+}
+
 }  // namespace huecap

@@ -270,6 +270,7 @@ FrameFit IkSolver::solve(const Eigen::Vector3d* targets, SkeletonPose& pose) {
     for (int it = 0; it < options_.max_iterations && e > options_.cost_tolerance; ++it) {
         build_normal_equations(targets);
         R_base_ = R_;
+        const double e_before = e;
         bool accepted = false;
         double largest = 0;
         for (int attempt = 0; attempt < 6 && !accepted; ++attempt) {
@@ -293,6 +294,7 @@ FrameFit IkSolver::solve(const Eigen::Vector3d* targets, SkeletonPose& pose) {
         }
         fit.iterations = it + 1;
         if (!accepted || largest < options_.step_tolerance) break;
+        if (e_before - e <= options_.relative_decrease * e_before) break;  // converged
     }
     forward(pose);
     fit.cost = e;

@@ -52,14 +52,22 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
     // Bone lengths: from the static trial, or from the take itself.
     out.skeleton = skeleton;
     if (options.calibrate) {
+        JointTargets static_targets;
         if (static_trial) {
             MarkerSequence st = *static_trial;
             if (options.lowpass_hz > 0 && st.rate > 2.5 * options.lowpass_hz) lowpass_markers(st, options.lowpass_hz);
-            const JointTargets static_targets = targets_for(st, set, skeleton.skeleton, nullptr);
-            out.skeleton.skeleton = calibrate_bone_lengths(skeleton.skeleton, static_targets).skeleton;
-        } else {
-            out.skeleton.skeleton = calibrate_bone_lengths(skeleton.skeleton, targets).skeleton;
+            static_targets = targets_for(st, set, skeleton.skeleton, nullptr);
+            fill_target_gaps(static_targets, max_gap);
         }
+        const JointTargets& calibration_targets = static_trial ? static_targets : targets;
+        Skeleton& calibrated = out.skeleton.skeleton;
+        calibrated = calibrate_bone_lengths(skeleton.skeleton, calibration_targets).skeleton;
+        // Bones from joints without targets: measured on a first solve.
+        Clip first;
+        first.skeleton = calibrated;
+        first.resize(calibration_targets.frames);
+        solve_frames(calibration_targets, skeleton.hinges, options.ik, options.threads, first);
+        refine_bone_lengths(calibrated, calibration_targets, first);
     }
     Clip& clip = out.clip;
     clip.skeleton = out.skeleton.skeleton;

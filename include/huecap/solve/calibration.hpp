@@ -6,6 +6,7 @@
 // the rest pose stays a T-pose. Offsets no target reaches take the median scale of all others.
 #include <vector>
 
+#include "huecap/clip.hpp"
 #include "huecap/skeleton.hpp"
 #include "huecap/solve/joint_targets.hpp"
 
@@ -20,5 +21,11 @@ struct BoneCalibration {
 
 // Throws Error when no bone can be measured (no frame sees both ends of any bone).
 BoneCalibration calibrate_bone_lengths(const Skeleton& skeleton, const JointTargets& targets);
+
+// Second pass, after a first solve of the same targets with `skeleton`: a targeted joint whose
+// parent has no target of its own (a clavicle before the shoulder, the lumbar joint before the
+// chest) takes as its bone length the median distance from the parent's solved position to the
+// joint's target, so that the parent's swing can reach the target. Returns the joints changed.
+int refine_bone_lengths(Skeleton& skeleton, const JointTargets& targets, const Clip& solved);
 
 }  // namespace huecap

@@ -52,6 +52,7 @@ struct IkOptions {
     double step_tolerance = 1e-7;      // stop when no increment exceeds this (radians, metres)
     double initial_damping = 1e-4;     // lambda relative to each block's trace
     double cost_tolerance = 1e-14;     // stop when the cost (m^2) falls below this
+    double relative_decrease = 1e-4;   // stop when an iteration lowers the cost by less than this part
 };
 
 struct FrameFit {

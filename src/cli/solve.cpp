@@ -1,0 +1,141 @@
+// huecap solve MARKERS -o OUT.bvh|.glb|.gltf: fits a skeleton to a marker take and writes the
+// animation, bend angles and a fit report.
+#include <cstdio>
+#include <iostream>
+
+#include "commands.hpp"
+#include "huecap/error.hpp"
+#include "huecap/exporters/bvh_writer.hpp"
+#include "huecap/exporters/gltf_writer.hpp"
+#include "huecap/io/read.hpp"
+#include "huecap/solve/solve.hpp"
+
+namespace huecap::cli {
+
+namespace {
+
+struct SolveArgs {
+    std::string markers;
+    std::vector<std::string> outputs;
+    std::string marker_set, skeleton, static_trial, angles, report;
+    double lowpass_hz = 0;
+    double max_gap_seconds = 0.5;
+    int threads = 0;
+    bool keep_lengths = false;
+    bool quiet = false;
+};
+
+// A shipped marker set all of whose required markers the file carries, or "" when none fits.
+std::string detect_marker_set(const MarkerSequence& markers) {
+    for (const auto& name : shipped_marker_sets()) {
+        try {
+            const MarkerSet set = find_marker_set(name);
+            const SkeletonTemplate t = find_skeleton_template(set.default_skeleton);
+            bind_marker_set(set, t.skeleton, markers.names);
+            return name;
+        } catch (const Error&) {
+        }
+    }
+    return "";
+}
+
+void run(const SolveArgs& a) {
+    for (const auto& out : a.outputs) {
+        const std::string ext = lower_extension(out);
+        if (ext != ".bvh" && ext != ".glb" && ext != ".gltf")
+            throw Error(out + ": solve writes .bvh, .glb or .gltf");
+    }
+    const MarkerSequence markers = read_markers(a.markers);
+    if (markers.frame_count() == 0 || markers.marker_count() == 0)
+        throw Error(a.markers + ": no usable frames (the file holds no marker samples)");
+
+    MarkerSet set;
+    SkeletonTemplate skeleton;
+    std::string set_name = a.marker_set;
+    if (set_name.empty() && a.skeleton.empty()) {
+        set_name = detect_marker_set(markers);
+        if (set_name.empty()) {
+            std::string names;
+            for (const auto& n : shipped_marker_sets()) names += (names.empty() ? "" : ", ") + n;
+            throw Error(a.markers + ": no shipped marker set (" + names +
+                        ") finds all its markers in this file; give --markerset FILE.json or --skeleton FILE.bvh "
+                        "(markers named after its joints)");
+        }
+        if (!a.quiet) std::printf("marker set: %s (detected)\n", set_name.c_str());
+    }
+    if (!set_name.empty()) {
+        set = find_marker_set(set_name);
+        const std::string sk = a.skeleton.empty() ? set.default_skeleton : a.skeleton;
+        if (sk.empty()) throw Error("marker set " + set.name + " names no skeleton: give --skeleton");
+        skeleton = find_skeleton_template(sk);
+    } else {
+        skeleton = find_skeleton_template(a.skeleton);
+        set = marker_set_from_joint_names(skeleton.skeleton, markers.names);
+        if (!a.quiet)
+            std::printf("markers matched to %zu of %d joints of %s by name\n", set.joints.size(),
+                        skeleton.skeleton.joint_count(), skeleton.name.c_str());
+    }
+    MarkerSequence static_markers;
+    if (!a.static_trial.empty()) static_markers = read_markers(a.static_trial);
+
+    SolveOptions options;
+    options.lowpass_hz = a.lowpass_hz;
+    options.max_gap_seconds = a.max_gap_seconds;
+    options.threads = a.threads;
+    options.calibrate = !a.keep_lengths;
+    SolveResult result = solve_markers(markers, set, skeleton, options, a.static_trial.empty() ? nullptr : &static_markers);
+    result.report.markers_file = a.markers;
+
+    for (const auto& out : a.outputs) {
+        if (lower_extension(out) == ".bvh") {
+            write_bvh(result.clip, out);
+        } else {
+            write_gltf(result.clip, out);
+        }
+        if (!a.quiet) std::printf("wrote %s\n", out.c_str());
+    }
+    if (!a.angles.empty()) {
+        write_bend_angles_csv(result.angles, result.clip.rate, result.clip.first_frame, a.angles);
+        if (!a.quiet) std::printf("wrote %s (%zu bend angles)\n", a.angles.c_str(), result.angles.names.size());
+    }
+    if (!a.report.empty()) {
+        write_fit_report(result.report, a.report);
+        if (!a.quiet) std::printf("wrote %s\n", a.report.c_str());
+    }
+    if (!a.quiet) std::printf("%s", fit_report_summary(result.report).c_str());
+}
+
+}  // namespace
+
+void add_solve_command(CLI::App& app) {
+    auto args = std::make_shared<SolveArgs>();
+    CLI::App* cmd = app.add_subcommand(
+        "solve",
+        "Fit a skeleton to a marker take (C3D, TRC, CSV) and write its animation.\n"
+        "Joint centres come from the marker set (skeletons/*.json: paper15, cmu41, plugin-gait,\n"
+        "opensim-gait2392, or your own); bone lengths are calibrated from the take (or --calibrate);\n"
+        "each frame is solved by inverse kinematics. Writes BVH / glTF / GLB, bend angles as CSV\n"
+        "and a fit report (residuals per marker, gaps, bone lengths).");
+    cmd->add_option("markers", args->markers, "Marker file: .c3d, .trc or .csv")->required()->check(CLI::ExistingFile);
+    cmd->add_option("-o,--output", args->outputs, "Output animation: .bvh, .glb or .gltf (several allowed)")->required();
+    cmd->add_option("--markerset", args->marker_set,
+                    "Marker set name (skeletons/NAME.json) or file; detected from the marker names when omitted");
+    cmd->add_option("--skeleton", args->skeleton,
+                    "Skeleton template name (skeletons/NAME.skeleton.json), file, or a .bvh whose joints the "
+                    "markers are named after (then no --markerset is needed)");
+    cmd->add_option("--calibrate", args->static_trial, "Static trial to take the bone lengths from")
+        ->check(CLI::ExistingFile);
+    cmd->add_flag("--keep-lengths", args->keep_lengths, "Keep the template's bone lengths (no calibration)");
+    cmd->add_option("--angles", args->angles, "Write bend angles (degrees) and root position per frame as CSV");
+    cmd->add_option("--report", args->report, "Write the fit report as JSON");
+    cmd->add_option("--lowpass", args->lowpass_hz, "Zero-phase Butterworth low-pass cutoff on the markers, Hz (0: off)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--max-gap", args->max_gap_seconds, "Longest marker gap to interpolate, seconds")
+        ->capture_default_str()
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--threads", args->threads, "Solver threads (0: all)")->capture_default_str()->check(CLI::NonNegativeNumber);
+    cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
+    cmd->callback([args] { run(*args); });
+}
+
+}  // namespace huecap::cli
