@@ -237,6 +237,17 @@ void parse_motion_line(std::string_view line, std::size_t count, double* values,
                              std::to_string(count) + " channel values, found " + std::to_string(n));
 }
 
+// q * (c, s * e_axis): the product with a rotation about one axis, written out (half the
+// multiplications of a general product; this is the inner loop of reading motion).
+Eigen::Quaterniond times_axis_rotation(const Eigen::Quaterniond& q, int axis, double c, double s) {
+    const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
+    switch (axis) {
+        case 0: return {c * w - s * x, c * x + s * w, c * y + s * z, c * z - s * y};
+        case 1: return {c * w - s * y, c * x - s * z, c * y + s * w, c * z + s * x};
+        default: return {c * w - s * z, c * x + s * y, c * y - s * x, c * z + s * w};
+    }
+}
+
 // Channel values of one frame -> local translations and rotations.
 void apply_frame(const Skeleton& skel, const double* values, double scale, Eigen::Vector3d* translations,
                  Eigen::Quaterniond* rotations) {
@@ -252,13 +263,11 @@ void apply_frame(const Skeleton& skel, const double* values, double scale, Eigen
                 t[axis] = v * scale;
             } else {
                 const double half = v * (M_PI / 360.0);
-                Eigen::Quaterniond r(std::cos(half), 0, 0, 0);
-                r.vec()[axis] = std::sin(half);
-                q = q * r;
+                q = times_axis_rotation(q, axis, std::cos(half), std::sin(half));
             }
         }
         translations[j] = t;
-        rotations[j] = q.normalized();
+        rotations[j] = q;  // a product of unit quaternions: unit to rounding
     }
 }
 

@@ -38,7 +38,7 @@ Clip read_motion(const std::filesystem::path& path) { return read_motion(path, M
 Clip read_motion(const std::filesystem::path& path, const MotionReadOptions& options) {
     if (is_builtin_motion_spec(path.string())) return builtin_motion_from_spec(path.string());
     if (lower_extension(path) == ".bvh") return read_bvh(path, BvhReadOptions{options.scale});
-    throw Error(path.string() + ": not a motion file huecap reads (expected .bvh)");
+    throw Error(path.string() + ": not a file huecap reads (motion: .bvh; markers: .c3d, .trc, .csv)");
 }
 
 }  // namespace huecap

@@ -37,4 +37,12 @@ std::string_view canonical_unit_name(std::string_view name) {
     return {};
 }
 
+std::string_view guess_body_unit(double height) {
+    for (std::string_view unit : {"m", "cm", "mm", "cmu", "in"}) {
+        const double metres = height * *metres_per_unit(unit);
+        if (metres >= 0.9 && metres <= 2.3) return unit;
+    }
+    return {};
+}
+
 }  // namespace huecap

@@ -14,4 +14,9 @@ std::optional<double> metres_per_unit(std::string_view name);
 // The canonical short name ("m", "cm", "mm", "in", "cmu") or empty when unknown.
 std::string_view canonical_unit_name(std::string_view name);
 
+// For files that name no unit (BVH): the unit in which a standing body whose joints span
+// `height` file units (toes to head joint) is between 0.9 and 2.3 m tall, trying m, cm, mm,
+// cmu and in, in that order; empty when none fits. A hint for the user, never applied silently.
+std::string_view guess_body_unit(double height);
+
 }  // namespace huecap

@@ -1,0 +1,40 @@
+#pragma once
+// Input options shared by `huecap info` and `huecap convert`: how marker files (C3D) and motion
+// files (BVH, which name no unit) are read, and reading either kind by its name.
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "huecap/clip.hpp"
+#include "huecap/io/read.hpp"
+#include "huecap/marker_sequence.hpp"
+
+namespace huecap::cli {
+
+struct InputOptions {
+    double input_scale = 0;   // metres per BVH unit; 0 when not given
+    std::string input_units;  // m, cm, mm, in, cmu; empty when not given
+    bool zero_is_missing = false;
+    bool keep_non_markers = false;
+    bool keep_prefixes = false;
+
+    // The unit BVH lengths are read in: the --input-units name, "x<scale>" or "" when neither.
+    std::string motion_units() const;
+};
+
+void add_input_options(CLI::App& command, InputOptions& options);
+
+struct LoadedInput {
+    bool is_markers = false;
+    MarkerSequence markers;
+    Clip clip;
+    std::vector<std::string> warnings;  // what the reader assumed or repaired
+};
+
+// Markers for .c3d/.trc/.csv, a motion for anything else (read_motion decides). Throws Error
+// when an option does not fit the input (--input-scale for a marker file, C3D options for a
+// BVH file) or the file is unreadable.
+LoadedInput load_input(const std::string& path, const InputOptions& options);
+
+}  // namespace huecap::cli
