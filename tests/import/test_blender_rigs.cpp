@@ -5,11 +5,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <set>
 
 #include "blender_rigs.hpp"
 #include "huecap/clip.hpp"
 #include "huecap/import/animation.hpp"
+#include "huecap/error.hpp"
 #include "huecap/import/character.hpp"
 
 namespace fs = std::filesystem;
@@ -187,6 +190,31 @@ TEST(BlenderRigs, CharacterMeshesKeepWeightsColoursAndShape) {
             for (const auto& p : m.positions) lo = std::min(lo, p.y()), hi = std::max(hi, p.y());
         EXPECT_NEAR(hi, 1.76f, 0.06f);
         EXPECT_NEAR(lo, 0.0f, 0.04f);
+    }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(BlenderRigs, TruncatedRealFilesFailWithAssimpsReason) {
+    REQUIRE_RIGS(dir);
+    const auto scratch = huecap::test::scratch_dir("import_truncated");
+    for (const char* name : {"character.fbx", "character.glb", "motion.fbx"}) {
+        std::ifstream in(dir / name, std::ios::binary);
+        std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        for (double keep : {0.5, 0.9}) {
+            const fs::path cut = scratch / (std::to_string(static_cast<int>(keep * 100)) + "_" + name);
+            std::ofstream(cut, std::ios::binary) << bytes.substr(0, static_cast<std::size_t>(keep * bytes.size()));
+            try {
+                huecap::import_character(cut);
+                ADD_FAILURE() << cut << " was read";
+            } catch (const huecap::Error& e) {
+                const std::string m = e.what();
+                EXPECT_NE(m.find(cut.string() + ": assimp cannot read it: "), std::string::npos) << m;
+                std::cout << m << "\n";
+            }
+        }
     }
 }
 
