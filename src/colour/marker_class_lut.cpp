@@ -1,5 +1,7 @@
 #include "huecap/colour/marker_class_lut.hpp"
 
+#include "huecap/error.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -47,6 +49,7 @@ MarkerClassLut::MarkerClassLut(std::vector<MarkerColourClass> classes, const Col
                                bool with_wavelength_codes, unsigned threads)
     : classes_(std::move(classes)), model_(model), class_(std::size_t(1) << 24, kNoClass), class_of_code_(256, kNoClass) {
     validate_marker_colours(classes_);
+    if (classes_.size() >= kMixedCell) throw Error("marker colours: at most 250 classes");
     if (with_wavelength_codes) code_.assign(std::size_t(1) << 24, kNoWavelength);
     const PixelColourAnalyser analyser(model_);
 
@@ -118,6 +121,24 @@ MarkerClassLut::MarkerClassLut(std::vector<MarkerColourClass> classes, const Col
             least_code[0][m] = std::min(least_code[0][m], least_code[w][m]);
         }
     marker_bound_ = fit_chroma_bound(least[0]);
+
+    coarse_.assign(std::size_t(1) << 15, kMixedCell);
+    for (int cr = 0; cr < 32; ++cr)
+        for (int cg = 0; cg < 32; ++cg)
+            for (int cb = 0; cb < 32; ++cb) {
+                const std::uint8_t first = class_[index(cr << 3, cg << 3, cb << 3)];
+                bool uniform = true;
+                for (int r = cr << 3; r < (cr + 1) << 3 && uniform; ++r)
+                    for (int g = cg << 3; g < (cg + 1) << 3 && uniform; ++g) {
+                        const std::uint8_t* row = &class_[index(r, g, 0)];
+                        for (int b = cb << 3; b < (cb + 1) << 3; ++b)
+                            if (row[b] != first) {
+                                uniform = false;
+                                break;
+                            }
+                    }
+                if (uniform) coarse_[cb | cg << 5 | cr << 10] = first;
+            }
     code_bound_ = fit_chroma_bound(least_code[0]);
 }
 

@@ -66,7 +66,7 @@ inline void scan_row(const std::uint8_t* row, int width, const MarkerClassLut::C
 }
 
 // Appends one row's runs.
-void row_runs(const std::uint8_t* row, int width, int y, const std::uint8_t* table,
+void row_runs(const std::uint8_t* row, int width, int y, const std::uint8_t* coarse, const std::uint8_t* table,
               const MarkerClassLut::ChromaBound& bound, std::vector<ClassRun>& runs) {
     int open_class = MarkerClassLut::kNoClass, open_x = 0;
     auto close = [&](int x) {
@@ -75,7 +75,9 @@ void row_runs(const std::uint8_t* row, int width, int y, const std::uint8_t* tab
     scan_row(
         row, width, bound,
         [&](int x) {
-            const int c = table[bgr_index(row + 3 * x)];
+            const std::uint8_t* p = row + 3 * x;
+            int c = coarse[(p[0] >> 3) | (p[1] >> 3) << 5 | (p[2] >> 3) << 10];
+            if (c == MarkerClassLut::kMixedCell) c = table[bgr_index(p)];
             if (c == open_class) return;
             close(x);
             open_class = c;
@@ -98,7 +100,7 @@ void extract_class_runs(const cv::Mat& bgr, const MarkerClassLut& lut, int row_b
     const std::uint8_t* table = lut.class_table();
     for (int y = row_begin; y < row_end; ++y) {
         row_first_run.push_back(static_cast<int>(runs.size()));
-        row_runs(bgr.ptr<std::uint8_t>(y), bgr.cols, y, table, lut.marker_chroma_bound(), runs);
+        row_runs(bgr.ptr<std::uint8_t>(y), bgr.cols, y, lut.coarse_class_table(), table, lut.marker_chroma_bound(), runs);
     }
     row_first_run.push_back(static_cast<int>(runs.size()));
 }

@@ -145,248 +145,221 @@ bool MarkerDetector::measure(const cv::Mat& bgr, const Component& c, Blob& blob)
     const int margin = fringe + 2;  // the fringe, then two rings of background
     const int wx0 = std::max(0, c.x0 - margin), wx1 = std::min(bgr.cols - 1, c.x1 + margin);
     const int wy0 = std::max(0, c.y0 - margin), wy1 = std::min(bgr.rows - 1, c.y1 + margin);
-    const int w = wx1 - wx0 + 1, h = wy1 - wy0 + 1;
-    const auto at = [w](int x, int y) { return y * w + x; };
-    const auto pixel = [&](int lx, int ly) { return bgr.ptr<std::uint8_t>(wy0 + ly) + 3 * (wx0 + lx); };
+    const int w = wx1 - wx0 + 1, h = wy1 - wy0 + 1, n = w * h;
+    const auto pixel = [&](int i) { return bgr.ptr<std::uint8_t>(wy0 + i / w) + 3 * (wx0 + i % w); };
+    const MarkerClassLut& lut = *lut_;
+    const auto class_at = [&](const std::uint8_t* p) { return lut.fast_class_of(p[2], p[1], p[0]); };
+    // Unmixing works in an opponent-colour plane that drops brightness: q = (R - G, (R + G) / 2 - B).
+    // Neutral surfaces of any brightness (grey body, shadows, background) all sit near q = 0, so
+    // a marker's coverage is measured against them without modelling their shading.
+    const auto chroma_plane = [](const std::uint8_t* p) {  // p is B, G, R
+        return Eigen::Vector2f(float(p[2]) - float(p[1]), 0.5f * (float(p[2]) + float(p[1])) - float(p[0]));
+    };
 
-    // 1 = in the blob, 2 = deep interior (all 8 neighbours in the blob too: fully covered).
-    local_mask_.assign(static_cast<size_t>(w) * h, 0);
+    // 1 = in the blob; chessboard distance to the blob (two-pass chamfer, exact for this metric).
+    local_mask_.assign(static_cast<size_t>(n), 0);
     for (int k = 0; k < c.run_count; ++k) {
         const ClassRun& run = runs_[runs_by_component_[c.first_run + k]];
-        std::fill_n(local_mask_.begin() + at(run.x0 - wx0, run.y - wy0), run.x1 - run.x0, std::uint8_t{1});
+        std::fill_n(local_mask_.begin() + (run.y - wy0) * w + (run.x0 - wx0), run.x1 - run.x0, std::uint8_t{1});
     }
-    bool any_deep = false;
-    for (int y = 1; y + 1 < h; ++y)
-        for (int x = 1; x + 1 < w; ++x) {
-            if (!local_mask_[at(x, y)]) continue;
-            bool deep = true;
-            for (int dy = -1; dy <= 1 && deep; ++dy)
-                for (int dx = -1; dx <= 1; ++dx)
-                    if (!local_mask_[at(x + dx, y + dy)]) {
-                        deep = false;
-                        break;
-                    }
-            if (deep) {
-                local_mask_[at(x, y)] = 2;
-                any_deep = true;
-            }
-        }
-
-    // Unmixing works in an opponent-colour plane that drops brightness: q = (R - G, (R + G) / 2 - B).
-    // Neutral surfaces of any brightness (grey body, shadows, background) all sit near q = 0, so a
-    // marker's coverage is measured against them without modelling their shading.
-    const auto chroma_plane = [](const std::uint8_t* p) {  // p is B, G, R
-        return Eigen::Vector2d(double(p[2]) - p[1], 0.5 * (double(p[2]) + p[1]) - p[0]);
+    local_distance_.resize(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) local_distance_[i] = local_mask_[i] ? 0 : 255;
+    const auto relax = [&](int i, int j) {
+        if (local_distance_[j] + 1 < local_distance_[i]) local_distance_[i] = static_cast<std::uint8_t>(local_distance_[j] + 1);
     };
-    const std::uint8_t* table = lut_->class_table();
-    const auto class_at = [&](const std::uint8_t* p) {
-        return table[std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16];
-    };
-    // Chessboard distance to the blob (two-pass chamfer, exact for this metric).
-    local_distance_.assign(static_cast<size_t>(w) * h, 255);
-    for (int i = 0; i < w * h; ++i)
-        if (local_mask_[i]) local_distance_[i] = 0;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            int d = local_distance_[at(x, y)];
-            if (x > 0) d = std::min(d, local_distance_[at(x - 1, y)] + 1);
+            const int i = y * w + x;
+            if (x > 0) relax(i, i - 1);
             if (y > 0) {
-                d = std::min(d, local_distance_[at(x, y - 1)] + 1);
-                if (x > 0) d = std::min(d, local_distance_[at(x - 1, y - 1)] + 1);
-                if (x + 1 < w) d = std::min(d, local_distance_[at(x + 1, y - 1)] + 1);
+                relax(i, i - w);
+                if (x > 0) relax(i, i - w - 1);
+                if (x + 1 < w) relax(i, i - w + 1);
             }
-            local_distance_[at(x, y)] = static_cast<std::uint8_t>(std::min(d, 255));
         }
     for (int y = h - 1; y >= 0; --y)
         for (int x = w - 1; x >= 0; --x) {
-            int d = local_distance_[at(x, y)];
-            if (x + 1 < w) d = std::min(d, local_distance_[at(x + 1, y)] + 1);
+            const int i = y * w + x;
+            if (x + 1 < w) relax(i, i + 1);
             if (y + 1 < h) {
-                d = std::min(d, local_distance_[at(x, y + 1)] + 1);
-                if (x + 1 < w) d = std::min(d, local_distance_[at(x + 1, y + 1)] + 1);
-                if (x > 0) d = std::min(d, local_distance_[at(x - 1, y + 1)] + 1);
+                relax(i, i + w);
+                if (x + 1 < w) relax(i, i + w + 1);
+                if (x > 0) relax(i, i + w - 1);
             }
-            local_distance_[at(x, y)] = static_cast<std::uint8_t>(d);
         }
-    // The background ring: pixels just beyond the fringe that no class claims.
+    // Deep interior (2): blob pixels whose 8 neighbours are all in the blob, i.e. fully covered.
+    // The fringe list: every other pixel within `fringe` of the blob, weighed by its coverage.
+    fringe_list_.clear();
     ring_.clear();
+    long deep = 0;
+    double sw = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+    const auto add = [&](int i, double weight) {
+        const double gx = wx0 + i % w, gy = wy0 + i / w;
+        sw += weight;
+        sx += weight * gx;
+        sy += weight * gy;
+        sxx += weight * gx * gx;
+        syy += weight * gy * gy;
+        sxy += weight * gx * gy;
+    };
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const int d = local_distance_[at(x, y)];
-            if (d <= fringe || d > fringe + 2) continue;
-            const std::uint8_t* p = pixel(x, y);
-            if (class_at(p) != MarkerClassLut::kNoClass) continue;
-            const Eigen::Vector2d q = chroma_plane(p);
-            ring_.push_back({double(x), double(y), q.x(), q.y(), 1.0});
+            const int i = y * w + x;
+            const int d = local_distance_[i];
+            if (d == 0 && x > 0 && y > 0 && x + 1 < w && y + 1 < h && local_mask_[i - 1] && local_mask_[i + 1] &&
+                local_mask_[i - w - 1] && local_mask_[i - w] && local_mask_[i - w + 1] && local_mask_[i + w - 1] &&
+                local_mask_[i + w] && local_mask_[i + w + 1]) {
+                local_mask_[i] = 2;
+                ++deep;
+                add(i, 1.0);
+            } else if (d <= fringe) {
+                fringe_list_.push_back(i);
+            } else if (d <= fringe + 2 && class_at(pixel(i)) == MarkerClassLut::kNoClass) {
+                const Eigen::Vector2f q = chroma_plane(pixel(i));
+                ring_.push_back({float(x), float(y), q.x(), q.y()});
+            }
         }
+
     // Local background: per direction from the blob (angular bins around the mask's centre) the
     // mean of the ring pixels there, so a background that changes around the marker (a gradient,
-    // a body's edge, a neighbouring object) is taken from the side each fringe pixel is on. The
-    // ring's noise is its median distance from its per-channel median.
+    // a body's edge, a neighbouring object) is taken from the side each fringe pixel is on; and
+    // the ring's per-channel median with its noise (mean distance from that median).
     const bool unmix = fringe > 0 && ring_.size() >= 8;
-    double noise_level = 0.0;
-    const double mcx = c.x0 - wx0 + 0.5 * (c.x1 - c.x0), mcy = c.y0 - wy0 + 0.5 * (c.y1 - c.y0);
+    const float mcx = c.x0 - wx0 + 0.5f * (c.x1 - c.x0), mcy = c.y0 - wy0 + 0.5f * (c.y1 - c.y0);
     const int bins = std::clamp(static_cast<int>(ring_.size() / 3), 8, 64);
-    bin_q_.assign(static_cast<size_t>(bins), Eigen::Vector3d::Zero());
-    const auto bin_of = [&](double x, double y) {
-        const double a = std::atan2(y - mcy, x - mcx);
-        return std::clamp(static_cast<int>((a + kPi) / (2 * kPi) * bins), 0, bins - 1);
+    const auto bin_of = [&](float x, float y) {
+        // A pseudo-angle in [0, 4) that grows monotonically with the true one: no atan2.
+        const float dx = x - mcx, dy = y - mcy, s = std::abs(dx) + std::abs(dy);
+        if (s == 0.0f) return 0;
+        const float a = dy >= 0 ? (dx >= 0 ? dy / s : 1.0f - dx / s) : (dx < 0 ? 2.0f - dy / s : 3.0f + dx / s);
+        return std::min(bins - 1, static_cast<int>(a * 0.25f * bins));
     };
-    Eigen::Vector2d median = Eigen::Vector2d::Zero();
+    Eigen::Vector2f median = Eigen::Vector2f::Zero();
+    float noise_level = 0.0f;
+    bin_q_.assign(static_cast<size_t>(bins), Eigen::Vector3f::Zero());
     if (unmix) {
         for (int k = 0; k < 2; ++k) {
-            residual_.clear();
-            for (const auto& r : ring_) residual_.push_back(r[2 + k]);
-            std::nth_element(residual_.begin(), residual_.begin() + static_cast<long>(residual_.size() / 2), residual_.end());
-            median[k] = residual_[residual_.size() / 2];
+            scratch_.clear();
+            for (const auto& r : ring_) scratch_.push_back(r[2 + k]);
+            std::nth_element(scratch_.begin(), scratch_.begin() + static_cast<long>(scratch_.size() / 2), scratch_.end());
+            median[k] = scratch_[scratch_.size() / 2];
         }
-        residual_.clear();
-        for (const auto& r : ring_) residual_.push_back(std::hypot(r[2] - median.x(), r[3] - median.y()));
-        sorted_residual_.assign(residual_.begin(), residual_.end());
-        std::nth_element(sorted_residual_.begin(), sorted_residual_.begin() + static_cast<long>(sorted_residual_.size() / 2),
-                         sorted_residual_.end());
-        noise_level = sorted_residual_[sorted_residual_.size() / 2];
-        for (size_t i = 0; i < ring_.size(); ++i) {
-            Eigen::Vector3d& b = bin_q_[bin_of(ring_[i][0], ring_[i][1])];
-            b += Eigen::Vector3d(ring_[i][2], ring_[i][3], 1.0);
+        for (const auto& r : ring_) {
+            noise_level += std::abs(r[2] - median.x()) + std::abs(r[3] - median.y());
+            bin_q_[bin_of(r[0], r[1])] += Eigen::Vector3f(r[2], r[3], 1.0f);
         }
-        // Empty bins borrow from the nearest filled ones; with none at all, the median.
+        noise_level /= static_cast<float>(ring_.size());
+        // Empty bins borrow from the nearest filled neighbour (z counts the hops + 1 once filled).
         int filled = 0;
         for (auto& b : bin_q_)
             if (b.z() > 0) {
-                b /= b.z();
+                b = Eigen::Vector3f(b.x() / b.z(), b.y() / b.z(), 1.0f);
                 ++filled;
             }
-        if (filled == 0)
-            for (auto& b : bin_q_) b = Eigen::Vector3d(median.x(), median.y(), 1.0);
-        for (int step = 0; step < bins && filled < bins; ++step) {
+        for (int step = 1; filled < bins && step <= bins; ++step)
             for (int i = 0; i < bins; ++i) {
                 if (bin_q_[i].z() > 0) continue;
-                const Eigen::Vector3d& l = bin_q_[(i + bins - 1) % bins];
-                const Eigen::Vector3d& r = bin_q_[(i + 1) % bins];
-                if (l.z() > 0 && l.z() <= step + 1) bin_q_[i] = Eigen::Vector3d(l.x(), l.y(), step + 2);
-                else if (r.z() > 0 && r.z() <= step + 1) bin_q_[i] = Eigen::Vector3d(r.x(), r.y(), step + 2);
-                if (bin_q_[i].z() > 0) ++filled;
-            }
-        }
-    }
-    const auto background_at = [&](int x, int y) {
-        const Eigen::Vector3d& b = bin_q_[bin_of(x, y)];
-        return Eigen::Vector2d(b.x(), b.y());
-    };
-
-    // Reference marker colour per pixel: the deep interior's own colour, spread outwards one
-    // ring per pass as the mean of already known neighbours. Also the blob's mean colour.
-    local_ref_.assign(static_cast<size_t>(w) * h * 2, 0.0f);
-    local_known_.assign(static_cast<size_t>(w) * h, 0);
-    Eigen::Vector2d contrast_sum = Eigen::Vector2d::Zero();
-    long contrast_n = 0;
-    for (int i = 0; i < w * h; ++i) {
-        if (!local_mask_[i]) continue;
-        contrast_sum += chroma_plane(pixel(i % w, i / w)) - background_at(i % w, i / w);
-        ++contrast_n;
-    }
-    // A blob must stand out from its surroundings by more than their noise.
-    if (unmix && contrast_sum.norm() / std::max(1L, contrast_n) < std::max(options_.min_contrast, 2.5 * noise_level))
-        return false;
-    if (unmix) {
-        if (any_deep) {
-            for (int i = 0; i < w * h; ++i)
-                if (local_mask_[i] == 2) {
-                    const Eigen::Vector2d q = chroma_plane(pixel(i % w, i / w));
-                    local_ref_[2 * i] = static_cast<float>(q.x());
-                    local_ref_[2 * i + 1] = static_cast<float>(q.y());
-                    local_known_[i] = 1;
-                }
-            for (int pass = 1; pass <= fringe + 2; ++pass) {
-                for (int y = 0; y < h; ++y)
-                    for (int x = 0; x < w; ++x) {
-                        if (local_known_[at(x, y)]) continue;
-                        float sum[2] = {0, 0};
-                        int n = 0;
-                        for (int dy = -1; dy <= 1; ++dy)
-                            for (int dx = -1; dx <= 1; ++dx) {
-                                const int nx = x + dx, ny = y + dy;
-                                if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-                                const std::uint8_t k = local_known_[at(nx, ny)];
-                                if (k == 0 || k > pass) continue;
-                                sum[0] += local_ref_[2 * at(nx, ny)];
-                                sum[1] += local_ref_[2 * at(nx, ny) + 1];
-                                ++n;
-                            }
-                        if (n == 0) continue;
-                        local_ref_[2 * at(x, y)] = sum[0] / n;
-                        local_ref_[2 * at(x, y) + 1] = sum[1] / n;
-                        local_known_[at(x, y)] = static_cast<std::uint8_t>(pass + 1);
+                for (const int j : {(i + bins - 1) % bins, (i + 1) % bins})
+                    if (bin_q_[j].z() > 0 && bin_q_[j].z() <= step) {
+                        bin_q_[i] = Eigen::Vector3f(bin_q_[j].x(), bin_q_[j].y(), float(step + 1));
+                        ++filled;
+                        break;
                     }
             }
+    }
+
+    // A blob must stand out from its surroundings by more than their noise (a "blob" of noise on a
+    // surface of nearly the class's hue does not).
+    if (unmix) {
+        Eigen::Vector2f contrast = Eigen::Vector2f::Zero();
+        long count = 0;
+        for (int i = 0; i < n; ++i) {
+            if (!local_mask_[i]) continue;
+            const Eigen::Vector3f& b = bin_q_[bin_of(float(i % w), float(i / w))];
+            contrast += chroma_plane(pixel(i)) - Eigen::Vector2f(b.x(), b.y());
+            ++count;
+        }
+        if (contrast.norm() / static_cast<float>(count) < std::max(float(options_.min_contrast), 2.0f * noise_level))
+            return false;
+    }
+
+    // Reference marker colour per fringe pixel: spread outwards from the deep interior one ring
+    // per pass as the mean of already known neighbours. Too small for a deep pixel: the blob pixel
+    // farthest from the background stands for all.
+    local_ref_.resize(static_cast<size_t>(n));
+    local_known_.assign(static_cast<size_t>(n), 0);
+    if (unmix) {
+        if (deep > 0) {
+            for (int i = 0; i < n; ++i)
+                if (local_mask_[i] == 2) {
+                    local_ref_[i] = chroma_plane(pixel(i));
+                    local_known_[i] = 1;
+                }
+            for (int pass = 1; pass <= fringe + 2; ++pass)
+                for (const int i : fringe_list_) {
+                    if (local_known_[i]) continue;
+                    const int x = i % w, y = i / w;
+                    Eigen::Vector2f sum = Eigen::Vector2f::Zero();
+                    int known = 0;
+                    for (int dy = -1; dy <= 1; ++dy)
+                        for (int dx = -1; dx <= 1; ++dx) {
+                            const int nx = x + dx, ny = y + dy;
+                            if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+                            const int j = ny * w + nx;
+                            if (local_known_[j] == 0 || local_known_[j] > pass) continue;
+                            sum += local_ref_[j];
+                            ++known;
+                        }
+                    if (known == 0) continue;
+                    local_ref_[i] = sum / float(known);
+                    local_known_[i] = static_cast<std::uint8_t>(pass + 1);
+                }
         } else {
-            // Too small for a fully covered pixel: the blob pixel farthest from the background.
-            double best = -1.0;
-            Eigen::Vector2d ref = Eigen::Vector2d::Zero();
-            for (int i = 0; i < w * h; ++i) {
+            float best = -1.0f;
+            Eigen::Vector2f ref = Eigen::Vector2f::Zero();
+            for (int i = 0; i < n; ++i) {
                 if (!local_mask_[i]) continue;
-                const Eigen::Vector2d q = chroma_plane(pixel(i % w, i / w));
-                const double d = (q - background_at(i % w, i / w)).squaredNorm();
+                const Eigen::Vector2f q = chroma_plane(pixel(i));
+                const float d = (q - median).squaredNorm();
                 if (d > best) {
                     best = d;
                     ref = q;
                 }
             }
-            for (int i = 0; i < w * h; ++i) {
-                local_ref_[2 * i] = static_cast<float>(ref.x());
-                local_ref_[2 * i + 1] = static_cast<float>(ref.y());
+            for (const int i : fringe_list_) {
+                local_ref_[i] = ref;
                 local_known_[i] = 1;
             }
         }
     }
 
-    // Weigh every pixel within `fringe` of the blob by its unmixed coverage.
-    double sw = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const std::uint8_t m = local_mask_[at(x, y)];
-            double weight = 0.0;
-            if (m == 2) {
-                weight = 1.0;
-            } else if (!unmix) {
-                weight = m ? 1.0 : 0.0;
-            } else {
-                if (local_distance_[at(x, y)] > fringe) continue;
-                const std::uint8_t* p = pixel(x, y);
-                if (!m && class_at(p) != MarkerClassLut::kNoClass) continue;  // another marker
-                if (!local_known_[at(x, y)]) {
-                    weight = m ? 1.0 : 0.0;
-                } else {
-                    // Unmix against the background on this side, or the ring's median where that
-                    // explains the pixel better (an object near the marker but not touching it).
-                    const Eigen::Vector2d q = chroma_plane(p);
-                    const Eigen::Vector2d ref(local_ref_[2 * at(x, y)], local_ref_[2 * at(x, y) + 1]);
-                    double best_residual = 1e300;
-                    weight = m ? 1.0 : 0.0;
-                    for (const Eigen::Vector2d& b : {background_at(x, y), median}) {
-                        const Eigen::Vector2d e = ref - b;
-                        const double den = e.squaredNorm();
-                        if (den <= 1.0) continue;
-                        const double a = (q - b).dot(e) / den;
-                        const double residual = (q - b - a * e).squaredNorm();
-                        if (residual < best_residual) {
-                            best_residual = residual;
-                            weight = std::clamp(a, 0.0, 1.0);
-                        }
-                    }
+    // Weigh the fringe by unmixed coverage: against the background on the pixel's side, or the
+    // ring's median where that explains the pixel better (an object near the marker, not touching).
+    for (const int i : fringe_list_) {
+        const bool in_blob = local_mask_[i] != 0;
+        const std::uint8_t* p = pixel(i);
+        if (!in_blob && class_at(p) != MarkerClassLut::kNoClass) continue;  // another marker
+        double weight = in_blob ? 1.0 : 0.0;
+        if (unmix && local_known_[i]) {
+            const Eigen::Vector2f q = chroma_plane(p);
+            const Eigen::Vector3f& side = bin_q_[bin_of(float(i % w), float(i / w))];
+            float best_residual = 1e30f;
+            for (const Eigen::Vector2f& b : {Eigen::Vector2f(side.x(), side.y()), median}) {
+                const Eigen::Vector2f e = local_ref_[i] - b;
+                const float den = e.squaredNorm();
+                if (den <= 1.0f) continue;
+                const float a = (q - b).dot(e) / den;
+                const float residual = (q - b - a * e).squaredNorm();
+                if (residual < best_residual) {
+                    best_residual = residual;
+                    weight = std::clamp(a, 0.0f, 1.0f);
                 }
             }
-            if (weight <= 0.0) continue;
-            const double gx = wx0 + x, gy = wy0 + y;
-            sw += weight;
-            sx += weight * gx;
-            sy += weight * gy;
-            sxx += weight * gx * gx;
-            syy += weight * gy * gy;
-            sxy += weight * gx * gy;
         }
+        if (weight > 0.0) add(i, weight);
+    }
     if (!(sw > 0.0)) return false;
+
     const double cx = sx / sw, cy = sy / sw;
     // Second moments of the coverage (+1/12 per axis: a pixel is a unit square, not a point).
     const double vxx = sxx / sw - cx * cx + 1.0 / 12, vyy = syy / sw - cy * cy + 1.0 / 12, vxy = sxy / sw - cx * cy;

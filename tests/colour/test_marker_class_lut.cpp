@@ -42,6 +42,7 @@ TEST(MarkerClassLut, AgreesWithDirectComputationForEveryTriple) {
                     const std::uint8_t expected = k < 0 ? MarkerClassLut::kNoClass : static_cast<std::uint8_t>(k);
                     const std::uint8_t got = lut.class_of(r, g, b);
                     mismatched_classes += got != expected;
+                    mismatched_classes += lut.fast_class_of(r, g, b) != expected;
                     // Coded: accepted by a class, or a saturated hue whose bin no class claims.
                     const bool saturated = c.hue.purity >= purity_floor && c.luminance >= luminance_floor;
                     const std::uint8_t raw = MarkerClassLut::code_of(c.hue);

@@ -32,6 +32,20 @@ public:
     std::uint8_t class_of(std::uint8_t r, std::uint8_t g, std::uint8_t b) const { return class_[index(r, g, b)]; }
     const std::uint8_t* class_table() const { return class_.data(); }
 
+    // A 32 KB table over 8 x 8 x 8 cells of RGB (5 bits per channel) that answers for the whole
+    // cell where all 512 triples share one class and says kMixedCell where they do not. Image
+    // colours far from every class boundary (skin, grey, most of a marker) are then classified
+    // from a table that stays in the first-level cache; only boundary cells read the full table.
+    static constexpr std::uint8_t kMixedCell = 254;
+    static std::uint32_t coarse_index(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+        return std::uint32_t(b >> 3) | std::uint32_t(g >> 3) << 5 | std::uint32_t(r >> 3) << 10;
+    }
+    const std::uint8_t* coarse_class_table() const { return coarse_.data(); }
+    std::uint8_t fast_class_of(std::uint8_t r, std::uint8_t g, std::uint8_t b) const {
+        const std::uint8_t c = coarse_[coarse_index(r, g, b)];
+        return c == kMixedCell ? class_[index(r, g, b)] : c;
+    }
+
     bool has_wavelength_codes() const { return !code_.empty(); }
     std::uint8_t wavelength_code(std::uint8_t r, std::uint8_t g, std::uint8_t b) const { return code_[index(r, g, b)]; }
     const std::uint8_t* wavelength_table() const { return code_.data(); }
@@ -65,6 +79,7 @@ private:
     std::vector<MarkerColourClass> classes_;
     ColourModel model_;
     std::vector<std::uint8_t> class_;
+    std::vector<std::uint8_t> coarse_;
     std::vector<std::uint8_t> code_;
     std::vector<std::uint8_t> class_of_code_;
     int min_marker_chroma_ = 0;

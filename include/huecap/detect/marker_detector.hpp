@@ -94,13 +94,14 @@ private:
     std::vector<Component> components_;
     std::vector<int> runs_by_component_;
     std::vector<int> fill_;
-    std::vector<std::uint8_t> local_mask_;  // 0 outside, 1 blob, 2 deep interior
-    std::vector<float> local_ref_;          // reference marker colour per local pixel (opponent plane)
-    std::vector<std::uint8_t> local_known_;
+    std::vector<std::uint8_t> local_mask_;      // 0 outside, 1 blob, 2 deep interior
     std::vector<std::uint8_t> local_distance_;  // chessboard distance to the blob
-    std::vector<std::array<double, 5>> ring_;  // x, y, q (2), used
-    std::vector<double> residual_, sorted_residual_;
-    std::vector<Eigen::Vector3d> bin_q_;  // background per direction: q (2), count
+    std::vector<int> fringe_list_;              // window pixels within the fringe, not deep
+    std::vector<Eigen::Vector2f> local_ref_;    // reference marker colour (opponent plane)
+    std::vector<std::uint8_t> local_known_;     // pass at which local_ref_ became known, 0 not yet
+    std::vector<std::array<float, 4>> ring_;    // background ring: x, y, q
+    std::vector<float> scratch_;
+    std::vector<Eigen::Vector3f> bin_q_;        // background per direction: q, filled flag
     // Paper method.
     cv::Mat codes_;
     std::vector<std::uint8_t> row_has_code_;
