@@ -1,7 +1,6 @@
 // GLB write throughput for the 31-joint CMU skeleton (cmu_131_01.bvh, 994 frames at 120 Hz):
 // frames per second of motion written, with the capsule body and without (`--mesh none`),
-// to memory and through AtomicFile to disk. (In memory, each call's fresh megabyte-sized
-// allocations can cost page faults that a file write streamed through a small buffer does not.)
+// to memory and through AtomicFile to disk.
 //
 //   huecap_bench_gltf [path/to/cmu_131_01.bvh] [--seconds S]
 #include <chrono>

@@ -368,11 +368,15 @@ private:
 std::string gltf_to_bytes(const Clip& clip, const GltfWriteOptions& options) {
     const tinygltf::Model model = build_model(clip, options);
     std::string bytes;
-    // Room for the buffer (base64 in .gltf) and the JSON, so the string grows once.
-    bytes.reserve(model.buffers[0].data.size() * 4 / 3 + 64 * 1024 + 200 * model.accessors.size());
+    // Room for the buffer (base64 in .gltf) and the JSON, so the string never grows; not much
+    // more either: untouched reserved pages made glibc return and re-fault them on every call
+    // (10x slower on the CMU walk).
+    const bool binary = options.binary.value_or(true);
+    const std::size_t data = model.buffers[0].data.size();
+    bytes.reserve((binary ? data : data / 3 * 4 + 4) + 64 * 1024 + 256 * model.accessors.size());
     StringSink sink(bytes);
     std::ostream out(&sink);
-    write_model(model, out, options.binary.value_or(true), options.pretty);
+    write_model(model, out, binary, options.pretty);
     return bytes;
 }
 
