@@ -2,6 +2,12 @@
 // frames per second of motion written, with the capsule body and without (`--mesh none`),
 // to memory and through AtomicFile to disk.
 //
+// Each figure is the steady state of repeated writes with glibc told to keep freed memory
+// (M_TRIM_THRESHOLD, M_MMAP_THRESHOLD): otherwise, depending on the exact sizes, malloc hands
+// the megabyte-sized blocks back to the kernel after every file and the next one pays fresh page
+// faults (10x slower on a virtual machine), which measures the allocator, not the writer. The
+// first write of the run (cold memory, what a one-file `huecap convert` pays) is printed apart.
+//
 //   huecap_bench_gltf [path/to/cmu_131_01.bvh] [--seconds S]
 #include <chrono>
 #include <cstdio>
@@ -9,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <string>
+#include <malloc.h>
 #include <unistd.h>
 
 #include "huecap/exporters/gltf_writer.hpp"
@@ -71,6 +78,12 @@ int main(int argc, char** argv) {
         huecap::GltfWriteOptions body, none;
         body.binary = none.binary = true;
         none.mesh = false;
+        const auto cold_start = Clock::now();
+        const std::size_t cold_bytes = huecap::gltf_to_bytes(clip, body).size();
+        std::printf("%-34s %10.2f ms (%zu bytes)\n", "first GLB, capsule body (cold)",
+                    1000 * std::chrono::duration<double>(Clock::now() - cold_start).count(), cold_bytes);
+        mallopt(M_TRIM_THRESHOLD, 256 << 20);
+        mallopt(M_MMAP_THRESHOLD, 64 << 20);
         print("GLB in memory, capsule body", measure(clip, seconds, [&] { return huecap::gltf_to_bytes(clip, body).size(); }));
         print("GLB in memory, --mesh none", measure(clip, seconds, [&] { return huecap::gltf_to_bytes(clip, none).size(); }));
 

@@ -240,13 +240,9 @@ int add_indices(BufferBuilder& buffer, const std::vector<std::uint32_t>& indices
 }
 
 // The body mesh and its node (at the scene root: a skinned mesh ignores its node's transforms).
-// Returns the node, or -1 when the skeleton yields no body.
-int add_body(tinygltf::Model& model, BufferBuilder& buffer, const Skeleton& skeleton,
-             BodyMeshStyle style, int skin, std::size_t skin_joints) {
-    BodyMeshOptions options;
-    options.style = style;
-    const BodyMesh body = build_body_mesh(skeleton, options);
-    if (body.empty()) return -1;
+// Returns the node.
+int add_body(tinygltf::Model& model, BufferBuilder& buffer, const BodyMesh& body, int skin,
+             std::size_t skin_joints) {
 
     tinygltf::Primitive primitive;
     primitive.mode = TINYGLTF_MODE_TRIANGLES;
@@ -291,19 +287,12 @@ int add_body(tinygltf::Model& model, BufferBuilder& buffer, const Skeleton& skel
     return static_cast<int>(model.nodes.size() - 1);
 }
 
-// An upper bound of the buffer's size: keys (time, translation, rotation per joint), inverse
-// bind matrices, and a capsule body's vertices and indices, with alignment padding.
-std::size_t expected_buffer_bytes(const Clip& clip, const GltfWriteOptions& options) {
+// The buffer's size, give or take alignment padding: keys (time, translation and rotation per
+// joint), inverse bind matrices and the body's vertices and indices.
+std::size_t expected_buffer_bytes(const Clip& clip, const BodyMesh& body) {
     const std::size_t frames = clip.frame_count(), joints = clip.joint_count();
-    std::size_t bytes = 4 * frames * (1 + 7 * joints) + 64 * 2 * joints + 64;
-    if (options.mesh && options.mesh_style != BodyMeshStyle::None) {
-        const BodyMeshOptions body;
-        const std::size_t shapes = 2 * joints;  // bones to children and End Sites
-        const std::size_t vertices = shapes * (2 + 2 * body.cap_rings * body.segments);
-        const std::size_t triangles = shapes * 2 * body.segments * 2 * body.cap_rings;
-        bytes += vertices * (12 + 12 + 8 + 16) + 3 * 4 * triangles + 64;
-    }
-    return bytes;
+    return 4 * frames * (1 + 7 * joints) + 64 * 2 * joints +
+           body.positions.size() * (12 + 12 + 8 + 16) + 4 * body.indices.size() + 64;
 }
 
 tinygltf::Model build_model(const Clip& clip, const GltfWriteOptions& options) {
@@ -311,7 +300,10 @@ tinygltf::Model build_model(const Clip& clip, const GltfWriteOptions& options) {
     tinygltf::Model model;
     model.asset.version = "2.0";
     model.asset.generator = "huecap";
-    BufferBuilder buffer(model, expected_buffer_bytes(clip, options));
+    BodyMeshOptions body_options;
+    body_options.style = options.mesh ? options.mesh_style : BodyMeshStyle::None;
+    const BodyMesh body = build_body_mesh(clip.skeleton, body_options);  // empty for None
+    BufferBuilder buffer(model, expected_buffer_bytes(clip, body));
 
     const JointNodes joints = add_joint_nodes(model, clip.skeleton, options.end_sites);
     const int skin = add_skin(model, buffer, joints);
@@ -320,11 +312,7 @@ tinygltf::Model build_model(const Clip& clip, const GltfWriteOptions& options) {
     tinygltf::Scene scene;
     scene.name = "huecap";
     scene.nodes.push_back(0);
-    const BodyMeshStyle style = options.mesh ? options.mesh_style : BodyMeshStyle::None;
-    if (style != BodyMeshStyle::None) {
-        const int body = add_body(model, buffer, clip.skeleton, style, skin, joints.nodes.size());
-        if (body >= 0) scene.nodes.push_back(body);
-    }
+    if (!body.empty()) scene.nodes.push_back(add_body(model, buffer, body, skin, joints.nodes.size()));
     model.scenes.push_back(std::move(scene));
     model.defaultScene = 0;
     return model;
