@@ -175,7 +175,14 @@ void add_animation(tinygltf::Model& model, BufferBuilder& buffer, const Clip& cl
     if (frames == 0) return;
     Float32Block block;
     block.values.reserve(static_cast<std::size_t>(frames) * (1 + 7 * clip.joint_count()));
-    for (int f = 0; f < frames; ++f) block.values.push_back(static_cast<float>(f / clip.rate));
+    for (int f = 0; f < frames; ++f) {
+        const float t = static_cast<float>(f / clip.rate);
+        // Key times are float32 and must increase: at high rates, very long takes run out of digits.
+        if (f > 0 && !(t > block.values.back()))
+            throw Error("frame " + std::to_string(f) + " at " + std::to_string(clip.rate) +
+                        " Hz: glTF's 32-bit key times no longer tell frames apart; split the take");
+        block.values.push_back(t);
+    }
 
     struct Track {
         int joint;
@@ -327,6 +334,10 @@ bool binary_from_extension(const std::filesystem::path& path) {
 }
 
 void write_model(const tinygltf::Model& model, std::ostream& out, bool binary, bool pretty) {
+    // GLB lengths are 32-bit; leave room for the JSON chunk.
+    if (binary && model.buffers[0].data.size() > 0xF0000000u)
+        throw Error("the take needs " + std::to_string(model.buffers[0].data.size()) +
+                    " bytes of buffer, more than a GLB holds (4 GiB): split it");
     tinygltf::TinyGLTF writer;
     if (!writer.WriteGltfSceneToStream(&model, out, pretty, binary)) throw Error("glTF serialisation failed");
 }
