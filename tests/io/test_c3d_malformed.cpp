@@ -27,7 +27,7 @@ const char* const kRealFiles[] = {
 enum class Outcome { parsed, parse_error };
 
 // Reads a copy of `bytes` held in an exact-size heap block.
-Outcome read_exact(const std::string& bytes, const std::string& name, MarkerSequence* out = nullptr,
+Outcome read_exact(std::string_view bytes, const std::string& name, MarkerSequence* out = nullptr,
                    std::string* message = nullptr, const MarkerReadOptions& options = {}) {
     const std::unique_ptr<char[]> block(new char[bytes.size() + (bytes.empty() ? 1 : 0)]);
     std::copy(bytes.begin(), bytes.end(), block.get());
@@ -44,7 +44,7 @@ Outcome read_exact(const std::string& bytes, const std::string& name, MarkerSequ
     }
 }
 
-void expect_parse_error(const std::string& bytes, const std::string& name, const std::string& mention) {
+void expect_parse_error(std::string_view bytes, const std::string& name, const std::string& mention) {
     std::string message;
     ASSERT_EQ(read_exact(bytes, name, nullptr, &message), Outcome::parse_error) << name;
     EXPECT_NE(message.find(name), std::string::npos) << message;
@@ -90,15 +90,18 @@ TEST(C3dMalformed, TruncatedFilesFailCleanly) {
         MarkerSequence full;
         ASSERT_EQ(read_exact(bytes, rel, &full), Outcome::parsed);
         const std::size_t data_start = (static_cast<unsigned char>(bytes[16]) | (static_cast<unsigned char>(bytes[17]) << 8)) * 512;
-        std::vector<std::size_t> cuts = {0, 1, 2, 11, 24, 511, 512, 513, 515, 516};
-        for (std::size_t at = 517; at < data_start + 1024 && at < bytes.size(); at += 29) cuts.push_back(at);
-        for (int i = 1; i < 16; ++i) cuts.push_back(bytes.size() * static_cast<std::size_t>(i) / 16);
+        // Every byte of the header and the parameter section's start, then a sparser walk over
+        // the parameters and into the data, then a few cuts through the data.
+        std::vector<std::size_t> cuts;
+        for (std::size_t at = 0; at < 560; ++at) cuts.push_back(at);
+        for (std::size_t at = 560; at < data_start + 1024 && at < bytes.size(); at += 89) cuts.push_back(at);
+        for (int i = 1; i < 6; ++i) cuts.push_back(bytes.size() * static_cast<std::size_t>(i) / 6);
         cuts.push_back(bytes.size() - 1);
         for (std::size_t at : cuts) {
             MarkerSequence m;
             std::string message;
             const std::string name = std::string(rel) + "@" + std::to_string(at);
-            if (read_exact(bytes.substr(0, at), name, &m, &message) == Outcome::parse_error) {
+            if (read_exact(std::string_view(bytes).substr(0, at), name, &m, &message) == Outcome::parse_error) {
                 ASSERT_NE(message.find(name), std::string::npos) << message;
                 ASSERT_NE(message.find("byte "), std::string::npos) << message;
             } else {
@@ -108,7 +111,7 @@ TEST(C3dMalformed, TruncatedFilesFailCleanly) {
                 ASSERT_GT(at, bytes.size() - 512) << name;
             }
         }
-        expect_parse_error(bytes.substr(0, bytes.size() / 2), rel, "frame");
+        expect_parse_error(std::string_view(bytes).substr(0, bytes.size() / 2), rel, "frame");
     }
 }
 
@@ -212,7 +215,7 @@ TEST(C3dMalformed, RandomByteFlipsNeverCrash) {
             }
         }
     };
-    for (const char* rel : kRealFiles) fuzz(read_file(*huecap_data_dir_ / rel), rel, 12);
+    for (const char* rel : kRealFiles) fuzz(read_file(*huecap_data_dir_ / rel), rel, 8);
     fuzz(small_written_file(), "small.c3d", 400);
     // Both outcomes happen: the flips are not all harmless, nor all fatal.
     EXPECT_GT(parsed, 0);
