@@ -30,7 +30,12 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, con
         p.position = l.point.world;
         p.colour_class = l.colour_class;
         p.depth_resolution_m = l.point.depth_resolution_m;
-        p.confidence = std::clamp(std::min(a.confidence, b.confidence), 0.0, 1.0) * (a.clipped || b.clipped ? 0.5 : 1.0);
+        // The two views of one marker have about the same area; a blob merged with another
+        // or half hidden in one view does not.
+        const double area_agreement =
+            a.area > 0 && b.area > 0 ? std::min(a.area, b.area) / std::max(a.area, b.area) : 1.0;
+        p.confidence = std::clamp(std::min(a.confidence, b.confidence), 0.0, 1.0) * area_agreement *
+                       (a.clipped || b.clipped ? 0.5 : 1.0);
         if (!(p.confidence > 0)) p.confidence = 0.01;
         points.push_back(p);
         stats_.abs_row_mismatch_px += std::abs(l.point.row_mismatch_px);

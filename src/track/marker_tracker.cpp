@@ -120,6 +120,23 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
     std::vector<char> point_used(points.size(), 0);
     const double max_step = options_.max_speed_m_s / options_.rate;
 
+    // Where every marker seen before is expected, for the ambiguity test: by its velocity
+    // while tracked, carried by the body (as it moved up to the last frame) once lost.
+    const long long long_gap = static_cast<long long>(2 * options_.rate);
+    std::vector<Eigen::Vector3d> rival(n, Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+    std::vector<double> rival_gate(n, 0.0);
+    for (std::size_t m = 0; m < n; ++m) {
+        const Track& t = tracks_[m];
+        if (!t.ever_seen) continue;
+        if (t.missing <= options_.coast_frames) {
+            rival[m] = t.position + t.velocity * (t.missing + 1);
+            rival_gate[m] = options_.gate_m + options_.growth_m_per_frame * t.missing;
+        } else if (t.missing <= long_gap) {
+            rival[m] = t.position + (body_ + body_velocity_ - t.body_at_last_seen);
+            rival_gate[m] = options_.reacquire_gate_m;
+        }
+    }
+
     auto run_stage = [&](const std::map<int, Candidates>& by_class, double confidence_scale) {
         for (const auto& [cls, cand] : by_class) {
             std::vector<int> free_points;
@@ -128,11 +145,28 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
             if (free_points.empty()) continue;
             std::vector<double> distance;
             const std::vector<int> m = match(cand, points, free_points, options_.depth_sigma_px, distance);
+            std::vector<char> matched_now(n, 0);
+            for (std::size_t a = 0; a < m.size(); ++a)
+                if (m[a] >= 0) matched_now[static_cast<std::size_t>(cand.markers[a])] = 1;
             for (std::size_t a = 0; a < m.size(); ++a) {
                 if (m[a] < 0) continue;
                 const int p = free_points[static_cast<std::size_t>(m[a])];
                 point_used[static_cast<std::size_t>(p)] = 1;
                 const FramePoint& pt = points[static_cast<std::size_t>(p)];
+                // A point that another marker of the same colour, left without a point, could
+                // claim almost as well (two markers merged into one blob, or one hidden and the
+                // point between them) is nobody's: a gap is better than a possible swap.
+                const double da = (pt.position - cand.predicted[a]).norm();
+                bool ambiguous = false;
+                for (std::size_t b = 0; b < n && !ambiguous; ++b) {
+                    if (static_cast<int>(b) == cand.markers[a] || model_.markers[b].colour_class != cls ||
+                        matched_now[b] || frame.point_of_marker[b] >= 0 || !rival[b].allFinite())
+                        continue;
+                    const double gate_b = rival_gate[b] + options_.depth_sigma_px * pt.depth_resolution_m;
+                    const double db = (pt.position - rival[b]).norm();
+                    ambiguous = db <= 2 * gate_b && da > options_.ambiguity_ratio * db;
+                }
+                if (ambiguous) continue;
                 const double agreement = 1.0 - 0.5 * distance[a] * distance[a];
                 label(frame, static_cast<std::size_t>(cand.markers[a]), p, pt, confidence_scale * pt.confidence * agreement);
             }
@@ -169,7 +203,6 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
     for (std::size_t m = 0; m < n; ++m)
         if (frame.point_of_marker[m] >= 0) labelled[m] = frame.positions[m].cast<double>();
     const TemplateFit fit = fit_template(model_, labelled, options_.alignment);
-    const long long long_gap = static_cast<long long>(2 * options_.rate);
     std::map<int, Candidates> lost;
     for (std::size_t m = 0; m < n; ++m) {
         const Track& t = tracks_[m];

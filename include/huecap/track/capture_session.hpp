@@ -39,7 +39,8 @@ public:
     CaptureSession(StereoRig rig, TrackerModel model, CaptureOptions options = {});
 
     // Links, triangulates and labels one stereo frame. A point's confidence is the lower of
-    // its two blobs' (halved when a blob touches the image border).
+    // its two blobs', times the ratio of their areas (smaller over larger), halved when a blob
+    // touches the image border.
     const TrackedFrame& add_frame(const std::vector<Blob>& left, const std::vector<Blob>& right);
 
     const std::vector<StereoLink>& last_links() const { return links_; }

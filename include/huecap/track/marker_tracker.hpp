@@ -10,7 +10,8 @@
 // 3. with no marker tracked at all (the first frame, or after losing everyone) the rest pose
 //    is aligned to the cloud (align_template).
 // A marker with no point inside its gate is a gap (NaN) for that frame: occlusions become gaps,
-// never another marker's point. Each sample gets a confidence in (0, 1]: the point's detector
+// never another marker's point; a point two same-colour markers could claim about equally well
+// is given to neither. Each sample gets a confidence in (0, 1]: the point's detector
 // confidence times how well it agrees with the prediction; re-acquired and first-frame samples
 // get at most half.
 #include <vector>
@@ -31,6 +32,10 @@ struct TrackerOptions {
     int coast_frames = 3;            // frames a track is predicted by its velocity before it counts as lost
     double reacquire_gate_m = 0.30;  // gate for lost markers
     double max_speed_m_s = 8.0;      // velocities are clamped to this
+    // A point matched to one marker is dropped (both get a gap) when an unmatched marker of
+    // the same colour has it within twice its gate and the matched marker's prediction is not at
+    // least this much closer (distance ratio).
+    double ambiguity_ratio = 0.6;
     AlignmentOptions alignment;
     // Start (or restart) needs this fraction of the model's markers labelled by the alignment.
     double min_start_fraction = 0.6;
