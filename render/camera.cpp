@@ -76,10 +76,23 @@ Camera frame_points(const std::vector<Eigen::Vector3d>& points, const ViewOption
     const double radius = std::max(0.5 * (hi - lo).norm(), 0.25);
     const double half_v = 0.5 * view.vertical_fov_deg * M_PI / 180.0;
     const double half_h = std::atan(std::tan(half_v) * width / height);
-    double distance = view.distance;
-    if (!(distance > 0)) distance = radius * view.margin / std::sin(std::min(half_v, half_h));
     const double az = view.azimuth_deg * M_PI / 180.0, el = view.elevation_deg * M_PI / 180.0;
     const Eigen::Vector3d dir(std::sin(az) * std::cos(el), std::sin(el), std::cos(az) * std::cos(el));
+    double distance = view.distance;
+    if (!(distance > 0)) {
+        // The nearest eye on this ray that sees every point: a point at lateral offset x, height
+        // y and depth z towards the eye (relative to the target) needs x / tan(half_h) + z.
+        Eigen::Vector3d right = dir.cross(Eigen::Vector3d::UnitY());
+        right = right.norm() > 1e-9 ? right.normalized() : Eigen::Vector3d::UnitX();
+        const Eigen::Vector3d up = right.cross(dir).normalized();
+        distance = 0.5 * radius;
+        for (const auto& p : points) {
+            if (!p.allFinite()) continue;
+            const Eigen::Vector3d d = p - target;
+            const double x = std::abs(d.dot(right)) * view.margin, y = std::abs(d.dot(up)) * view.margin;
+            distance = std::max(distance, std::max(x / std::tan(half_h), y / std::tan(half_v)) + d.dot(dir));
+        }
+    }
     Camera cam = look_at(target + distance * dir, target, view.vertical_fov_deg, width, height);
     cam.near_plane = std::max(0.01, 0.02 * distance);
     cam.far_plane = distance * 10 + 50;

@@ -59,6 +59,8 @@ void main() {
         vec2 g = world_position.xz / grid_spacing;
         vec2 d = abs(fract(g - 0.5) - 0.5) / max(fwidth(g), vec2(1e-6));
         float on_line = 1.0 - min(min(d.x, d.y), 1.0);
+        // Lines closer than about two pixels would alias into moire: fade them out.
+        on_line *= clamp(1.6 - 2.0 * max(fwidth(g).x, fwidth(g).y), 0.0, 1.0);
         albedo = mix(albedo, to_linear(line_colour), on_line);
     } else if (!gl_FrontFacing) {
         n = -n;
@@ -244,7 +246,7 @@ struct Renderer::Impl {
     GLuint program = 0;
     GLint u_model = -1, u_normal = -1, u_vp = -1, u_colour = -1, u_line = -1, u_spacing = -1,
           u_mode = -1, u_light_dir = -1, u_light = -1, u_eye = -1;
-    Mesh sphere, cylinder, cube, quad;
+    Mesh sphere, cap, cylinder, cube, quad;  // cap: a coarse sphere for capsule ends and trails
     Target multisampled, resolved, counting;
     GLuint query = 0;
 
@@ -264,8 +266,8 @@ struct Renderer::Impl {
 
     void draw_capsule(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, const Colour& c) {
         draw(cylinder, cylinder_model(a, b, r), c);
-        draw(sphere, sphere_model(a, r), c);
-        draw(sphere, sphere_model(b, r), c);
+        draw(cap, sphere_model(a, r), c);
+        draw(cap, sphere_model(b, r), c);
     }
 
     void set_camera(const Scene& scene, const Camera& camera) {
@@ -293,7 +295,7 @@ struct Renderer::Impl {
             for (std::size_t i = 0; i + 1 < t.points.size(); ++i)
                 if (t.points[i].allFinite() && t.points[i + 1].allFinite()) {
                     draw(cylinder, cylinder_model(t.points[i], t.points[i + 1], t.radius), t.colour);
-                    draw(sphere, sphere_model(t.points[i + 1], t.radius), t.colour);
+                    draw(cap, sphere_model(t.points[i + 1], t.radius), t.colour);
                 }
     }
 
@@ -346,7 +348,8 @@ Renderer::Renderer(const RenderQuality& quality) : impl_(std::make_unique<Impl>(
     m.u_eye = glGetUniformLocation(m.program, "eye");
 
     m.sphere = make_sphere(std::max(8, m.quality.sphere_segments));
-    m.cylinder = make_cylinder(std::max(8, m.quality.sphere_segments));
+    m.cap = make_sphere(16);
+    m.cylinder = make_cylinder(16);
     m.cube = make_cube();
     m.quad = make_quad();
     glGenQueries(1, &m.query);

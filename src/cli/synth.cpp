@@ -16,7 +16,7 @@ struct SynthArgs {
     render::SynthOptions options;
     bool png = false;
     int crf = 12;
-    int supersample = 2;
+    int supersample = 1;
 };
 
 void progress_bar(int done, int total) {
@@ -55,7 +55,7 @@ void add_synth_command(CLI::App& app) {
         "Synthetic stereo capture: films an actor wearing the paper15 colour markers with both cameras\n"
         "of a rig and writes left.mp4, right.mp4 (or PNG folders), rig.json and the ground truth\n"
         "(truth_markers.trc, truth.bvh, truth_visibility.csv).\n"
-        "Example: huecap synth builtin:walk -o take/ && huecap capture take/left.mp4 take/right.mp4 --rig take/rig.json");
+        "Example: huecap synth builtin:walk -o take/ && huecap capture --left take/left.mp4 --right take/right.mp4 --rig take/rig.json -o take/markers.trc");
     cmd->add_option("motion", args->motion, "motion: a .bvh file, builtin:walk or builtin:squat")->required();
     cmd->add_option("-o,--output", args->output, "folder for the take")->required();
     cmd->add_option("--rig", args->rig, "rig.json to film with, its pose as given (default: the paper's rig, placed)");

@@ -37,7 +37,7 @@ struct SynthOptions {
     double rate = 30.0;          // output frames per second (source frames are picked, not blended)
     double max_seconds = 0.0;    // 0: the whole motion
     // Image formation.
-    RenderQuality quality{4, 2, 32};
+    RenderQuality quality{4, 1, 32};
     double noise_sigma = 0.0;    // sensor noise, 8-bit levels (Gaussian, per channel)
     double blur_sigma_px = 0.0;  // optical blur
     bool clutter = false;        // boxes of random colours behind the actor

@@ -1,0 +1,60 @@
+#pragma once
+// Viewer renders of a whole take (a skeleton clip or a marker take): a camera that frames the
+// whole take or follows the root, the body, coloured markers, joint trails, and an overlay with
+// frame number, time and bend angles. `huecap render` and the demo's preview use it.
+#include <memory>
+#include <opencv2/core/mat.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "huecap/clip.hpp"
+#include "huecap/marker_sequence.hpp"
+#include "huecap/render/camera.hpp"
+#include "huecap/render/renderer.hpp"
+
+namespace huecap::render {
+
+struct TakeRenderOptions {
+    int width = 1280, height = 720;
+    ViewOptions view;
+    bool follow_root = false;     // camera moves with the root (else frames the whole take)
+    int first = 0, last = -1, every = 1;  // frame range (0-based, last inclusive; -1 = end)
+    std::vector<std::string> trail_joints;  // joint or marker names
+    double trail_seconds = 1.0;
+    bool overlay = true;
+    std::vector<std::string> angles;  // bend angle names for the overlay ("l_knee_flexion", ...)
+    RenderQuality quality{4, 1, 24};
+    Colour background{0.86f, 0.88f, 0.91f};
+};
+
+class TakeRenderer {
+public:
+    // Throws Error when the take is empty, a trail or angle name is unknown.
+    TakeRenderer(const Clip& clip, const TakeRenderOptions& options);
+    TakeRenderer(const MarkerSequence& markers, const TakeRenderOptions& options);
+    ~TakeRenderer();
+
+    int frame_count() const { return static_cast<int>(frames_.size()); }
+    int source_frame(int i) const { return frames_.at(i); }
+    double rate() const;
+    cv::Mat render(int i);
+
+private:
+    void init();
+    std::vector<Eigen::Vector3d> points(int frame) const;  // joints or markers
+
+    std::optional<Clip> clip_;
+    std::optional<MarkerSequence> markers_;
+    TakeRenderOptions options_;
+    std::vector<int> frames_;
+    Renderer renderer_;
+    Camera camera_;
+    Eigen::Vector3d framed_root_ = Eigen::Vector3d::Zero();
+    std::vector<int> trails_;
+    std::vector<Colour> point_colours_;
+    struct Angles;
+    std::unique_ptr<Angles> angles_;
+};
+
+}  // namespace huecap::render
