@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
     huecap::cli::add_calibrate_command(app);
     huecap::cli::add_rig_command(app);
     huecap::cli::add_synth_command(app);
+    huecap::cli::add_render_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
