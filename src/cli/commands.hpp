@@ -7,6 +7,11 @@ namespace huecap::cli {
 
 void add_calibrate_command(CLI::App& app);
 void add_rig_command(CLI::App& app);
+void add_capture_command(CLI::App& app);
+void add_info_command(CLI::App& app);
+void add_convert_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+void add_solve_command(CLI::App& app);
 
 }  // namespace huecap::cli

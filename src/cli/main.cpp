@@ -19,8 +19,12 @@ int main(int argc, char** argv) {
     // Subcommands (one file each in src/cli/).
     huecap::cli::add_calibrate_command(app);
     huecap::cli::add_rig_command(app);
+    huecap::cli::add_capture_command(app);
+    huecap::cli::add_info_command(app);
+    huecap::cli::add_convert_command(app);
     huecap::cli::add_synth_command(app);
     huecap::cli::add_render_command(app);
+    huecap::cli::add_solve_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
