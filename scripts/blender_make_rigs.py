@@ -2,7 +2,8 @@
 #
 #   blender -b --factory-startup --python blender_make_rigs.py -- make OUT_DIR [--what all|motion|character]
 #           --bvh TAKE.bvh [--frames N]
-#       OUT_DIR/motion.fbx, motion.glb   the BVH take as Blender imports it, exported as FBX and glTF
+#       OUT_DIR/motion.fbx, motion.glb   the BVH take as Blender imports it (CMU units to metres),
+#                                        exported as FBX and glTF
 #       OUT_DIR/character.fbx, .glb      a small skinned character with Mixamo-style names
 #                                        ("mixamorig:Hips", ...), rest pose an A-pose, a short
 #                                        animation, three materials with base colours
@@ -120,7 +121,9 @@ def export_both(path_stem, object_types, mesh):
 def make_motion(out_dir, bvh, frames):
     scene = empty_scene(120.0)
     patch_bvh_importer()
-    bpy.ops.import_anim.bvh(filepath=bvh, update_scene_fps=True, update_scene_duration=True)
+    # CMU lengths are 0.45 inch: import at human size, as a user would.
+    bpy.ops.import_anim.bvh(filepath=bvh, global_scale=0.0254 / 0.45, update_scene_fps=True,
+                            update_scene_duration=True)
     if frames:
         scene.frame_end = min(scene.frame_end, scene.frame_start + frames - 1)
     export_both(os.path.join(out_dir, "motion"), {'ARMATURE'}, mesh=False)
@@ -261,8 +264,16 @@ def make_character(out_dir):
     return report(scene, report_frames(scene, 7))
 
 
+def patch_numpy_bool():
+    # Blender 3.4's glTF importer builds meshes with np.bool, which NumPy 1.24 removed.
+    import numpy
+    if "bool" not in numpy.__dict__:
+        numpy.bool = bool
+
+
 def import_any(path):
     ext = os.path.splitext(path)[1].lower()
+    patch_numpy_bool()
     if ext == ".fbx":
         bpy.ops.import_scene.fbx(filepath=path, ignore_leaf_bones=False)
     elif ext in (".glb", ".gltf"):

@@ -23,8 +23,8 @@ if(HUECAP_BUILD_RENDER)
   huecap_tests(render  huecap_render)
 endif()
 
-# The CLI tests run the huecap executable.
-foreach(t ${HUECAP_TESTS_cli})
+# The CLI tests (and the import tests' `huecap convert` checks) run the huecap executable.
+foreach(t ${HUECAP_TESTS_cli} ${HUECAP_TESTS_import})
   add_dependencies(${t} huecap)
 endforeach()
 

@@ -9,8 +9,10 @@
 #include "huecap/exporters/bvh_writer.hpp"
 #include "huecap/exporters/gltf_writer.hpp"
 #include "huecap/exporters/marker_writers.hpp"
+#include "huecap/import/assimp_scene.hpp"
 #include "huecap/io/units.hpp"
 #include "input_options.hpp"
+#include "onto_options.hpp"
 
 namespace huecap::cli {
 
@@ -21,6 +23,7 @@ struct ConvertArgs {
     std::string units;  // BVH output
     std::string mesh;   // glTF output
     InputOptions input;
+    OntoOptions onto;
 };
 
 void convert_markers(const ConvertArgs& a, const MarkerSequence& markers) {
@@ -32,6 +35,7 @@ void convert_markers(const ConvertArgs& a, const MarkerSequence& markers) {
         throw Error(a.out + ": markers are written as .trc, .csv or .c3d");
     if (!a.units.empty()) throw Error("--units applies to BVH output");
     if (!a.mesh.empty()) throw Error("--mesh applies to glTF/GLB output");
+    if (!a.onto.rig.empty()) throw Error("--onto retargets a motion; markers become one through `huecap solve --onto`");
     write_markers(markers, a.out);
     std::printf("wrote %s: %d markers, %d frames at %g Hz\n", a.out.c_str(), markers.marker_count(),
                 markers.frame_count(), markers.rate);
@@ -41,7 +45,7 @@ void convert_motion(const ConvertArgs& a, const Clip& clip) {
     const std::string ext = lower_extension(a.out);
     if (!a.units.empty() && ext != ".bvh") throw Error("--units applies to BVH output");
     if (!a.mesh.empty() && ext != ".gltf" && ext != ".glb") throw Error("--mesh applies to glTF/GLB output");
-    if (a.input.motion_units().empty()) {
+    if (a.input.motion_units().empty() && !is_assimp_file(a.in)) {  // assimp inputs carry their units
         const std::string_view guess = guess_body_unit(clip.skeleton.rest_height());
         if (!guess.empty() && guess != "m")
             std::fprintf(stderr,
@@ -89,11 +93,12 @@ void add_convert_command(CLI::App& app) {
     cmd->add_option("--mesh", args->mesh, "glTF/GLB output: body mesh around the bones (default capsule)")
         ->check(CLI::IsMember({"box", "capsule", "none"}));
     add_input_options(*cmd, args->input);
+    add_onto_options(*cmd, args->onto);
     cmd->callback([args] {
         const LoadedInput in = load_input(args->in, args->input);
         for (const std::string& w : in.warnings) std::fprintf(stderr, "huecap: note: %s\n", w.c_str());
         if (in.is_markers) convert_markers(*args, in.markers);
-        else convert_motion(*args, in.clip);
+        else convert_motion(*args, apply_onto(in.clip, args->onto));
     });
 }
 

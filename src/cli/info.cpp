@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "huecap/import/assimp_scene.hpp"
 #include "huecap/io/units.hpp"
 #include "input_options.hpp"
 
@@ -48,13 +49,13 @@ ordered_json describe_markers(const std::string& path, const MarkerSequence& m) 
 ordered_json describe_motion(const std::string& path, const Clip& c, const InputOptions& options) {
     ordered_json j;
     j["file"] = path;
-    j["format"] = "bvh";
+    j["format"] = is_assimp_file(path) ? lower_extension(path).substr(1) : "bvh";
     j["frames"] = c.frame_count();
     j["rate"] = c.rate;
     j["duration"] = c.duration();
     j["first_frame"] = c.first_frame;
     j["joints"] = c.joint_count();
-    const std::string units = options.motion_units();
+    const std::string units = is_assimp_file(path) ? "m" : options.motion_units();
     j["units"] = units.empty() ? "unspecified" : units;
     j["up_axis"] = "Y";
     const double height = c.skeleton.rest_height();
@@ -99,7 +100,7 @@ void print_markers(const ordered_json& j) {
 
 void print_motion(const ordered_json& j, const Clip& c) {
     std::printf("file       %s\n", j["file"].get<std::string>().c_str());
-    std::printf("format     BVH motion file\n");
+    std::printf("format     %s motion file\n", upper(j["format"].get<std::string>()).c_str());
     std::printf("frames     %d (first frame %d)\n", j["frames"].get<int>(), j["first_frame"].get<int>());
     std::printf("rate       %g Hz\n", j["rate"].get<double>());
     std::printf("duration   %.3f s\n", j["duration"].get<double>());

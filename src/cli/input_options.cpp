@@ -1,6 +1,8 @@
 #include "input_options.hpp"
 
 #include "huecap/error.hpp"
+#include "huecap/import/animation.hpp"
+#include "huecap/import/assimp_scene.hpp"
 #include "huecap/io/units.hpp"
 
 namespace huecap::cli {
@@ -46,6 +48,12 @@ LoadedInput load_input(const std::string& path, const InputOptions& o) {
     }
     if (o.zero_is_missing || o.keep_non_markers || o.keep_prefixes)
         throw Error("--zero-is-missing, --keep-non-markers and --keep-prefixes apply to C3D input, not " + path);
+    if (is_assimp_file(path)) {  // FBX, Collada, glTF/GLB, X, MD5... through assimp (src/import)
+        if (o.input_scale > 0 || !o.input_units.empty())
+            throw Error("--input-scale and --input-units apply to BVH input; " + path + " carries its own units");
+        in.clip = import_animation(path);
+        return in;
+    }
     MotionReadOptions options;
     if (!o.input_units.empty()) options.scale = *metres_per_unit(o.input_units);
     if (o.input_scale > 0) options.scale = o.input_scale;

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "onto_options.hpp"
 #include "huecap/error.hpp"
 #include "huecap/exporters/bvh_writer.hpp"
 #include "huecap/exporters/gltf_writer.hpp"
@@ -18,6 +19,7 @@ struct SolveArgs {
     std::string markers;
     std::vector<std::string> outputs;
     std::string marker_set, skeleton, static_trial, angles, report;
+    OntoOptions onto;
     double lowpass_hz = 0;
     double max_gap_seconds = 0.5;
     int threads = 0;
@@ -86,11 +88,12 @@ void run(const SolveArgs& a) {
     SolveResult result = solve_markers(markers, set, skeleton, options, a.static_trial.empty() ? nullptr : &static_markers);
     result.report.markers_file = a.markers;
 
+    const Clip animation = apply_onto(result.clip, a.onto, a.quiet);
     for (const auto& out : a.outputs) {
         if (lower_extension(out) == ".bvh") {
-            write_bvh(result.clip, out);
+            write_bvh(animation, out);
         } else {
-            write_gltf(result.clip, out);
+            write_gltf(animation, out);
         }
         if (!a.quiet) std::printf("wrote %s\n", out.c_str());
     }
@@ -135,6 +138,7 @@ void add_solve_command(CLI::App& app) {
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--threads", args->threads, "Solver threads (0: all)")->capture_default_str()->check(CLI::NonNegativeNumber);
     cmd->add_flag("-q,--quiet", args->quiet, "Print nothing but errors");
+    add_onto_options(*cmd, args->onto);
     cmd->callback([args] { run(*args); });
 }
 

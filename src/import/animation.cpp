@@ -164,6 +164,8 @@ Clip sample_animation(const AssimpScene& assimp, const NodeSkeleton& rig,
             }
             world[i] = n.parent < 0 ? local : world[n.parent] * local;
         }
+        // Float keys far from the origin (a take 30 m away) carry noise of a few micrometres.
+        const double still = 1e-5 + 1e-6 * (h * world[flat_index.at(rig.nodes[0])] * h_inv).translation().norm();
         for (int j = 0; j < nj; ++j) {
             const Eigen::Affine3d w = h * world[flat_index.at(rig.nodes[j])] * h_inv;
             p[j] = w.translation();
@@ -176,7 +178,7 @@ Clip sample_animation(const AssimpScene& assimp, const NodeSkeleton& rig,
                 clip.translation(f, j) = p[j];
             } else {
                 clip.translation(f, j) = q[parent].conjugate() * (p[j] - p[parent]);
-                if ((clip.translation(f, j) - clip.skeleton.joints[j].offset).norm() > 1e-5) moves[j] = true;
+                if ((clip.translation(f, j) - clip.skeleton.joints[j].offset).norm() > still) moves[j] = true;
             }
         }
     }
