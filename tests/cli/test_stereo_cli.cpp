@@ -1,4 +1,4 @@
-// huecap rig and huecap calibrate from the command line: output, exit codes, errors.
+// huecap rig, huecap calibrate and huecap capture from the command line: output, exit codes, errors.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "huecap/io/read.hpp"
 #include "support/test_support.hpp"
 
 using namespace huecap::test;
@@ -118,4 +119,109 @@ TEST(CalibrateCli, BadInputs) {
     EXPECT_NE(wrong.output.find("board not found"), std::string::npos) << wrong.output;
     EXPECT_NE(wrong.output.find("at least 3 image pairs, found it in 0"), std::string::npos) << wrong.output;
     EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// huecap capture on a short synthetic take (huecap synth, PNG sequences): the real detector,
+// link table and tracker through the command line.
+class CaptureCli : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        take_ = new std::filesystem::path(scratch_dir("capture_cli_take"));
+        const CommandResult synth = run_command(huecap_cmd("synth builtin:walk --seconds 0.5 --png --supersample 1 -o " +
+                                                           shell_quote(take_->string())));
+        synth_ok_ = synth.exit_code == 0;
+        synth_output_ = synth.output;
+    }
+    static void TearDownTestSuite() {
+        delete take_;
+        take_ = nullptr;
+    }
+    void SetUp() override {
+        if (!synth_ok_) GTEST_SKIP() << "huecap synth is not available in this build: " << synth_output_;
+    }
+    static std::filesystem::path* take_;
+    static bool synth_ok_;
+    static std::string synth_output_;
+};
+std::filesystem::path* CaptureCli::take_ = nullptr;
+bool CaptureCli::synth_ok_ = false;
+std::string CaptureCli::synth_output_;
+
+TEST_F(CaptureCli, LabelsTheSyntheticWalk) {
+    const auto out = scratch_dir("capture_cli_out");
+    const auto markers = out / "markers.trc";
+    const auto debug = out / "debug";
+    const CommandResult r = run_command(huecap_cmd(
+        "capture --left " + shell_quote((*take_ / "left").string()) + " --right " +
+        shell_quote((*take_ / "right" / "*.png").string()) + " --rig " + shell_quote((*take_ / "rig.json").string()) +
+        " --markerset paper15 --debug-frames " + shell_quote(debug.string()) + " --debug-count 1 -o " +
+        shell_quote(markers.string())));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("frames: 16 at 30 frames/s"), std::string::npos) << r.output;
+    double per_frame = 0;
+    int of = 0;
+    const auto at = r.output.find("markers found per frame: ");
+    ASSERT_NE(at, std::string::npos) << r.output;
+    std::sscanf(r.output.c_str() + at, "markers found per frame: %lf of %d", &per_frame, &of);
+    EXPECT_EQ(of, 16);  // the optional toes, never worn, are left out
+    EXPECT_GE(per_frame, 12.0);
+    EXPECT_NE(r.output.find("mean row mismatch: "), std::string::npos);
+    for (const char* f : {"frame00001_left_classes.png", "frame00001_left_centres.png", "frame00001_right_centres.png",
+                          "frame00001_labels.png"})
+        EXPECT_TRUE(std::filesystem::exists(debug / f)) << f;
+
+    // Against the truth: every labelled sample nearer its own marker than any other, and the
+    // error well inside the eq. 11 depth step at 6 m (about 140 mm).
+    const huecap::MarkerSequence got = huecap::read_markers(markers);
+    const huecap::MarkerSequence truth = huecap::read_markers(*take_ / "truth_markers.trc");
+    ASSERT_EQ(got.frame_count(), truth.frame_count());
+    double sum_sq = 0;
+    int n = 0, swapped = 0;
+    for (int f = 0; f < got.frame_count(); ++f)
+        for (int m = 0; m < got.marker_count(); ++m) {
+            if (got.is_missing(f, m)) continue;
+            const int own = truth.find(got.names[static_cast<std::size_t>(m)]);
+            ASSERT_GE(own, 0);
+            const double e = (got.at(f, m) - truth.at(f, own)).norm();
+            for (int o = 0; o < truth.marker_count(); ++o)
+                if (o != own && (got.at(f, m) - truth.at(f, o)).norm() < 0.5 * e) ++swapped;
+            sum_sq += e * e;
+            ++n;
+        }
+    const double rms = std::sqrt(sum_sq / std::max(1, n));
+    std::printf("capture CLI: %d samples, 3-D RMS %.1f mm, %d nearer another marker\n", n, 1000 * rms, swapped);
+    EXPECT_EQ(swapped, 0);
+    EXPECT_LT(rms, 0.07);
+}
+
+TEST_F(CaptureCli, BadInputsFailClearly) {
+    const auto out = scratch_dir("capture_cli_bad");
+    const std::string views = " --left " + shell_quote((*take_ / "left").string()) + " --right " +
+                              shell_quote((*take_ / "right").string());
+    const std::string rig = " --rig " + shell_quote((*take_ / "rig.json").string());
+    const CommandResult ext = run_command(huecap_cmd("capture" + views + rig + " -o " + shell_quote((out / "m.bvh").string())));
+    EXPECT_EQ(ext.exit_code, 1);
+    EXPECT_NE(ext.output.find("capture writes .trc, .c3d or .csv"), std::string::npos) << ext.output;
+    const CommandResult no_rig = run_command(huecap_cmd("capture" + views + " --rig /nonexistent/rig.json -o " +
+                                                        shell_quote((out / "m.trc").string())));
+    EXPECT_EQ(no_rig.exit_code, 1);
+    EXPECT_NE(no_rig.output.find("/nonexistent/rig.json"), std::string::npos) << no_rig.output;
+    const CommandResult empty = run_command(huecap_cmd("capture --left " + shell_quote(out.string()) + " --right " +
+                                                       shell_quote(out.string()) + rig + " -o " +
+                                                       shell_quote((out / "m.trc").string())));
+    EXPECT_EQ(empty.exit_code, 1);
+    EXPECT_NE(empty.output.find("no images"), std::string::npos) << empty.output;
+    const CommandResult set = run_command(huecap_cmd("capture" + views + rig + " --markerset nosuchset -o " +
+                                                     shell_quote((out / "m.trc").string())));
+    EXPECT_EQ(set.exit_code, 1);
+    EXPECT_NE(set.output.find("nosuchset"), std::string::npos) << set.output;
+    // A rig for another image size.
+    std::ofstream(out / "small.json") << "{\"format\": \"huecap-rig\", \"version\": 1, \"model\": \"parallel\", "
+                                         "\"parallel\": {\"baseline_mm\": 240, \"focal_mm\": 8, \"sensor_width_mm\": 4.8, "
+                                         "\"sensor_height_mm\": 3.6, \"width\": 320, \"height\": 240}}";
+    const CommandResult size = run_command(huecap_cmd("capture" + views + " --rig " + shell_quote((out / "small.json").string()) +
+                                                      " -q -o " + shell_quote((out / "m.trc").string())));
+    EXPECT_EQ(size.exit_code, 1);
+    EXPECT_NE(size.output.find("but the rig is 320x240"), std::string::npos) << size.output;
+    EXPECT_FALSE(std::filesystem::exists(out / "m.trc"));
 }
