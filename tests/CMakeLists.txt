@@ -27,6 +27,10 @@ endif()
 foreach(t ${HUECAP_TESTS_cli} ${HUECAP_TESTS_import})
   add_dependencies(${t} huecap)
 endforeach()
+# The solver's real-data tests run `huecap solve`.
+foreach(t ${HUECAP_TESTS_solve})
+  add_dependencies(${t} huecap)
+endforeach()
 
 # What CI also runs under AddressSanitizer and UndefinedBehaviorSanitizer: the parsers.
 add_custom_target(huecap_parser_tests DEPENDS ${HUECAP_TESTS_core} ${HUECAP_TESTS_io})

@@ -2,6 +2,7 @@
 // animation, bend angles and a fit report.
 #include <cstdio>
 #include <iostream>
+#include <set>
 
 #include "commands.hpp"
 #include "onto_options.hpp"
@@ -27,18 +28,25 @@ struct SolveArgs {
     bool quiet = false;
 };
 
-// A shipped marker set all of whose required markers the file carries, or "" when none fits.
+// The shipped marker set most of whose markers the file carries (at least half), or "".
+// Binding then names whatever is still missing.
 std::string detect_marker_set(const MarkerSequence& markers) {
+    std::set<std::string> labels;
+    for (const auto& n : markers.names) labels.insert(strip_subject_prefix(n));
+    std::string best;
+    double best_share = 0.5;
     for (const auto& name : shipped_marker_sets()) {
-        try {
-            const MarkerSet set = find_marker_set(name);
-            const SkeletonTemplate t = find_skeleton_template(set.default_skeleton);
-            bind_marker_set(set, t.skeleton, markers.names);
-            return name;
-        } catch (const Error&) {
+        const MarkerSet set = find_marker_set(name);
+        int wanted = 0, present = 0;
+        for (const auto& m : set.markers) {
+            if (m.optional) continue;
+            ++wanted;
+            present += labels.count(m.name) > 0;
         }
+        const double share = wanted ? static_cast<double>(present) / wanted : 0.0;
+        if (share >= best_share) best_share = share, best = name;
     }
-    return "";
+    return best;
 }
 
 void run(const SolveArgs& a) {

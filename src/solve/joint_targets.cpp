@@ -30,7 +30,8 @@ static std::map<std::string, int> label_columns(const std::vector<std::string>& 
 }
 
 MarkerBinding bind_marker_set(const MarkerSet& set, const Skeleton& skeleton,
-                              const std::vector<std::string>& file_labels) {
+                              const std::vector<std::string>& file_labels,
+                              const std::map<std::string, Eigen::Vector3d>& cluster_offsets) {
     const auto columns = label_columns(file_labels);
     MarkerBinding b;
     std::vector<char> used(file_labels.size(), 0);
@@ -49,6 +50,31 @@ MarkerBinding bind_marker_set(const MarkerSet& set, const Skeleton& skeleton,
         std::vector<std::string> absent;
         for (const auto& m : f.all_markers())
             if (!columns.count(lower(m))) absent.push_back(m);
+        const auto learned = cluster_offsets.find(f.joint);
+        const bool cluster_present = !f.cluster.empty() && std::all_of(f.cluster.begin(), f.cluster.end(), [&](const std::string& m) {
+            return columns.count(lower(m)) > 0;
+        });
+        if (!absent.empty() && cluster_present && learned != cluster_offsets.end()) {
+            MarkerBinding::Term t;
+            t.joint = joint;
+            t.formula = &f;
+            for (const auto& m : f.cluster) {
+                t.cluster_columns.push_back(columns.at(lower(m)));
+                used[t.cluster_columns.back()] = 1;
+            }
+            t.cluster_local = learned->second;
+            b.terms.push_back(std::move(t));
+            continue;
+        }
+        if (!absent.empty() && cluster_present) {
+            if (f.optional) {
+                b.skipped_joints.push_back(f.joint);
+                continue;
+            }
+            problems.push_back("joint " + f.joint + " needs " + joined(absent) +
+                               ", or a static trial with them (--calibrate) to follow its cluster " + joined(f.cluster));
+            continue;
+        }
         if (!absent.empty()) {
             if (f.optional) {
                 b.skipped_joints.push_back(f.joint);
@@ -122,6 +148,51 @@ static Eigen::Vector3d mean_of(const MarkerSequence& m, int frame, const std::ve
     return s / static_cast<double>(cols.size());
 }
 
+// Frame of a marker cluster: origin its mean, x to the second marker, y towards the third.
+static bool cluster_frame(const MarkerSequence& m, int frame, const std::vector<int>& cols, Eigen::Vector3d& origin,
+                          Eigen::Matrix3d& axes) {
+    origin = mean_of(m, frame, cols);
+    const Eigen::Vector3d a = m.at(frame, cols[0]).cast<double>();
+    const Eigen::Vector3d x = (m.at(frame, cols[1]).cast<double>() - a).normalized();
+    const Eigen::Vector3d z = x.cross(m.at(frame, cols[2]).cast<double>() - a).normalized();
+    axes.col(0) = x, axes.col(1) = z.cross(x), axes.col(2) = z;
+    return origin.allFinite() && axes.allFinite();
+}
+
+std::map<std::string, Eigen::Vector3d> learn_cluster_offsets(const MarkerSet& set, const Skeleton& skeleton,
+                                                             const MarkerSequence& st) {
+    std::map<std::string, Eigen::Vector3d> out;
+    const auto columns = label_columns(st.names);
+    MarkerSet direct = set;  // the static trial's own markers define the joints
+    for (auto& f : direct.joints) f.optional = true;
+    const MarkerBinding b = bind_marker_set(direct, skeleton, st.names);
+    const JointTargets targets = compute_joint_targets(b, st, skeleton.joint_count());
+    for (const auto& f : set.joints) {
+        if (f.cluster.empty()) continue;
+        const int joint = skeleton.find(f.joint);
+        std::vector<int> cols;
+        for (const auto& m : f.cluster)
+            if (columns.count(lower(m))) cols.push_back(columns.at(lower(m)));
+        if (joint < 0 || cols.size() != f.cluster.size() || !targets.targeted(joint)) continue;
+        std::vector<double> local[3];
+        for (int fr = 0; fr < targets.frames; ++fr) {
+            Eigen::Vector3d origin;
+            Eigen::Matrix3d axes;
+            if (!targets.has(fr, joint) || !cluster_frame(st, fr, cols, origin, axes)) continue;
+            const Eigen::Vector3d l = axes.transpose() * (targets.at(fr, joint) - origin);
+            for (int k = 0; k < 3; ++k) local[k].push_back(l[k]);
+        }
+        if (local[0].empty()) continue;
+        Eigen::Vector3d median;
+        for (int k = 0; k < 3; ++k) {
+            std::nth_element(local[k].begin(), local[k].begin() + local[k].size() / 2, local[k].end());
+            median[k] = local[k][local[k].size() / 2];
+        }
+        out[f.joint] = median;
+    }
+    return out;
+}
+
 JointTargets compute_joint_targets(const MarkerBinding& b, const MarkerSequence& markers, int joint_count) {
     JointTargets t;
     t.frames = markers.frame_count();
@@ -135,11 +206,20 @@ JointTargets compute_joint_targets(const MarkerBinding& b, const MarkerSequence&
     for (const auto& term : b.terms) {
         t.weights[term.joint] = term.formula->weight;
         std::string src;
-        for (const auto& n : term.formula->all_markers()) src += (src.empty() ? "" : " ") + n;
+        for (const auto& n : term.cluster_columns.empty() ? term.formula->all_markers() : term.formula->cluster)
+            src += (src.empty() ? "" : " ") + n;
         t.sources[term.joint] = src;
     }
     for (int f = 0; f < t.frames; ++f) {
         for (const auto& term : b.terms) {
+            if (!term.cluster_columns.empty()) {
+                Eigen::Vector3d origin;
+                Eigen::Matrix3d frame;
+                const bool ok = cluster_frame(markers, f, term.cluster_columns, origin, frame);
+                t.at(f, term.joint) = ok ? Eigen::Vector3d(origin + frame * term.cluster_local)
+                                         : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+                continue;
+            }
             Eigen::Vector3d p = Eigen::Vector3d::Zero();
             for (std::size_t i = 0; i < term.mean_columns.size(); ++i)
                 p += term.mean_weights[i] * markers.at(f, term.mean_columns[i]).cast<double>();

@@ -86,6 +86,10 @@ static JointFormula parse_formula(const json& j, const std::string& joint, const
         f.width_from = names((*w)[0], source, path + "width");
         f.width_to = names((*w)[1], source, path + "width");
     }
+    if (j.contains("cluster")) {
+        f.cluster = names(j["cluster"], source, path + "cluster");
+        if (f.cluster.size() < 3) fail(source, path + "cluster", "needs three or more markers to define a frame");
+    }
     if (j.contains("weight")) {
         f.weight = number(j["weight"], source, path + "weight");
         if (!(f.weight > 0)) fail(source, path + "weight", "must be positive");
@@ -130,7 +134,9 @@ MarkerSet parse_marker_set(const std::string& text, const std::string& source) {
     // Every marker a formula reads must be declared; undeclared ones are declared here so that
     // a set may list only its formulas.
     for (const auto& f : set.joints) {
-        for (const auto& n : f.all_markers()) {
+        std::vector<std::string> read = f.all_markers();
+        read.insert(read.end(), f.cluster.begin(), f.cluster.end());
+        for (const auto& n : read) {
             MarkerDefinition* d = nullptr;
             for (auto& m : set.markers)
                 if (m.name == n) d = &m;

@@ -10,8 +10,8 @@
 namespace huecap {
 
 static JointTargets targets_for(const MarkerSequence& markers, const MarkerSet& set, const Skeleton& skeleton,
-                                MarkerBinding* binding_out) {
-    MarkerBinding binding = bind_marker_set(set, skeleton, markers.names);
+                                MarkerBinding* binding_out, const std::map<std::string, Eigen::Vector3d>& clusters = {}) {
+    MarkerBinding binding = bind_marker_set(set, skeleton, markers.names, clusters);
     JointTargets t = compute_joint_targets(binding, markers, skeleton.joint_count());
     if (binding_out) *binding_out = std::move(binding);
     return t;
@@ -26,7 +26,9 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
 
     SolveResult out;
     MarkerBinding binding;
-    out.targets = targets_for(markers, set, skeleton.skeleton, &binding);
+    std::map<std::string, Eigen::Vector3d> clusters;
+    if (static_trial) clusters = learn_cluster_offsets(set, skeleton.skeleton, *static_trial);
+    out.targets = targets_for(markers, set, skeleton.skeleton, &binding, clusters);
     JointTargets& targets = out.targets;
     std::vector<char> measured(targets.positions.size());
     int usable = 0;
@@ -56,7 +58,7 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
         if (static_trial) {
             MarkerSequence st = *static_trial;
             if (options.lowpass_hz > 0 && st.rate > 2.5 * options.lowpass_hz) lowpass_markers(st, options.lowpass_hz);
-            static_targets = targets_for(st, set, skeleton.skeleton, nullptr);
+            static_targets = targets_for(st, set, skeleton.skeleton, nullptr, clusters);
             fill_target_gaps(static_targets, max_gap);
         }
         const JointTargets& calibration_targets = static_trial ? static_targets : targets;

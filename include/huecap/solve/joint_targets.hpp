@@ -2,6 +2,7 @@
 // Joint targets: the marker set applied to a take, giving per frame the position each joint
 // of the skeleton should reach (NaN where the markers are missing or the joint has no formula).
 #include <Eigen/Core>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,8 @@ struct MarkerBinding {
         std::vector<int> mean_columns;   // file columns of formula->markers
         std::vector<double> mean_weights;
         std::vector<int> x_from, x_to, y_from, y_to, width_from, width_to;
+        std::vector<int> cluster_columns;  // set when the joint follows its cluster
+        Eigen::Vector3d cluster_local = Eigen::Vector3d::Zero();  // joint in the cluster frame
     };
     std::vector<Term> terms;
     std::vector<std::string> unused_markers;     // labelled file markers the set does not read
@@ -29,8 +32,17 @@ struct MarkerBinding {
 // "Male:" removed, unlabelled "*12" points ignored). Throws Error naming what is missing: a
 // formula joint the skeleton lacks, or markers a required joint needs that the file lacks.
 // `set` must outlive the binding.
+// `cluster_offsets` (joint name -> place in its cluster's frame, from a static trial) lets joints
+// whose own markers are absent follow their cluster instead.
 MarkerBinding bind_marker_set(const MarkerSet& set, const Skeleton& skeleton,
-                              const std::vector<std::string>& file_labels);
+                              const std::vector<std::string>& file_labels,
+                              const std::map<std::string, Eigen::Vector3d>& cluster_offsets = {});
+
+// For every formula with a cluster whose markers and own markers the static trial carries: the
+// joint's place in the cluster frame (origin the cluster mean, x to the second marker, y towards
+// the third), median over the trial's frames. Keyed by joint name.
+std::map<std::string, Eigen::Vector3d> learn_cluster_offsets(const MarkerSet& set, const Skeleton& skeleton,
+                                                             const MarkerSequence& static_trial);
 
 // A marker set for a skeleton whose joints the file's markers are named after (case-insensitive,
 // prefixes removed): one marker per joint. Throws Error when no label matches any joint.

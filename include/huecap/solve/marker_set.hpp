@@ -10,6 +10,11 @@
 // (y_to - y_from) made orthogonal to x, z = x cross y; a and b are the `width` markers. Every
 // endpoint is the mean of one or more named markers. A target is missing in a frame when any
 // marker it uses is missing there.
+//
+// A formula may also name a `cluster` of three or more markers on the same segment (a thigh
+// or shank plate). Where a file lacks the formula's own markers (a walk recorded after the
+// knee markers were taken off), the joint follows the cluster rigidly, at the place in the
+// cluster's frame that a static trial carrying both measured (`huecap solve --calibrate`).
 #include <Eigen/Core>
 #include <filesystem>
 #include <optional>
@@ -41,6 +46,7 @@ struct JointFormula {
     Eigen::Vector3d offset = Eigen::Vector3d::Zero();            // metres, in the frame
     Eigen::Vector3d offset_per_width = Eigen::Vector3d::Zero();  // times |width_to - width_from|
     MarkerMean width_from, width_to;
+    std::vector<std::string> cluster;  // >= 3 markers the joint is rigid with, or empty
     double weight = 1.0;    // weight of this joint's target in the solver's cost
     bool optional = false;  // not an error when its markers are absent from the file
 
