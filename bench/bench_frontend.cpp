@@ -137,7 +137,8 @@ void score(const std::vector<Blob>& blobs, const std::vector<SyntheticMarkerTrut
         double best_d = 1e300;
         for (size_t t = 0; t < truth.size(); ++t) {
             if (truth[t].colour_class != blobs[i].colour_class || hit[t] >= 0) continue;
-            const double d = (blobs[i].centre - truth[t].centre_px).norm();
+            const Eigen::Vector2d& at = truth[t].clipped ? truth[t].coverage_centroid_px : truth[t].centre_px;
+            const double d = (blobs[i].centre - at).norm();
             if (d <= std::max(1.5, radius_factor * truth[t].radius_px) && d < best_d) {
                 best_d = d;
                 best = static_cast<int>(t);

@@ -129,7 +129,8 @@ cv::Mat render_synthetic_markers(const SyntheticImageSpec& spec, std::vector<Syn
             }
         if (truth && area > 0) {
             SyntheticMarkerTruth t;
-            t.centre_px = {mx / area, my / area};
+            t.centre_px = c;
+            t.coverage_centroid_px = {mx / area, my / area};
             t.radius_px = r;
             t.visible_area_px = area;
             t.colour_class = s->colour_class;

@@ -28,7 +28,7 @@ struct Match {
 };
 
 // Each blob to the nearest unclaimed true marker of its class within `radius_factor` radii
-// (and at least 1.5 px); blobs left over are false markers.
+// (and at least 1.5 px) of its exact centre; blobs left over are false markers.
 inline std::vector<Match> match_blobs(const std::vector<Blob>& blobs, const std::vector<SyntheticMarkerTruth>& truth,
                                       double radius_factor, std::vector<int>* truth_hit) {
     std::vector<Match> matches(blobs.size());
@@ -38,7 +38,9 @@ inline std::vector<Match> match_blobs(const std::vector<Blob>& blobs, const std:
         int best_t = -1;
         for (size_t t = 0; t < truth.size(); ++t) {
             if (truth[t].colour_class != blobs[b].colour_class || hit[t] >= 0) continue;
-            const double d = (blobs[b].centre - truth[t].centre_px).norm();
+            // A clipped marker shows only part of its disc: its blob is judged by that part.
+            const Eigen::Vector2d& at = truth[t].clipped ? truth[t].coverage_centroid_px : truth[t].centre_px;
+            const double d = (blobs[b].centre - at).norm();
             if (d <= std::max(1.5, radius_factor * truth[t].radius_px) && d < best) {
                 best = d;
                 best_t = static_cast<int>(t);

@@ -43,7 +43,10 @@ struct SyntheticImageSpec {
 };
 
 struct SyntheticMarkerTruth {
-    Eigen::Vector2d centre_px;  // centroid of the drawn disc's coverage inside the image
+    Eigen::Vector2d centre_px;  // the drawn disc's exact centre (also when clipped by the border)
+    // Sum of coverage x pixel centre over sum of coverage, inside the image: what a perfect
+    // coverage-weighted centroid gives (within 0.02 px of centre_px for an unclipped disc).
+    Eigen::Vector2d coverage_centroid_px;
     double radius_px = 0.0;
     double visible_area_px = 0.0;
     int colour_class = -1;
