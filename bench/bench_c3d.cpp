@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
         const double per_s = runs_per_second(seconds, [&] { (void)huecap::read_c3d_bytes(bytes, name); });
         // From a local copy: the shared data folder's own I/O speed is not huecap's.
         const fs::path local = fs::temp_directory_path() / "huecap_bench_c3d_input.c3d";
-        fs::copy_file(path, local, fs::copy_options::overwrite_existing);
+        huecap::write_file_atomically(local, bytes);
         const double disk_per_s = runs_per_second(seconds, [&] { (void)huecap::read_c3d(local); });
         fs::remove(local);
         const double write_per_s = runs_per_second(seconds, [&] { huecap::write_c3d(m, out); });

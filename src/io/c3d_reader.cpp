@@ -27,19 +27,27 @@ struct FrameRange {
     std::size_t count = 0;
 };
 
+// The header's 16-bit frame numbers are the reference; TRIAL:ACTUAL_START_FIELD/END_FIELD
+// (32-bit) widen them, and take over with POINT:FRAMES / LONG_FRAMES when the header saturated.
 FrameRange frame_range(const Header& header, const ParameterSection& parameters) {
     FrameRange range;
     range.first = header.first_frame;
     range.count = header.last_frame >= header.first_frame
                       ? static_cast<std::size_t>(header.last_frame - header.first_frame + 1)
                       : 0;
+    const bool saturated = range.count == 0 || header.last_frame == 65535 || header.first_frame == 65535;
     const auto start = trial_field(parameters, "ACTUAL_START_FIELD");
     const auto end = trial_field(parameters, "ACTUAL_END_FIELD");
     if (start && end && *end >= *start && *start >= 1) {
-        range.first = *start;
-        range.count = static_cast<std::size_t>(*end - *start + 1);
-    } else if (range.count == 0 || header.last_frame == 65535) {
-        // The 16-bit header words overflowed: the parameters carry the count.
+        if (saturated) {
+            range.first = *start;
+            range.count = static_cast<std::size_t>(*end - *start + 1);
+        } else if ((*start & 0xffff) == header.first_frame) {
+            range.first = *start;  // the same number, wider; a stale one is ignored
+        }
+        return range;
+    }
+    if (saturated) {
         long long frames = 0;
         if (const Parameter* p = parameters.find("POINT", "FRAMES")) frames = p->count_value(0);
         if (const Parameter* p = parameters.find("POINT", "LONG_FRAMES"))

@@ -162,8 +162,9 @@ TEST(C3dMalformed, AbsurdCountsAreRefused) {
     put16(bad, 2, 7);  // header and POINT:USED disagree
     expect_parse_error(bad, "disagree.c3d", "POINT:USED");
 
-    // 2^31 frames in the TRIAL fields.
+    // A saturated header (65535 frames), then 2^31 frames in the TRIAL fields that take over.
     bad = good;
+    put16(bad, 8, 65535);
     const std::size_t end_field = data_offset(bad, "TRIAL", "ACTUAL_END_FIELD");
     put16(bad, end_field, 0xffff);
     put16(bad, end_field + 2, 0x7fff);

@@ -183,12 +183,31 @@ TEST(C3dSemantics, FrameNumbersOfShortAndLongTakes) {
     C3dBuilder b = file_with({"A"}, 3);
     b.first_frame = 250;
     EXPECT_EQ(read(b).first_frame, 250);
-    // TRIAL fields: two 16-bit words, low first (70000 = 4464 + 65536).
-    b.parameters.push_back({"TRIAL", "ACTUAL_START_FIELD", 2, {2}, {4464, 1}, {}});
-    b.parameters.push_back({"TRIAL", "ACTUAL_END_FIELD", 2, {2}, {4466, 1}, {}});
-    const MarkerSequence m = read(b);
+    // TRIAL fields that disagree with the header (left over from cropping) are ignored.
+    C3dBuilder stale = b;
+    stale.parameters.push_back({"TRIAL", "ACTUAL_START_FIELD", 2, {2}, {100, 0}, {}});
+    stale.parameters.push_back({"TRIAL", "ACTUAL_END_FIELD", 2, {2}, {102, 0}, {}});
+    EXPECT_EQ(read(stale).first_frame, 250);
+    // TRIAL fields: two 16-bit words, low first (70000 = 4464 + 65536), widening the header's.
+    C3dBuilder wide = file_with({"A"}, 3);
+    wide.first_frame = 4464;
+    wide.parameters.push_back({"TRIAL", "ACTUAL_START_FIELD", 2, {2}, {4464, 1}, {}});
+    wide.parameters.push_back({"TRIAL", "ACTUAL_END_FIELD", 2, {2}, {4466, 1}, {}});
+    const MarkerSequence m = read(wide);
     EXPECT_EQ(m.first_frame, 70000);
     EXPECT_EQ(m.frame_count(), 3);
+    // A saturated header: the TRIAL fields give the range.
+    C3dBuilder saturated = wide;
+    saturated.first_frame = 65535;
+    EXPECT_EQ(read(saturated).first_frame, 70000);
+    EXPECT_EQ(read(saturated).frame_count(), 3);
+    // Saturated without TRIAL fields: POINT:FRAMES gives the count, and must fit in the file.
+    C3dBuilder counted = file_with({"A"}, 3);
+    counted.first_frame = 65535;
+    counted.add_int("POINT", "FRAMES", 3);
+    EXPECT_EQ(read(counted).frame_count(), 3);
+    counted.parameters.back().numbers = {30000};
+    EXPECT_THROW(read(counted), ParseError);
 }
 
 TEST(C3dSemantics, UnitsAndAxes) {
