@@ -1,9 +1,9 @@
 // Point names and kinds in a C3D file: labels spread over POINT:LABELS, LABELS2 ..., subject
 // prefixes, and the model outputs (angles, forces, segment axes ...) stored as points.
 #include "c3d_labels.hpp"
+#include "text_scan.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
@@ -32,13 +32,6 @@ std::string strip_prefix(const std::string& label, const std::vector<std::string
     return label.substr(best);
 }
 
-bool starts_with_nocase(const std::string& s, const std::string& prefix) {
-    return s.size() >= prefix.size() &&
-           std::equal(prefix.begin(), prefix.end(), s.begin(), [](char a, char b) {
-               return std::tolower(static_cast<unsigned char>(a)) == std::tolower(static_cast<unsigned char>(b));
-           });
-}
-
 // Names listed by the parameters that classify points as model outputs.
 std::unordered_set<std::string> listed_non_markers(const ParameterSection& parameters,
                                                    const std::vector<std::string>& prefixes) {
@@ -65,7 +58,7 @@ std::vector<bool> segment_or_mass_points(const std::vector<std::string>& names) 
     std::vector<bool> result(names.size(), false);
     for (std::size_t i = 0; i < names.size(); ++i) {
         const std::string& n = names[i];
-        if (starts_with_nocase(n, "CentreOfMass") || starts_with_nocase(n, "CenterOfMass")) {
+        if (io_detail::starts_with_nocase(n, "CentreOfMass") || io_detail::starts_with_nocase(n, "CenterOfMass")) {
             result[i] = true;
             continue;
         }

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "huecap/io/c3d.hpp"
+#include "text_scan.hpp"
 
 namespace huecap::c3d {
 
@@ -20,14 +21,6 @@ std::string trim_right(std::string_view s) {
     std::size_t n = s.size();
     while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\0')) --n;
     return std::string(s.substr(0, n));
-}
-
-bool equal_nocase(std::string_view a, std::string_view b) {
-    return a.size() == b.size() &&
-           std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-               return std::toupper(static_cast<unsigned char>(x)) ==
-                      std::toupper(static_cast<unsigned char>(y));
-           });
 }
 
 void decode_values(const Bytes& bytes, std::size_t at, Processor processor, Parameter& p) {
@@ -68,7 +61,7 @@ long long Parameter::count_value(long long fallback) const {
 
 const Parameter* ParameterSection::find(std::string_view group, std::string_view name) const {
     for (const Parameter& p : parameters)
-        if (equal_nocase(p.group, group) && equal_nocase(p.name, name)) return &p;
+        if (io_detail::equals_nocase(p.group, group) && io_detail::equals_nocase(p.name, name)) return &p;
     return nullptr;
 }
 

@@ -7,6 +7,7 @@
 #include "huecap/atomic_file.hpp"
 #include "huecap/error.hpp"
 #include "huecap/io/units.hpp"
+#include "text_scan.hpp"
 
 namespace huecap {
 
@@ -62,8 +63,7 @@ FrameRange frame_range(const Header& header, const ParameterSection& parameters)
 std::pair<double, std::string> length_unit(const Bytes& bytes, const ParameterSection& parameters,
                                            std::vector<std::string>& notes) {
     const Parameter* p = parameters.find("POINT", "UNITS");
-    std::string stated = p ? p->text() : std::string();
-    while (!stated.empty() && std::isspace(static_cast<unsigned char>(stated.front()))) stated.erase(stated.begin());
+    const std::string stated(io_detail::trim(p ? p->text() : std::string()));
     if (stated.empty()) {
         notes.push_back("no POINT:UNITS; assumed mm, the C3D convention");
         return {0.001, "mm"};
