@@ -7,7 +7,9 @@
 // - Intel, DEC (VAX F-float) and MIPS/SGI (big-endian IEEE) files; integer storage (POINT:SCALE
 //   > 0, coordinates scaled by it) and float storage (POINT:SCALE < 0, coordinates as stored).
 // - POINT:USED points are read; their names come from POINT:LABELS, LABELS2, LABELS3 ... in
-//   order, the extra labels beyond USED are ignored; a point without a label is "unlabelled_N".
+//   order, the extra labels beyond USED are ignored; a point without a label is "unlabelled_N",
+//   a repeated label gets "_2", "_3". POINT:USED must equal the header's point count (unless
+//   that is 0), since the header lays out the data.
 // - SUBJECTS:LABEL_PREFIXES ("Male:") are stripped unless options say otherwise (or stripping
 //   would make two names equal, as with two subjects wearing the same marker set).
 // - Non-marker points are skipped unless keep_non_markers: those listed in POINT:ANGLES, FORCES,
@@ -17,14 +19,17 @@
 // - A sample is missing (NaN) when its residual word is negative, when its coordinates are not
 //   finite, and with zero_is_missing when it is exactly (0, 0, 0). Residuals are filled in the
 //   file's length unit: (residual word & 0xff) * |POINT:SCALE|, NaN when missing.
-// - First frame from the header (TRIAL:ACTUAL_START_FIELD when present, for long takes); frame
-//   count from the header, POINT:FRAMES, TRIAL:ACTUAL_END_FIELD or POINT:LONG_FRAMES.
+// - First frame and frame count from the header's 16-bit words; TRIAL:ACTUAL_START_FIELD widens
+//   the first frame past 65535 when its low word agrees; when the header saturated (65535) the
+//   TRIAL fields, else POINT:FRAMES or POINT:LONG_FRAMES, give the range. The frames must fit
+//   in the file.
 // - Rate from POINT:RATE, else the header's rate.
 // - POINT:UNITS "mm", "cm", "m" (also "in"); absent or blank means mm (the format's convention);
 //   anything else is refused.
 // - Up axis: the axis named by POINT:Y_SCREEN (the screen's vertical), default Z. Its sign is
 //   ignored: Qualisys QTM writes "-Z" for Z-up data with the floor at z = 0. Converted to the
-//   internal right-handed Y-up by a rotation: Z-up (x, y, z) -> (x, z, -y), X-up -> (-y, x, z).
+//   internal right-handed Y-up by a rotation: Z-up (x, y, z) -> (x, z, -y), X-up -> (-y, x, z),
+//   Y-up unchanged. The writer goes back to Z-up millimetres.
 // What was assumed or repaired goes to options.warnings when set ("file: text" lines).
 // Every failure is a ParseError naming the file, the byte offset and what was expected; all
 // offsets and counts are checked against the file size before anything is allocated.
