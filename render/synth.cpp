@@ -232,6 +232,8 @@ SynthFrame SynthRenderer::render(int i, std::vector<MarkerVisibility>* left_visi
     return out;
 }
 
+Clip truth_clip(const SynthPlan& plan) { return pick_frames(plan.motion, plan.source_frames, plan.truth.rate); }
+
 SynthSummary write_synth_take(const SynthPlan& plan, const SynthOptions& options, const SynthOutput& output,
                               const fs::path& folder) {
     const auto start = std::chrono::steady_clock::now();
@@ -269,6 +271,8 @@ SynthSummary write_synth_take(const SynthPlan& plan, const SynthOptions& options
                           plan.truth.names[m].c_str(), lv[m].fraction(), rv[m].fraction());
             csv << line;
             ++samples;
+            summary.left_visible.push_back(lv[m].fraction());
+            summary.right_visible.push_back(rv[m].fraction());
             if (lv[m].fraction() >= 0.9 && rv[m].fraction() >= 0.9) ++seen;
             depth_sum += plan.rig.world_to_rig(plan.truth.at(i, m).cast<double>()).z();
         }
@@ -280,7 +284,7 @@ SynthSummary write_synth_take(const SynthPlan& plan, const SynthOptions& options
     }
     save_rig(plan.rig, folder / "rig.json");
     write_trc(plan.truth, folder / "truth_markers.trc");
-    write_bvh(pick_frames(plan.motion, plan.source_frames, plan.truth.rate), folder / "truth.bvh");
+    write_bvh(truth_clip(plan), folder / "truth.bvh");
     write_file_atomically(folder / "truth_visibility.csv", csv.str());
     summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     summary.mean_depth_m = samples ? depth_sum / samples : 0.0;

@@ -12,6 +12,7 @@ void add_info_command(CLI::App& app);
 void add_convert_command(CLI::App& app);
 void add_synth_command(CLI::App& app);
 void add_render_command(CLI::App& app);
+void add_demo_command(CLI::App& app);
 void add_solve_command(CLI::App& app);
 
 }  // namespace huecap::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
     huecap::cli::add_convert_command(app);
     huecap::cli::add_synth_command(app);
     huecap::cli::add_render_command(app);
+    huecap::cli::add_demo_command(app);
     huecap::cli::add_solve_command(app);
     try {
         app.parse(argc, argv);

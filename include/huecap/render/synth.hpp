@@ -61,6 +61,9 @@ struct SynthPlan {
 // spellings) and places it. Throws Error when a paper15 marker has no joint.
 SynthPlan plan_synth(const Clip& motion, const SynthOptions& options);
 
+// The placed motion at the output frames and rate (what truth.bvh holds).
+Clip truth_clip(const SynthPlan& plan);
+
 class SynthRenderer {
 public:
     SynthRenderer(const SynthPlan& plan, const SynthOptions& options);
@@ -89,6 +92,8 @@ struct SynthSummary {
     double seconds = 0.0;
     double mean_depth_m = 0.0;         // of the truth markers, along the rig's axis
     double visible_fraction = 0.0;     // of marker samples seen (>= 90 %) in both views
+    // Per output frame and truth marker (frame-major): the fraction of the ball each camera sees.
+    std::vector<double> left_visible, right_visible;
 };
 
 // Writes left.mp4, right.mp4 (or PNG folders), rig.json, truth_markers.trc, truth.bvh and
