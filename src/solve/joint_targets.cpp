@@ -154,7 +154,9 @@ static bool cluster_frame(const MarkerSequence& m, int frame, const std::vector<
     origin = mean_of(m, frame, cols);
     const Eigen::Vector3d a = m.at(frame, cols[0]).cast<double>();
     const Eigen::Vector3d x = (m.at(frame, cols[1]).cast<double>() - a).normalized();
-    const Eigen::Vector3d z = x.cross(m.at(frame, cols[2]).cast<double>() - a).normalized();
+    const Eigen::Vector3d y = m.at(frame, cols[2]).cast<double>() - a;
+    if (!(x.cross(y).norm() > 0.02 * y.norm())) return false;  // collinear cluster
+    const Eigen::Vector3d z = x.cross(y).normalized();
     axes.col(0) = x, axes.col(1) = z.cross(x), axes.col(2) = z;
     return origin.allFinite() && axes.allFinite();
 }
@@ -227,6 +229,12 @@ JointTargets compute_joint_targets(const MarkerBinding& b, const MarkerSequence&
             if (fm.frame) {
                 const Eigen::Vector3d x = mean_of(markers, f, term.x_to) - mean_of(markers, f, term.x_from);
                 const Eigen::Vector3d y = mean_of(markers, f, term.y_to) - mean_of(markers, f, term.y_from);
+                // Nearly parallel axes span no frame: the target is missing rather than wrong.
+                const double spread = x.cross(y).norm();
+                if (!(spread > 0.02 * x.norm() * y.norm())) {
+                    t.at(f, term.joint) = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+                    continue;
+                }
                 const Eigen::Vector3d ex = x.normalized();
                 const Eigen::Vector3d ez = ex.cross(y).normalized();
                 const Eigen::Vector3d ey = ez.cross(ex);

@@ -41,6 +41,18 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
         }
         usable += any;
     }
+    // A joint whose formula gives a position in no frame at all: its markers are always missing
+    // or its frame markers are degenerate (coincident, collinear).
+    std::string undefined;
+    for (const auto& term : binding.terms) {
+        bool seen = false;
+        for (int f = 0; f < targets.frames && !seen; ++f) seen = targets.has(f, term.joint);
+        if (!seen && !term.formula->optional && usable > 0)
+            undefined += (undefined.empty() ? "" : "; ") + term.formula->joint + " (from " + targets.sources[term.joint] + ")";
+    }
+    if (!undefined.empty())
+        throw Error("marker set " + set.name + " cannot define joint " + undefined +
+                    ": no frame gives it a position (the markers are missing in every frame, or the frame they span is degenerate)");
     if (usable == 0) {
         std::string need;
         for (const auto& term : binding.terms) need += (need.empty() ? "" : "; ") + term.formula->joint;
