@@ -70,7 +70,7 @@ TEST(GltfWriter, NodesSkinAndSceneFollowTheSkeleton) {
         EXPECT_EQ(parent[j], joint.parent) << joint.name;
         const auto& t = model.nodes[j].translation;
         const Eigen::Vector3d rest = t.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(t[0], t[1], t[2]);
-        EXPECT_TRUE(rest.isApprox(joint.offset, 1e-12) || (rest - joint.offset).norm() < 1e-12) << joint.name;
+        EXPECT_LT((rest - joint.offset).norm(), 1e-12) << joint.name;
         EXPECT_TRUE(model.nodes[j].rotation.empty()) << "rest rotations are identity";
         if (joint.end_site) {
             const int e = find_node(model, joint.name + "_End");
