@@ -3,6 +3,7 @@
 // cmu41 marker set on real data (cmu_85_02.c3d), single thread and all threads.
 // Usage: huecap_bench_solve [DATA_DIR]   (default $HUECAP_DATA or ../shared/data)
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -31,13 +32,27 @@ MarkerSequence joints_as_markers(const Clip& clip) {
     return m;
 }
 
-// Runs solve_frames over the take until at least a second has passed; frames per second.
-double frames_per_second(const JointTargets& targets, const SkeletonTemplate& t, int threads, double* iterations) {
+double cpu_seconds(clockid_t clock) {
+    timespec t{};
+    clock_gettime(clock, &t);
+    return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+struct Speed {
+    double wall_fps = 0;  // frames per second of wall time
+    double cpu_fps = 0;   // frames per second of CPU time (this thread / the process): the figure
+                          // that does not depend on what else the machine runs
+    double iterations = 0;
+};
+
+// Runs solve_frames over the take until at least a second has passed.
+Speed measure(const JointTargets& targets, const SkeletonTemplate& t, int threads) {
     Clip clip;
     clip.skeleton = t.skeleton;
     clip.resize(targets.frames);
-    long frames = 0;
-    long its = 0;
+    long frames = 0, its = 0;
+    const clockid_t clock = threads == 1 ? CLOCK_THREAD_CPUTIME_ID : CLOCK_PROCESS_CPUTIME_ID;
+    const double cpu0 = cpu_seconds(clock);
     const auto start = std::chrono::steady_clock::now();
     double elapsed = 0;
     do {
@@ -46,16 +61,20 @@ double frames_per_second(const JointTargets& targets, const SkeletonTemplate& t,
         frames += targets.frames;
         elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     } while (elapsed < 1.0);
-    if (iterations) *iterations = static_cast<double>(its) / frames;
-    return frames / elapsed;
+    Speed s;
+    s.wall_fps = frames / elapsed;
+    s.cpu_fps = frames / (cpu_seconds(clock) - cpu0);
+    s.iterations = static_cast<double>(its) / frames;
+    return s;
 }
 
 void report(const char* what, const JointTargets& targets, const SkeletonTemplate& t) {
-    double its = 0;
-    const double one = frames_per_second(targets, t, 1, &its);
-    const double all = frames_per_second(targets, t, 0, nullptr);
-    std::printf("%-46s %3d joints  %8.0f frames/s 1 thread  %8.0f frames/s %u threads  (%.2f LM iterations/frame)\n",
-                what, t.skeleton.joint_count(), one, all, std::max(1u, std::thread::hardware_concurrency()), its);
+    const Speed one = measure(targets, t, 1);
+    const Speed all = measure(targets, t, 0);
+    std::printf("%-40s %2d joints | 1 thread: %7.0f frames/s wall, %7.0f per CPU-second | %u threads: %7.0f frames/s wall"
+                " | %.2f LM iterations/frame\n",
+                what, t.skeleton.joint_count(), one.wall_fps, one.cpu_fps,
+                std::max(1u, std::thread::hardware_concurrency()), all.wall_fps, one.iterations);
 }
 
 JointTargets prepared(const MarkerSequence& markers, const MarkerSet& set, SkeletonTemplate& t) {
@@ -77,6 +96,7 @@ int main(int argc, char** argv) {
         MarkerSequence exact = joints_as_markers(cmu);
         SkeletonTemplate t = template_from_skeleton(cmu.skeleton, "cmu_131_01");
         const MarkerSet by_name = marker_set_from_joint_names(cmu.skeleton, exact.names);
+        std::printf("load average now: see uptime; wall-clock figures fall when other work shares the cores\n");
         report("CMU 131_01 closed loop, exact joints", prepared(exact, by_name, t), t);
         MarkerSequence noisy = exact;
         std::mt19937 rng(1);
