@@ -31,6 +31,8 @@ struct CaptureArgs {
     std::string left, right, rig, markerset = "paper15", colours, output, debug_dir;
     std::string centres = "components", link = "optimal";
     double row_tolerance_px = 2.0;
+    double max_size_ratio = CaptureOptions{}.max_size_ratio;
+    double min_size_ratio = CaptureOptions{}.min_size_ratio;
     double rate = 0.0;
     int max_frames = 0;
     int debug_count = 3;
@@ -160,6 +162,8 @@ void run(const CaptureArgs& a) {
     if (a.link == "paper") options.link.method = LinkMethod::paper_greedy;
     else if (a.link != "optimal") throw Error("--link '" + a.link + "': expected optimal or paper");
     options.link.row_tolerance_px = a.row_tolerance_px;
+    options.max_size_ratio = a.max_size_ratio;
+    options.min_size_ratio = a.min_size_ratio;
     DetectorOptions detector_options;
     detector_options.centres = centre_method_by_name(a.centres);
 
@@ -228,8 +232,9 @@ void run(const CaptureArgs& a) {
 
     const CaptureStats& st = session.stats();
     std::printf("frames: %d at %.3g frames/s\n", st.frames, rate);
-    std::printf("blobs per frame: left %.1f, right %.1f; 3-D points per frame %.1f\n",
-                double(st.left_blobs) / st.frames, double(st.right_blobs) / st.frames, double(st.points) / st.frames);
+    std::printf("blobs per frame: left %.1f, right %.1f; 3-D points per frame %.1f (%.2f per frame dropped as merged or half hidden)\n",
+                double(st.left_blobs) / st.frames, double(st.right_blobs) / st.frames, double(st.points) / st.frames,
+                double(st.rejected_size) / st.frames);
     std::printf("markers found per frame: %.1f of %d\n", st.markers_per_frame(), seq.marker_count());
     std::printf("mean row mismatch: %.3f px; mean depth resolution (eq. 11): %.0f mm\n", st.mean_row_mismatch_px(),
                 1000 * st.mean_depth_resolution_m());
@@ -267,6 +272,13 @@ void add_capture_command(CLI::App& app) {
         ->capture_default_str()->check(CLI::IsMember({"optimal", "paper"}));
     cmd->add_option("--row-tolerance", a->row_tolerance_px, "Rectified rows of a match must agree within this (px)")
         ->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--max-size", a->max_size_ratio,
+                    "Drop a match whose blob, scaled by depth, is this much larger than the frame's median\n"
+                    "(two markers merged into one blob); 0 turns the test off")
+        ->capture_default_str()->check(CLI::NonNegativeNumber);
+    cmd->add_option("--min-size", a->min_size_ratio,
+                    "Drop a match whose blob, scaled by depth, is this much smaller than the median (mostly hidden)")
+        ->capture_default_str()->check(CLI::NonNegativeNumber);
     cmd->add_option("--rate", a->rate, "Frames per second (default: from the video, else 30)")->check(CLI::PositiveNumber);
     cmd->add_option("--frames", a->max_frames, "Stop after this many frames")->check(CLI::PositiveNumber);
     cmd->add_option("--debug-frames", a->debug_dir, "Write class masks, detected centres and labels for a few frames here");

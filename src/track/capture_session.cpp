@@ -21,11 +21,37 @@ CaptureSession::CaptureSession(StereoRig rig, TrackerModel model, CaptureOptions
 
 const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, const std::vector<Blob>& right) {
     links_ = link_blobs(rig_, left, right, options_.link);
+    // Every marker has the same physical size, so sqrt(area) * depth is about the same for
+    // all of them. A blob much larger than that is two markers merged (or a marker and a
+    // patch of its colour), one much smaller is mostly hidden: either way its centre is off,
+    // and at the paper's 0.14 m per pixel of disparity that is a large depth error.
+    std::vector<double> sizes;
+    auto size_of = [](const Blob& b, double z) { return std::sqrt(std::max(b.area, 0.0)) * z; };
+    for (const StereoLink& l : links_) {
+        const double z = l.point.rig.z();
+        sizes.push_back(0.5 * (size_of(left[static_cast<std::size_t>(l.left)], z) +
+                               size_of(right[static_cast<std::size_t>(l.right)], z)));
+    }
+    double typical_size = 0.0;
+    if (sizes.size() >= 5) {
+        std::vector<double> sorted = sizes;
+        std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+        typical_size = sorted[sorted.size() / 2];
+    }
     std::vector<FramePoint> points;
     points.reserve(links_.size());
     for (const StereoLink& l : links_) {
         const Blob& a = left[static_cast<std::size_t>(l.left)];
         const Blob& b = right[static_cast<std::size_t>(l.right)];
+        if (typical_size > 0) {
+            const double z = l.point.rig.z();
+            const double big = std::max(size_of(a, z), size_of(b, z)) / typical_size;
+            const double small = std::min(size_of(a, z), size_of(b, z)) / typical_size;
+            if ((options_.max_size_ratio > 0 && big > options_.max_size_ratio) || small < options_.min_size_ratio) {
+                ++stats_.rejected_size;
+                continue;
+            }
+        }
         FramePoint p;
         p.position = l.point.world;
         p.colour_class = l.colour_class;
@@ -46,7 +72,7 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, con
     ++stats_.frames;
     stats_.left_blobs += static_cast<long>(left.size());
     stats_.right_blobs += static_cast<long>(right.size());
-    stats_.points += static_cast<long>(links_.size());
+    stats_.points += static_cast<long>(points.size());
     for (std::size_t m = 0; m < frame_.point_of_marker.size(); ++m) {
         const bool missing = frame_.point_of_marker[m] < 0;
         if (missing) {

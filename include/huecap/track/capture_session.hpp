@@ -16,12 +16,19 @@ namespace huecap {
 struct CaptureOptions {
     LinkOptions link;
     TrackerOptions tracker;  // tracker.rate is the take's frame rate
+    // A link is dropped when either blob's sqrt(area) x depth is above max or below min times
+    // the frame's median (with at least 5 links): merged or mostly hidden markers, whose
+    // centres are off. 0 turns either test off. The defaults keep all but about 1% of
+    // good matches on synthetic takes and drop most merged or half-hidden ones.
+    double max_size_ratio = 1.15;
+    double min_size_ratio = 0.7;
 };
 
 struct CaptureStats {
     int frames = 0;
     long left_blobs = 0, right_blobs = 0;  // summed over frames
     long points = 0;                       // triangulated links, summed
+    long rejected_size = 0;                // links dropped by the size test, summed
     long labelled = 0;                     // labelled marker samples, summed
     double abs_row_mismatch_px = 0.0;      // summed over links
     double depth_resolution_m = 0.0;       // eq. 11, summed over links
