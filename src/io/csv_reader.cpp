@@ -1,5 +1,6 @@
 #include "huecap/io/csv.hpp"
 
+#include <climits>
 #include <cmath>
 #include <optional>
 
@@ -118,7 +119,7 @@ MarkerSequence parse_markers_csv(std::string_view text, const std::string& file,
                              "expected " + std::to_string(columns) + " cells as in the header, found " +
                                  std::to_string(cells.size()) + (lines.last_line_terminated() ? "" : " (truncated?)"));
         long frame;
-        if (!parse_long(cells[0], frame))
+        if (!parse_long(cells[0], frame) || frame < INT_MIN || frame > INT_MAX)
             throw ParseError(file, at_line(ln), "expected a frame number in column 1, found " + excerpt(cells[0]));
         if (times.empty()) seq.first_frame = static_cast<int>(frame);
         double time = std::nan("");

@@ -84,7 +84,10 @@ void split_tabs_or_spaces(std::string_view line, std::vector<std::string_view>& 
         split_whitespace(line, cells);
 }
 
-bool parse_double(std::string_view cell, double& value) {
+namespace {
+// The whole cell as one number; a leading '+' is allowed (from_chars alone refuses it).
+template <class T>
+bool parse_whole(std::string_view cell, T& value) {
     const char* b = cell.data();
     const char* e = b + cell.size();
     if (b != e && *b == '+') ++b;
@@ -92,15 +95,11 @@ bool parse_double(std::string_view cell, double& value) {
     const auto r = std::from_chars(b, e, value);
     return r.ec == std::errc() && r.ptr == e;
 }
+}  // namespace
 
-bool parse_long(std::string_view cell, long& value) {
-    const char* b = cell.data();
-    const char* e = b + cell.size();
-    if (b != e && *b == '+') ++b;
-    if (b == e) return false;
-    const auto r = std::from_chars(b, e, value);
-    return r.ec == std::errc() && r.ptr == e;
-}
+bool parse_double(std::string_view cell, double& value) { return parse_whole(cell, value); }
+
+bool parse_long(std::string_view cell, long& value) { return parse_whole(cell, value); }
 
 std::string excerpt(std::string_view text) {
     constexpr std::size_t kMax = 40;

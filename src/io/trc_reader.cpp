@@ -1,6 +1,7 @@
 #include "huecap/io/trc.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <optional>
 
@@ -164,7 +165,7 @@ MarkerSequence parse_trc(std::string_view text, const std::string& file,
     auto take_row = [&](std::string_view row, long line_no, bool terminated) {
         split_tabs_or_spaces(row, cells);
         long frame_number;
-        if (!parse_long(cells[0], frame_number))
+        if (!parse_long(cells[0], frame_number) || frame_number < INT_MIN || frame_number > INT_MAX)
             throw ParseError(file, at_line(line_no), "expected a frame number in column 1, found " + excerpt(cells[0]));
         if (cells.size() > columns) {
             for (std::size_t c = columns; c < cells.size(); ++c)
