@@ -9,8 +9,18 @@
 namespace huecap {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kGreyEpsilon = 1e-9;  // |C - W| below this: the colour is white
+
+// An angle-like measure in [0, 4) for a full turn that grows monotonically with the true angle
+// (counter-clockwise from +x): sorting and bisecting by it picks the same locus segment as
+// atan2 would, at a fraction of the cost (the segment is then intersected exactly).
+constexpr double kTurn = 4.0;
+double pseudo_angle(double x, double y) {
+    const double s = std::abs(x) + std::abs(y);
+    if (s == 0.0) return 0.0;
+    if (y >= 0) return x >= 0 ? y / s : 1.0 - x / s;
+    return x < 0 ? 2.0 - y / s : 3.0 + x / s;
+}
 
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -48,12 +58,10 @@ DominantWavelengthFinder::DominantWavelengthFinder(const SpectralLocus& locus, c
     double previous = 0.0;
     for (size_t i = 0; i < pts.size(); ++i) {
         const Eigen::Vector2d d = pts[i] - white_;
-        double a = std::atan2(d.y(), d.x());
-        if (i == 0) {
-            if (a < 0) a += 2 * kPi;  // violet end lies below-left of white: start near 250 deg
-        } else {
-            while (a > previous + kPi) a -= 2 * kPi;
-            while (a < previous - kPi) a += 2 * kPi;
+        double a = pseudo_angle(d.x(), d.y());  // the violet end lies below-left of white: near 2.7
+        if (i > 0) {
+            while (a > previous + kTurn / 2) a -= kTurn;
+            while (a < previous - kTurn / 2) a += kTurn;
             if (!(a < previous)) continue;
         }
         points_.push_back(pts[i]);
@@ -61,18 +69,30 @@ DominantWavelengthFinder::DominantWavelengthFinder(const SpectralLocus& locus, c
         wavelengths_.push_back(first_nm_ + static_cast<double>(i) * step_nm_);
         previous = a;
     }
-    if (angle_.front() - angle_.back() >= 2 * kPi) throw Error("dominant wavelength: white point outside the locus");
+    if (angle_.front() - angle_.back() >= kTurn) throw Error("dominant wavelength: white point outside the locus");
+    // Buckets over the locus's angles so that a query starts next to its segment.
+    constexpr int kBuckets = 8192;
+    const double lo = angle_.back(), hi = angle_.front();
+    bucket_scale_ = kBuckets / (hi - lo);
+    bucket_first_.resize(kBuckets);
+    for (int k = 0; k < kBuckets; ++k) {
+        const double top = lo + (k + 1) / bucket_scale_;
+        const auto it = std::lower_bound(angle_.begin(), angle_.end(), top, [](double v, double x) { return v > x; });
+        bucket_first_[k] = static_cast<std::uint32_t>(it - angle_.begin());
+    }
 }
 
 bool DominantWavelengthFinder::hit_locus(const Eigen::Vector2d& dir, double& wavelength_nm, double& t) const {
-    double a = std::atan2(dir.y(), dir.x());
+    double a = pseudo_angle(dir.x(), dir.y());
     const double lo = angle_.back(), hi = angle_.front();
-    while (a < lo) a += 2 * kPi;
-    while (a >= lo + 2 * kPi) a -= 2 * kPi;
+    while (a < lo) a += kTurn;
+    while (a >= lo + kTurn) a -= kTurn;
     if (a > hi) return false;  // between the two ends: the line of purples
-    // angle_ decreases: find the first index whose angle is <= a.
-    const auto it = std::lower_bound(angle_.begin(), angle_.end(), a, [](double v, double x) { return v > x; });
-    size_t j = static_cast<size_t>(it - angle_.begin());
+    // angle_ decreases: find the first index whose angle is <= a, starting from the bucket's
+    // lower bound (its entry is the answer for the bucket's top angle).
+    const int bucket = std::min(static_cast<int>((a - lo) * bucket_scale_), static_cast<int>(bucket_first_.size()) - 1);
+    size_t j = bucket_first_[bucket];
+    while (j < angle_.size() && angle_[j] > a) ++j;
     if (j == 0) j = 1;
     if (j >= angle_.size()) j = angle_.size() - 1;
     const size_t i = j - 1;

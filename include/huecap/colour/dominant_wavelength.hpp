@@ -5,6 +5,7 @@
 // purple: it has no dominant wavelength, and the opposite ray gives its complementary wavelength.
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <limits>
 #include <vector>
 
@@ -62,6 +63,8 @@ private:
     std::vector<Eigen::Vector2d> points_;
     std::vector<double> angle_;  // unwrapped, strictly decreasing with wavelength
     std::vector<double> wavelengths_;
+    std::vector<std::uint32_t> bucket_first_;  // per angle bucket: first point at or below its top
+    double bucket_scale_ = 0.0;
     double first_nm_, step_nm_;
 };
 
