@@ -10,6 +10,12 @@
 namespace huecap::render {
 
 namespace {
+bool is_toe(const std::string& name) {
+    std::string n = name;
+    std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return std::tolower(c); });
+    return n.find("toe") != std::string::npos;
+}
+
 bool is_head(const std::string& name) {
     std::string n = name;
     std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -54,6 +60,18 @@ void add_body(Scene& scene, const Skeleton& skeleton, const std::vector<Eigen::I
         if (style.joints)
             scene.spheres.push_back({p, style.joint_radius_per_height * height, style.joint_colour, false});
         if (!style.body) continue;
+        if (is_toe(joint.name) && joint.parent != kNoParent && ball(joint.parent) > 0) {
+            // A foot under a marked ankle lies low, along the sole: a foot bone drawn from the
+            // ankle centre would cover the ankle ball whenever the toes point at the camera.
+            const Eigen::Vector3d o = joint.offset;
+            const Eigen::Vector3d tip = o + (joint.end_site ? *joint.end_site : Eigen::Vector3d::Zero());
+            const double sole = o.y() - 0.1 * o.norm();
+            const double r = std::min(0.1 * o.norm(), 0.6 * ball(joint.parent));
+            const Eigen::Isometry3d& ankle = world[joint.parent];
+            scene.capsules.push_back({ankle * Eigen::Vector3d(o.x(), sole + r * 0.5, -0.35 * o.norm()),
+                                      ankle * Eigen::Vector3d(tip.x(), sole + r * 0.5, tip.z()), r, style.body_colour});
+            continue;
+        }
         if (joint.parent != kNoParent) {
             const Eigen::Vector3d q = world[joint.parent].translation();
             const double length = (p - q).norm();
