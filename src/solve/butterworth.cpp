@@ -16,7 +16,7 @@ struct Biquad {
 // Second-order Butterworth low pass by the bilinear transform, cutoff pre-warped and corrected
 // for two passes.
 Biquad design(double cutoff_hz, double rate_hz) {
-    const double pass_correction = std::sqrt(std::sqrt(2.0) - 1.0);  // 0.802 for two passes
+    const double pass_correction = std::pow(std::sqrt(2.0) - 1.0, 0.25);  // 0.802 for two passes
     const double wc = std::tan(M_PI * cutoff_hz / rate_hz) / pass_correction;
     const double k1 = std::sqrt(2.0) * wc, k2 = wc * wc;
     const double a0 = 1 + k1 + k2;

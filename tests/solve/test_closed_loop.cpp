@@ -101,6 +101,12 @@ TEST(ClosedLoop, Cmu131WithFiveMillimetreNoise) {
                 e.joint_rms_mm, e.knee_rms_deg, e.worst_angle.c_str(), e.worst_angle_rms_deg);
     EXPECT_LT(e.joint_rms_mm, 6.0);
     EXPECT_LT(e.knee_rms_deg, 3.0);
+    // Without the filter the joints still stay inside the noise (8.7 mm RMS in 3-D): the fixed
+    // bone lengths absorb the part of it along each bone.
+    const Errors raw = solve_and_compare(truth, markers, {}, "closed_loop_noise_raw");
+    std::printf("5 mm noise, no filter: joints %.2f mm RMS, knee flexion %.2f deg RMS\n", raw.joint_rms_mm, raw.knee_rms_deg);
+    EXPECT_LT(raw.joint_rms_mm, 8.66);
+    EXPECT_LT(raw.knee_rms_deg, 3.0);
 }
 
 TEST(ClosedLoop, Cmu131WithDroppedSamplesAndGaps) {
