@@ -24,9 +24,11 @@ if(HUECAP_BUILD_RENDER)
 endif()
 
 # The CLI tests (and the import tests' `huecap convert` checks) run the huecap executable.
-foreach(t ${HUECAP_TESTS_cli} ${HUECAP_TESTS_import})
+foreach(t ${HUECAP_TESTS_cli} ${HUECAP_TESTS_import} ${HUECAP_TESTS_render})
   add_dependencies(${t} huecap)
 endforeach()
+# The glTF character tests run `huecap convert --onto`.
+add_dependencies(test_exporters_gltf_character huecap)
 # The solver's real-data tests run `huecap solve`.
 foreach(t ${HUECAP_TESTS_solve})
   add_dependencies(${t} huecap)
