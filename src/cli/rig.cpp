@@ -1,6 +1,7 @@
 // huecap rig: look at a stereo rig (the paper's or a rig.json): its disparity-to-depth table
 // (paper Table 5, eq. 10-11) and its parameters.
 #include <cmath>
+#include <Eigen/Geometry>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -85,13 +86,127 @@ void add_show(CLI::App& rig_cmd) {
     });
 }
 
+// "240mm", "24cm", "0.24m" or a bare number in mm -> mm.
+double length_mm(const std::string& text, const char* option) {
+    std::size_t used = 0;
+    double value = 0;
+    try {
+        value = std::stod(text, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    const std::string unit = text.substr(used);
+    const double scale = unit.empty() || unit == "mm" ? 1.0 : unit == "cm" ? 10.0 : unit == "m" ? 1000.0 : 0.0;
+    if (used == 0 || scale == 0 || !(value > 0))
+        throw Error(std::string(option) + " '" + text + "': expected a positive length such as 240mm, 24cm or 0.24m");
+    return value * scale;
+}
+
+std::pair<double, double> pair_of(const std::string& text, const char* option, const char* example) {
+    const std::size_t x = text.find_first_of("xX");
+    try {
+        if (x == std::string::npos) throw std::invalid_argument("no x");
+        std::size_t used = 0;
+        const double a = std::stod(text.substr(0, x), &used);
+        if (used != x) throw std::invalid_argument("junk");
+        std::string rest = text.substr(x + 1);
+        if (rest.size() > 2 && rest.compare(rest.size() - 2, 2, "mm") == 0) rest.resize(rest.size() - 2);
+        const double b = std::stod(rest, &used);
+        if (used != rest.size() || !(a > 0) || !(b > 0)) throw std::invalid_argument("junk");
+        return {a, b};
+    } catch (const std::exception&) {
+        throw Error(std::string(option) + " '" + text + "': expected two positive numbers such as " + example);
+    }
+}
+
+struct PoseArgs {
+    double height_m = 1.1;
+    double tilt_deg = 0.0;
+};
+
+// The rig's centre `height` above the floor (world y = 0) at the origin, looking along -Z,
+// pitched down by `tilt`.
+RigPose pose_from(const PoseArgs& p) {
+    const Eigen::Vector3d eye(0, p.height_m, 0);
+    const double t = p.tilt_deg * M_PI / 180.0;
+    return RigPose::looking_at(eye, eye + Eigen::Vector3d(0, -std::sin(t), -std::cos(t)));
+}
+
+void add_pose_options(CLI::App& cmd, PoseArgs& p) {
+    cmd.add_option("--height", p.height_m, "Height of the rig above the floor (world y = 0), metres")->capture_default_str();
+    cmd.add_option("--tilt", p.tilt_deg, "Downward pitch of the optical axes, degrees")->capture_default_str()
+        ->check(CLI::Range(-80.0, 80.0));
+}
+
+void add_new(CLI::App& rig_cmd) {
+    struct Args {
+        bool paper = false;
+        std::string baseline = "240mm", focal = "8mm", sensor = "4.8x3.6mm", size = "640x480", output;
+        PoseArgs pose;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* cmd = rig_cmd.add_subcommand(
+        "new", "Write a rig file for a parallel rig measured by hand (the paper's model, fig. 9).\n"
+               "Example: huecap rig new --baseline 300mm --focal 6mm --sensor 6.4x4.8mm --size 1280x960 --height 1.2 -o rig.json");
+    cmd->add_flag("--paper", a->paper, "The paper's rig (the defaults below)");
+    cmd->add_option("--baseline", a->baseline, "Distance between the optical centres")->capture_default_str();
+    cmd->add_option("--focal", a->focal, "Focal length of both lenses")->capture_default_str();
+    cmd->add_option("--sensor", a->sensor, "Sensor width x height, mm")->capture_default_str();
+    cmd->add_option("--size", a->size, "Image width x height, pixels")->capture_default_str();
+    add_pose_options(*cmd, a->pose);
+    cmd->add_option("-o,--output", a->output, "Rig file to write")->required();
+    cmd->callback([a] {
+        ParallelRigModel m;
+        if (!a->paper) {
+            m.baseline_mm = length_mm(a->baseline, "--baseline");
+            m.focal_mm = length_mm(a->focal, "--focal");
+            const auto sensor = pair_of(a->sensor, "--sensor", "4.8x3.6mm");
+            m.sensor_width_mm = sensor.first;
+            m.sensor_height_mm = sensor.second;
+            const auto size = pair_of(a->size, "--size", "640x480");
+            m.width = static_cast<int>(size.first);
+            m.height = static_cast<int>(size.second);
+            if (m.width != size.first || m.height != size.second)
+                throw Error("--size '" + a->size + "': expected whole pixels such as 640x480");
+        }
+        const StereoRig rig = StereoRig::parallel(m, pose_from(a->pose));
+        save_rig(rig, a->output);
+        std::printf("%s\nwrote %s\n", describe(rig).c_str(), a->output.c_str());
+    });
+}
+
+void add_pose(CLI::App& rig_cmd) {
+    struct Args {
+        std::string input, output;
+        PoseArgs pose;
+    };
+    auto a = std::make_shared<Args>();
+    CLI::App* cmd = rig_cmd.add_subcommand(
+        "pose", "Place a rig in the world: its height above the floor and downward tilt (for example\n"
+                "after huecap calibrate, whose rig sits at the origin).\n"
+                "Example: huecap rig pose --rig rig.json --height 1.1 --tilt 4 -o rig.json");
+    cmd->add_option("--rig", a->input, "Rig file to read")->required();
+    add_pose_options(*cmd, a->pose);
+    cmd->add_option("-o,--output", a->output, "Rig file to write (may be the same file)")->required();
+    cmd->callback([a] {
+        StereoRig rig = load_rig(a->input);
+        rig.pose = pose_from(a->pose);
+        save_rig(rig, a->output);
+        std::printf("%s\nplaced %.3f m above the floor, tilted down %.1f degrees; wrote %s\n", describe(rig).c_str(),
+                    a->pose.height_m, a->pose.tilt_deg, a->output.c_str());
+    });
+}
+
 }  // namespace
 
 void add_rig_command(CLI::App& app) {
-    CLI::App* rig = app.add_subcommand("rig", "Inspect a stereo rig: depth table (paper Table 5) and parameters.");
+    CLI::App* rig = app.add_subcommand(
+        "rig", "Stereo rigs: depth table (paper Table 5), parameters, a hand-measured parallel rig, placing a rig.");
     rig->require_subcommand(1);
     add_table(*rig);
     add_show(*rig);
+    add_new(*rig);
+    add_pose(*rig);
 }
 
 }  // namespace huecap::cli

@@ -64,6 +64,30 @@ TEST(RigCli, RangeAndErrors) {
     EXPECT_NE(old.output.find("version 0 is not supported"), std::string::npos) << old.output;
 }
 
+TEST(RigCli, NewAndPose) {
+    const auto dir = scratch_dir("rig_cli_new");
+    const auto rig = dir / "rig.json";
+    const CommandResult made = run_command(huecap_cmd("rig new --baseline 30cm --focal 6mm --sensor 6.4x4.8mm --size 1280x960 "
+                                                      "--height 1.25 --tilt 4 -o " + shell_quote(rig.string())));
+    ASSERT_EQ(made.exit_code, 0) << made.output;
+    // K = f N / alpha b = 6 * 1280 / 6.4 * 300 = 360000 px mm.
+    const CommandResult table = run_command(huecap_cmd("rig table --from 1 --to 3 --rig " + shell_quote(rig.string())));
+    ASSERT_EQ(table.exit_code, 0) << table.output;
+    EXPECT_EQ(table_rows(table.output).at(3), 120000);
+    const CommandResult show = run_command(huecap_cmd("rig show --rig " + shell_quote(rig.string())));
+    EXPECT_NE(show.output.find("rig centre at (0.000, 1.250, 0.000) m, looking along (0.000, -0.070, -0.998)"),
+              std::string::npos) << show.output;
+    const CommandResult placed = run_command(huecap_cmd("rig pose --height 0.9 --rig " + shell_quote(rig.string()) + " -o " +
+                                                        shell_quote(rig.string())));
+    ASSERT_EQ(placed.exit_code, 0) << placed.output;
+    EXPECT_NE(run_command(huecap_cmd("rig show --rig " + shell_quote(rig.string()))).output.find("(0.000, 0.900, 0.000)"),
+              std::string::npos);
+    const CommandResult bad = run_command(huecap_cmd("rig new --sensor 6.4 -o " + shell_quote((dir / "bad.json").string())));
+    EXPECT_EQ(bad.exit_code, 1);
+    EXPECT_NE(bad.output.find("--sensor '6.4'"), std::string::npos) << bad.output;
+    EXPECT_FALSE(std::filesystem::exists(dir / "bad.json"));
+}
+
 TEST(CalibrateCli, OpenCvChessboardPairs) {
     HUECAP_REQUIRE_DATA(data, "calib/opencv_stereo_chessboard");
     const auto dir = scratch_dir("calibrate_cli");
