@@ -2,6 +2,7 @@
 // geometric constraints, and the paper's greedy variant.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "huecap/stereo/link.hpp"
@@ -100,4 +101,43 @@ TEST(Link, RecoversAProjectedMarkerCloud) {
             ++correct;
     // Two same-colour markers could share a row by chance; with this seed none do.
     EXPECT_EQ(correct, 16);
+}
+
+TEST(Link, CalibratedRigWithDistortionRectifiesBeforeMatching) {
+    // A wide lens (strong barrel distortion): raw rows of one marker differ by several pixels
+    // near the corners, so matching must happen on rectified rows.
+    CalibratedRigModel m;
+    m.width = 640;
+    m.height = 480;
+    m.left.K << 530, 0, 320, 0, 530, 240, 0, 0, 1;
+    m.left.distortion = {-0.30, 0.10, 0.0, 0.0, 0.0};
+    m.right.K << 535, 0, 322, 0, 534, 244, 0, 0, 1;
+    m.right.distortion = {-0.28, 0.09, 0.0, 0.0, 0.0};
+    m.R = Eigen::AngleAxisd(0.02, Eigen::Vector3d(0.2, 1, 0.3).normalized()).toRotationMatrix();
+    m.T = Eigen::Vector3d(-0.12, 0.004, 0.002);
+    StereoRig rig = StereoRig::calibrated(m, RigPose::looking_at({0, 1.0, 3.2}, {0, 0.9, 0}));
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> x(-0.9, 0.9), y(0.0, 1.8), z(-0.4, 0.4);
+    std::vector<Eigen::Vector3d> truth;
+    std::vector<Blob> left, right;
+    double worst_raw_rows = 0;
+    while (truth.size() < 12) {
+        const Eigen::Vector3d w(x(rng), y(rng), z(rng));
+        const StereoProjection p = project(rig, w);
+        if (!p.visible()) continue;
+        worst_raw_rows = std::max(worst_raw_rows, std::abs(p.left.y() - p.right.y()));
+        const int cls = static_cast<int>(truth.size() % 3);
+        truth.push_back(w);
+        left.push_back(blob(p.left.x(), p.left.y(), cls));
+        right.push_back(blob(p.right.x(), p.right.y(), cls));
+    }
+    EXPECT_GT(worst_raw_rows, 2.0);  // raw rows alone would not do
+    std::reverse(right.begin(), right.end());
+    const auto links = link_blobs(rig, left, right);
+    ASSERT_EQ(links.size(), 12u);
+    for (const StereoLink& l : links) {
+        EXPECT_EQ(l.right, 11 - l.left);
+        EXPECT_LT((l.point.world - truth[static_cast<std::size_t>(l.left)]).norm(), 1e-4);
+        EXPECT_LT(std::abs(l.point.row_mismatch_px), 0.01);
+    }
 }
