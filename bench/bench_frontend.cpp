@@ -245,7 +245,8 @@ void run_resolution(const char* label, const StereoRig& rig, const MarkerColourS
     MarkerDetector detector(lut);
     DetectorOptions paper_options;
     paper_options.centres = CentreMethod::paper;
-    paper_options.paper_distance_threshold_px = 0.1 * rig.width();
+    // d_thr: above a marker diameter (about 0.02 f here), below the markers' spacing (cells of W / 6).
+    paper_options.paper_distance_threshold_px = 0.05 * rig.width();
     MarkerDetector paper(lut, paper_options);
     OpenCvBaseline baseline(colours);
     Accuracy ours, theirs, paper_accuracy;

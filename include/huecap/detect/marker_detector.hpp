@@ -1,7 +1,8 @@
 #pragma once
 // Finds colour markers in one 8-bit BGR image. Built once (classes, options, the 16 MB class
 // table, which detectors may share), then called per frame: a call allocates nothing once its
-// buffers have grown to the image's needs.
+// buffers have grown to the image's needs. One detector per thread (it owns its buffers); give
+// them one table with MarkerDetector(other.shared_lut(), options).
 //
 // Two ways to find centres:
 // - `components` (default): connected components (8-connected) of each class mask, from row
