@@ -67,6 +67,11 @@ std::size_t data_offset(const std::string& bytes, const char* group, const char*
     return p->offset + 2 + p->name.size() + 2 + 2 + p->dims.size();
 }
 
+// Where the data section of an intact file starts (its header words are in its processor's order).
+std::size_t data_start_of(const std::string& bytes) {
+    return (c3d::read_header(c3d::Bytes(bytes, "intact.c3d")).data_block - 1) * c3d::kBlockSize;
+}
+
 std::string small_written_file() {
     MarkerSequence m;
     m.names = {"LASI", "RASI", "LKNE"};
@@ -89,12 +94,12 @@ TEST(C3dMalformed, TruncatedFilesFailCleanly) {
         const std::string bytes = read_file(*huecap_data_dir_ / rel);
         MarkerSequence full;
         ASSERT_EQ(read_exact(bytes, rel, &full), Outcome::parsed);
-        const std::size_t data_start = (static_cast<unsigned char>(bytes[16]) | (static_cast<unsigned char>(bytes[17]) << 8)) * 512;
-        // Every byte of the header and the parameter section's start, then a sparser walk over
-        // the parameters and into the data, then a few cuts through the data.
+        const std::size_t data_start = data_start_of(bytes);
+        // Every byte of the header and the parameter section's start, a walk over the
+        // parameters and into the data, then a few cuts through the data.
         std::vector<std::size_t> cuts;
         for (std::size_t at = 0; at < 560; ++at) cuts.push_back(at);
-        for (std::size_t at = 560; at < data_start + 1024 && at < bytes.size(); at += 89) cuts.push_back(at);
+        for (std::size_t at = 560; at < data_start + 1024 && at < bytes.size(); at += 29) cuts.push_back(at);
         for (int i = 1; i < 6; ++i) cuts.push_back(bytes.size() * static_cast<std::size_t>(i) / 6);
         cuts.push_back(bytes.size() - 1);
         for (std::size_t at : cuts) {
@@ -192,8 +197,7 @@ TEST(C3dMalformed, RandomByteFlipsNeverCrash) {
     std::mt19937 rng(0xC3D);
     int parsed = 0, refused = 0;
     auto fuzz = [&](const std::string& bytes, const std::string& name, int rounds) {
-        const std::size_t data_start =
-            (static_cast<unsigned char>(bytes[16]) | (static_cast<unsigned char>(bytes[17]) << 8)) * 512;
+        const std::size_t data_start = data_start_of(bytes);
         const std::size_t structure = std::min(bytes.size(), data_start + 512);
         for (int round = 0; round < rounds; ++round) {
             std::string damaged = bytes;
