@@ -3,7 +3,6 @@
 #include <atomic>
 #include <cerrno>
 #include <cstring>
-#include <sstream>
 #include <unistd.h>
 
 #include "huecap/error.hpp"
@@ -57,12 +56,15 @@ void write_file_atomically(const fs::path& target, const std::string& bytes) {
 }
 
 std::string read_file(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in) throw Error("cannot open " + path.string() + ": " + std::strerror(errno));
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (in.bad()) throw Error("cannot read " + path.string());
-    return s.str();
+    // One sized read: copying through a string stream costs tens of ms per MB.
+    const std::streamoff size = in.tellg();
+    if (size < 0) throw Error("cannot read " + path.string());
+    std::string bytes(static_cast<std::size_t>(size), '\0');
+    in.seekg(0);
+    if (!in.read(bytes.data(), size)) throw Error("cannot read " + path.string());
+    return bytes;
 }
 
 }  // namespace huecap
