@@ -49,13 +49,16 @@ ordered_json describe_markers(const std::string& path, const MarkerSequence& m) 
 ordered_json describe_motion(const std::string& path, const Clip& c, const InputOptions& options) {
     ordered_json j;
     j["file"] = path;
-    j["format"] = is_assimp_file(path) ? lower_extension(path).substr(1) : "bvh";
+    const bool bvh = lower_extension(path) == ".bvh";
+    j["format"] = is_assimp_file(path) ? lower_extension(path).substr(1)
+                  : bvh                ? "bvh"
+                                       : "builtin";  // read_motion("builtin:walk")
     j["frames"] = c.frame_count();
     j["rate"] = c.rate;
     j["duration"] = c.duration();
     j["first_frame"] = c.first_frame;
     j["joints"] = c.joint_count();
-    const std::string units = is_assimp_file(path) ? "m" : options.motion_units();
+    const std::string units = bvh ? options.motion_units() : "m";  // only BVH names no unit
     j["units"] = units.empty() ? "unspecified" : units;
     j["up_axis"] = "Y";
     const double height = c.skeleton.rest_height();

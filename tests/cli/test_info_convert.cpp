@@ -83,6 +83,15 @@ TEST(InfoCommand, JsonForBvhNamesJointsAndTheUnitQuestion) {
     EXPECT_NEAR(cmu.at("rest_height").get<double>(), j.at("rest_height").get<double>() * 0.0254 / 0.45, 1e-9);
 }
 
+TEST(InfoCommand, BuiltInMotionsAreInMetres) {
+    const nlohmann::json j = info_json({"builtin:walk"});
+    EXPECT_EQ(j.at("format"), "builtin");
+    EXPECT_EQ(j.at("units"), "m");
+    EXPECT_GT(j.at("joints").get<int>(), 10);
+    EXPECT_GT(j.at("frames").get<int>(), 0);
+    EXPECT_FALSE(j.contains("units_guess"));
+}
+
 TEST(InfoCommand, TextSummaryAndMissingSamples) {
     const fs::path dir = huecap::test::scratch_dir("info_text");
     huecap::write_file_atomically(dir / "gaps.csv",
