@@ -121,8 +121,9 @@ void run(const DemoArgs& a) {
     // 4. Preview video and contact sheet.
     t = Clock::now();
     render::TakeRenderOptions view;
-    view.width = 800;  // 4:3 like the cameras, for the contact sheet
-    view.height = 600;
+    view.width = 640;  // 4:3 like the cameras, for the contact sheet
+    view.height = 480;
+    view.follow_root = true;  // a walk crosses metres: keep the body large in the picture
     view.trail_joints = {"l_ankle", "r_ankle"};
     view.angles = {"l_knee_flexion", "r_knee_flexion"};
     render::TakeRenderer preview(solved.clip, view);
