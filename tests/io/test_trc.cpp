@@ -4,6 +4,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "huecap/atomic_file.hpp"
 #include "huecap/error.hpp"
 #include "huecap/exporters/marker_writers.hpp"
 #include "huecap/io/read.hpp"
@@ -238,6 +239,21 @@ TEST(TrcReader, MalformedFilesGiveTheLineAndWhatWasExpected) {
     expect_parse_error(good_head + "1\t0\t1\t2\t3\nx\t0.03\t1\t2\t3\n", "line 7", "frame number");
     expect_parse_error(good_head + "1\t0\t1\t2\t3\n2\t0.03\t1\t2", "line 7", "truncated");
     expect_parse_error(std::string(kHeader) + "30\t30\t2\t1\tmm\nFrame#\tTime\n1\t0\n", "line 4", "marker name");
+}
+
+TEST(TrcReader, EveryPrefixOfARealFileFailsCleanlyOrParses) {
+    HUECAP_REQUIRE_DATA(path, "trc/motek_T_pose_cmu41.trc");
+    const std::string text = huecap::read_file(path);
+    int parsed = 0;
+    for (std::size_t cut = 0; cut < text.size(); cut += cut < 3000 ? 7 : 2311) {
+        try {
+            parse_trc(std::string_view(text).substr(0, cut), "cut.trc");
+            ++parsed;
+        } catch (const ParseError& e) {
+            EXPECT_NE(std::string(e.what()).find("cut.trc: line "), std::string::npos) << e.what();
+        }
+    }
+    EXPECT_EQ(parsed, 0);  // NumFrames 89: every cut before the last row is caught
 }
 
 TEST(TrcReader, MissingFileIsAnErrorNamingIt) {
