@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "huecap/error.hpp"
+#include "huecap/stereo/calibrate.hpp"
 #include "huecap/stereo/rig.hpp"
 #include "huecap/stereo/triangulate.hpp"
 
@@ -86,22 +87,6 @@ void add_show(CLI::App& rig_cmd) {
     });
 }
 
-// "240mm", "24cm", "0.24m" or a bare number in mm -> mm.
-double length_mm(const std::string& text, const char* option) {
-    std::size_t used = 0;
-    double value = 0;
-    try {
-        value = std::stod(text, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    const std::string unit = text.substr(used);
-    const double scale = unit.empty() || unit == "mm" ? 1.0 : unit == "cm" ? 10.0 : unit == "m" ? 1000.0 : 0.0;
-    if (used == 0 || scale == 0 || !(value > 0))
-        throw Error(std::string(option) + " '" + text + "': expected a positive length such as 240mm, 24cm or 0.24m");
-    return value * scale;
-}
-
 std::pair<double, double> pair_of(const std::string& text, const char* option, const char* example) {
     const std::size_t x = text.find_first_of("xX");
     try {
@@ -158,8 +143,8 @@ void add_new(CLI::App& rig_cmd) {
     cmd->callback([a] {
         ParallelRigModel m;
         if (!a->paper) {
-            m.baseline_mm = length_mm(a->baseline, "--baseline");
-            m.focal_mm = length_mm(a->focal, "--focal");
+            m.baseline_mm = 1000.0 * parse_length_m(a->baseline, "--baseline");
+            m.focal_mm = 1000.0 * parse_length_m(a->focal, "--focal");
             const auto sensor = pair_of(a->sensor, "--sensor", "4.8x3.6mm");
             m.sensor_width_mm = sensor.first;
             m.sensor_height_mm = sensor.second;

@@ -32,6 +32,25 @@ std::vector<double> to_vector(const cv::Mat& m) {
 
 }  // namespace
 
+double parse_length_m(const std::string& text, const std::string& option) {
+    const std::string s = trim(text);
+    std::size_t used = 0;
+    double value = 0;
+    try {
+        value = std::stod(s, &used);
+    } catch (const std::exception&) {
+        used = 0;
+    }
+    const std::string unit = trim(s.substr(used));
+    double scale = 0;
+    if (unit.empty() || unit == "mm") scale = 0.001;
+    else if (unit == "cm") scale = 0.01;
+    else if (unit == "m") scale = 1.0;
+    if (used == 0 || scale == 0 || !(value > 0) || !std::isfinite(value))
+        throw Error(option + " '" + text + "': expected a positive length such as 25mm, 2.5cm or 0.025m");
+    return value * scale;
+}
+
 ChessboardSpec parse_board(const std::string& board, const std::string& square) {
     ChessboardSpec spec;
     const std::string b = trim(board);
@@ -47,22 +66,7 @@ ChessboardSpec parse_board(const std::string& board, const std::string& square) 
     }
     if (spec.columns < 2 || spec.rows < 2)
         throw Error("--board '" + board + "': a board needs at least 2x2 inner corners");
-    const std::string s = trim(square);
-    std::size_t used = 0;
-    double value = 0;
-    try {
-        value = std::stod(s, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    const std::string unit = trim(s.substr(used));
-    double scale = 0;
-    if (unit.empty() || unit == "mm") scale = 0.001;
-    else if (unit == "cm") scale = 0.01;
-    else if (unit == "m") scale = 1.0;
-    if (used == 0 || scale == 0 || !(value > 0) || !std::isfinite(value))
-        throw Error("--square '" + square + "': expected a positive length such as 25mm, 2.5cm or 0.025m");
-    spec.square_m = value * scale;
+    spec.square_m = parse_length_m(square, "--square");
     return spec;
 }
 
