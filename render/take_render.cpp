@@ -64,6 +64,12 @@ void TakeRenderer::init() {
     for (std::size_t i = 0; i < frames_.size(); i += options_.follow_root ? frames_.size() : stride) {
         const auto p = points(frames_[i]);
         all.insert(all.end(), p.begin(), p.end());
+        if (clip_) {  // end sites too: the top of the head, the toes, the hands
+            std::vector<Eigen::Isometry3d> world;
+            world_transforms(*clip_, frames_[i], world);
+            for (int j = 0; j < clip_->joint_count(); ++j)
+                if (clip_->skeleton.joints[j].end_site) all.push_back(world[j] * *clip_->skeleton.joints[j].end_site);
+        }
     }
     if (options_.follow_root) framed_root_ = points(frames_[0])[0];
     all.push_back(Eigen::Vector3d(all.front().x(), 0.0, all.front().z()));  // keep the floor in view
