@@ -5,6 +5,7 @@
 #include <random>
 
 #include "huecap/solve/ik_solver.hpp"
+#include "huecap/solve/solve.hpp"
 #include "huecap/solve/skeleton_template.hpp"
 #include "synthetic_take.hpp"
 
@@ -125,4 +126,35 @@ TEST(IkSolver, MissingTargetsDropOutAndHingesStayHinges) {
             }
         }
     }
+}
+
+TEST(IkSolver, ThreadsSolveTheSameTake) {
+    const auto& t = paper15();
+    const Clip truth = test::synthetic_clip(t, 400, 60, 21);
+    JointTargets targets;
+    targets.frames = truth.frame_count();
+    targets.joints = truth.joint_count();
+    targets.rate = truth.rate;
+    targets.weights.assign(targets.joints, 1.0);
+    targets.sources.assign(targets.joints, "");
+    std::mt19937 rng(2);
+    std::normal_distribution<double> noise(0.0, 0.003);
+    for (int f = 0; f < truth.frame_count(); ++f)
+        for (const auto& p : world_positions(truth, f))
+            targets.positions.push_back(p + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+    Clip one, four;
+    one.skeleton = four.skeleton = t.skeleton;
+    one.resize(targets.frames);
+    four.resize(targets.frames);
+    const auto fits1 = solve_frames(targets, t.hinges, IkOptions{}, 1, one);
+    const auto fits4 = solve_frames(targets, t.hinges, IkOptions{}, 4, four);
+    double worst = 0;
+    for (int f = 0; f < targets.frames; ++f) {
+        EXPECT_NEAR(fits1[f].cost, fits4[f].cost, 1e-9);
+        const auto a = world_positions(one, f), b = world_positions(four, f);
+        for (std::size_t j = 0; j < a.size(); ++j) worst = std::max(worst, (a[j] - b[j]).norm());
+        for (int j = 0; f > 0 && j < targets.joints; ++j)  // quaternions continuous through chunk seams
+            EXPECT_GE(four.rotation(f, j).dot(four.rotation(f - 1, j)), 0.0);
+    }
+    EXPECT_LT(worst, 1e-5);
 }
