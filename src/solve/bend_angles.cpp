@@ -62,10 +62,14 @@ BendAngles compute_bend_angles(const Clip& clip, const std::vector<int>& roles) 
             defs.emplace_back(pre + "knee_flexion", [=](const P& p, const Frame&) {
                 return angle_between(p[knee] - p[hip], p[ankle] - p[knee]);
             });
-        if (knee >= 0 && ankle >= 0 && toe >= 0)
+        if (knee >= 0 && ankle >= 0 && toe >= 0) {
+            // Zero in the rest pose (standing), whatever height the toe joint has.
+            const auto rest = clip.skeleton.rest_positions();
+            const double neutral = angle_between(rest[knee] - rest[ankle], rest[toe] - rest[ankle]);
             defs.emplace_back(pre + "ankle_dorsiflexion", [=](const P& p, const Frame&) {
-                return 90.0 - angle_between(p[knee] - p[ankle], p[toe] - p[ankle]);
+                return neutral - angle_between(p[knee] - p[ankle], p[toe] - p[ankle]);
             });
+        }
         if (sh >= 0 && el >= 0 && wr >= 0)
             defs.emplace_back(pre + "elbow_flexion", [=](const P& p, const Frame&) {
                 return angle_between(p[el] - p[sh], p[wr] - p[el]);

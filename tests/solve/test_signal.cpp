@@ -130,6 +130,7 @@ TEST(BendAngles, KnownPoseGivesKnownAngles) {
     rot("r_hip", -20, Eigen::Vector3d::UnitZ());      // right thigh out 20 deg
     rot("l_elbow", 70, -Eigen::Vector3d::UnitY());    // elbow bent 70 deg
     rot("l_shoulder", -50, Eigen::Vector3d::UnitZ()); // arm down from horizontal by 50 deg
+    rot("r_ankle", 15, Eigen::Vector3d::UnitX());    // toes down (plantarflexion)
     const BendAngles a = compute_bend_angles(clip, t.roles);
     auto get = [&](const char* name) {
         const int k = a.find(name);
@@ -146,10 +147,8 @@ TEST(BendAngles, KnownPoseGivesKnownAngles) {
     EXPECT_NEAR(get("l_shoulder_elevation"), 40, 1e-9);
     EXPECT_NEAR(get("r_shoulder_elevation"), 90, 1e-9);
     EXPECT_NEAR(get("trunk_lean_forward"), 0, 1e-9);
-    // Toes straight forward of the ankle and below it: 90 deg minus the shank-foot angle.
-    const auto rest = s.rest_positions();
-    const Eigen::Vector3d foot = rest[s.find("l_toe")] - rest[s.find("l_ankle")];
-    const double expected = 90 - std::atan2(foot.cross(Eigen::Vector3d::UnitY()).norm(), foot.dot(Eigen::Vector3d::UnitY())) * 180 / M_PI;
-    EXPECT_NEAR(get("r_ankle_dorsiflexion"), expected, 1e-9);
+    // Toes down 15 deg on the right; the left foot turns with its bent shank, so 0 there.
+    EXPECT_NEAR(get("r_ankle_dorsiflexion"), -15, 1e-9);
+    EXPECT_NEAR(get("l_ankle_dorsiflexion"), 0, 1e-9);
     EXPECT_NEAR(a.root_positions[0].y(), s.joints[0].offset.y(), 1e-12);
 }

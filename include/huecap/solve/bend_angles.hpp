@@ -6,8 +6,8 @@
 //   hip flexion            thigh direction in the pelvis frame, sagittal plane (+ = forward)
 //   hip abduction          thigh direction out of the sagittal plane (+ = away from the midline)
 //   shoulder elevation     angle between the upper arm and the trunk's downward axis
-//   ankle dorsiflexion     90 deg minus the angle between shank (ankle to knee) and foot (ankle
-//                          to toe); + = toes towards the shin
+//   ankle dorsiflexion     the rest pose's angle between shank (ankle to knee) and foot (ankle
+//                          to toe) minus the current one: 0 standing, + = toes towards the shin
 //   trunk lean forward / side   the pelvis-to-neck axis from vertical, in the pelvis's heading
 // Pelvis frame: x from right to left hip, y the pelvis-to-neck (or chest) axis made orthogonal,
 // z = x cross y (forward). Angles whose joints the skeleton lacks are left out.
