@@ -117,11 +117,12 @@ std::vector<double> vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}
 struct JointNodes {
     std::vector<int> nodes;                     // skin order: joints, then End Sites
     std::vector<Eigen::Vector3d> rest_world;    // per skin joint
+    std::set<std::string> names;                // every node name so far
 };
 
 JointNodes add_joint_nodes(tinygltf::Model& model, const Skeleton& skeleton, bool end_sites) {
     JointNodes out;
-    std::set<std::string> taken;
+    std::set<std::string>& taken = out.names;
     for (const Joint& j : skeleton.joints) taken.insert(j.name);
     const auto rest = skeleton.rest_positions();
     for (int j = 0; j < skeleton.joint_count(); ++j) {
@@ -149,16 +150,30 @@ JointNodes add_joint_nodes(tinygltf::Model& model, const Skeleton& skeleton, boo
     return out;
 }
 
-int add_skin(tinygltf::Model& model, BufferBuilder& buffer, const JointNodes& joints) {
+// Inverse bind matrices: the rest pose's (rest rotations are identity, so a translation by minus
+// the rest position), except for the joints a character mesh was bound to, whose bind pose is
+// the character's.
+std::vector<Eigen::Isometry3d> inverse_bind_matrices(const Skeleton& skeleton, const JointNodes& joints,
+                                                     const CharacterMesh* character) {
+    std::vector<Eigen::Isometry3d> out(joints.nodes.size(), Eigen::Isometry3d::Identity());
+    for (std::size_t i = 0; i < out.size(); ++i) out[i].translation() = -joints.rest_world[i];
+    if (character)
+        for (std::size_t k = 0; k < character->joint_names.size() && k < character->bind_world.size(); ++k) {
+            const int j = skeleton.find(character->joint_names[k]);
+            if (j >= 0) out[j] = character->bind_world[k].inverse();
+        }
+    return out;
+}
+
+int add_skin(tinygltf::Model& model, BufferBuilder& buffer, const JointNodes& joints,
+             const std::vector<Eigen::Isometry3d>& inverse_bind) {
     std::vector<float> ibm;
-    ibm.reserve(16 * joints.nodes.size());
-    for (const auto& p : joints.rest_world) {
-        // Rest rotations are identity, so the inverse bind matrix is a translation by -p
-        // (column-major, as glTF stores matrices).
-        const float m[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0,
-                             static_cast<float>(-p.x()), static_cast<float>(-p.y()),
-                             static_cast<float>(-p.z()), 1};
-        ibm.insert(ibm.end(), m, m + 16);
+    ibm.reserve(16 * inverse_bind.size());
+    for (const auto& m : inverse_bind) {
+        // Column-major, as glTF stores matrices; the last row is exactly 0 0 0 1.
+        Eigen::Matrix4d matrix = m.matrix();
+        matrix.row(3) << 0, 0, 0, 1;
+        for (int i = 0; i < 16; ++i) ibm.push_back(static_cast<float>(matrix(i % 4, i / 4)));
     }
     const int view = buffer.add_view(ibm.data(), ibm.size() * sizeof(float), 0, "inverse bind matrices");
     tinygltf::Skin skin;
@@ -246,10 +261,36 @@ int add_indices(BufferBuilder& buffer, const std::vector<std::uint32_t>& indices
     return buffer.add_accessor(view, 0, component_type, TINYGLTF_TYPE_SCALAR, narrow.size());
 }
 
-// The body mesh and its node (at the scene root: a skinned mesh ignores its node's transforms).
+struct MeshLook {
+    std::string name = "body";
+    std::string material = "body";
+    Eigen::Vector4f base_colour{0.80f, 0.62f, 0.48f, 1.0f};
+};
+
+// A material per distinct name and colour.
+int add_material(tinygltf::Model& model, const MeshLook& look) {
+    std::vector<double> colour(4);
+    for (int c = 0; c < 4; ++c) {
+        const float v = look.base_colour[c];
+        colour[c] = std::isfinite(v) ? std::clamp(static_cast<double>(v), 0.0, 1.0) : 1.0;
+    }
+    for (std::size_t i = 0; i < model.materials.size(); ++i)
+        if (model.materials[i].name == look.material && model.materials[i].pbrMetallicRoughness.baseColorFactor == colour)
+            return static_cast<int>(i);
+    tinygltf::Material material;
+    material.name = look.material;
+    material.pbrMetallicRoughness.baseColorFactor = colour;
+    material.pbrMetallicRoughness.metallicFactor = 0.0;
+    material.pbrMetallicRoughness.roughnessFactor = 0.7;
+    if (colour[3] < 1.0) material.alphaMode = "BLEND";
+    model.materials.push_back(std::move(material));
+    return static_cast<int>(model.materials.size() - 1);
+}
+
+// A skinned mesh and its node (at the scene root: a skinned mesh ignores its node's transforms).
 // Returns the node.
 int add_body(tinygltf::Model& model, BufferBuilder& buffer, const BodyMesh& body, int skin,
-             std::size_t skin_joints) {
+             std::size_t skin_joints, const MeshLook& look, std::set<std::string>& names) {
 
     tinygltf::Primitive primitive;
     primitive.mode = TINYGLTF_MODE_TRIANGLES;
@@ -273,21 +314,15 @@ int add_body(tinygltf::Model& model, BufferBuilder& buffer, const BodyMesh& body
                             ? add_indices<std::uint16_t>(buffer, body.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)
                             : add_indices<std::uint32_t>(buffer, body.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
 
-    tinygltf::Material material;
-    material.name = "body";
-    material.pbrMetallicRoughness.baseColorFactor = {0.80, 0.62, 0.48, 1.0};
-    material.pbrMetallicRoughness.metallicFactor = 0.0;
-    material.pbrMetallicRoughness.roughnessFactor = 0.7;
-    model.materials.push_back(std::move(material));
-    primitive.material = static_cast<int>(model.materials.size() - 1);
+    primitive.material = add_material(model, look);
 
     tinygltf::Mesh mesh;
-    mesh.name = "body";
+    mesh.name = look.name;
     mesh.primitives.push_back(std::move(primitive));
     model.meshes.push_back(std::move(mesh));
 
     tinygltf::Node node;
-    node.name = "body";
+    node.name = unique_name(look.name.empty() ? "mesh" : look.name, names);
     node.mesh = static_cast<int>(model.meshes.size() - 1);
     node.skin = skin;
     model.nodes.push_back(std::move(node));
@@ -296,10 +331,11 @@ int add_body(tinygltf::Model& model, BufferBuilder& buffer, const BodyMesh& body
 
 // The buffer's size, give or take alignment padding: keys (time, translation and rotation per
 // joint), inverse bind matrices and the body's vertices and indices.
-std::size_t expected_buffer_bytes(const Clip& clip, const BodyMesh& body) {
+std::size_t expected_buffer_bytes(const Clip& clip, const std::vector<BodyMesh>& meshes) {
     const std::size_t frames = clip.frame_count(), joints = clip.joint_count();
-    return 4 * frames * (1 + 7 * joints) + 64 * 2 * joints +
-           body.positions.size() * (12 + 12 + 8 + 16) + 4 * body.indices.size() + 64;
+    std::size_t bytes = 4 * frames * (1 + 7 * joints) + 64 * 2 * joints + 64;
+    for (const BodyMesh& m : meshes) bytes += m.positions.size() * (12 + 12 + 8 + 16) + 4 * m.indices.size() + 64;
+    return bytes;
 }
 
 tinygltf::Model build_model(const Clip& clip, const GltfWriteOptions& options) {
@@ -307,19 +343,36 @@ tinygltf::Model build_model(const Clip& clip, const GltfWriteOptions& options) {
     tinygltf::Model model;
     model.asset.version = "2.0";
     model.asset.generator = "huecap";
-    BodyMeshOptions body_options;
-    body_options.style = options.mesh ? options.mesh_style : BodyMeshStyle::None;
-    const BodyMesh body = build_body_mesh(clip.skeleton, body_options);  // empty for None
-    BufferBuilder buffer(model, expected_buffer_bytes(clip, body));
+    // The character's own mesh replaces the simple body; either is skinned to the same joints.
+    const CharacterMesh* character = options.mesh ? options.character : nullptr;
+    std::vector<BodyMesh> meshes;
+    std::vector<MeshLook> looks;
+    if (character) {
+        for (const CharacterMeshPart& part : character->parts) {
+            if (part.indices.empty()) continue;
+            meshes.push_back(pack_character_part(*character, part, clip.skeleton));
+            looks.push_back({part.name, part.material.empty() ? part.name : part.material, part.base_colour});
+        }
+    } else {
+        BodyMeshOptions body_options;
+        body_options.style = options.mesh ? options.mesh_style : BodyMeshStyle::None;
+        BodyMesh body = build_body_mesh(clip.skeleton, body_options);  // empty for None
+        if (!body.empty()) {
+            meshes.push_back(std::move(body));
+            looks.emplace_back();
+        }
+    }
+    BufferBuilder buffer(model, expected_buffer_bytes(clip, meshes));
 
-    const JointNodes joints = add_joint_nodes(model, clip.skeleton, options.end_sites);
-    const int skin = add_skin(model, buffer, joints);
+    JointNodes joints = add_joint_nodes(model, clip.skeleton, options.end_sites);
+    const int skin = add_skin(model, buffer, joints, inverse_bind_matrices(clip.skeleton, joints, character));
     add_animation(model, buffer, clip);
 
     tinygltf::Scene scene;
     scene.name = "huecap";
     scene.nodes.push_back(0);
-    if (!body.empty()) scene.nodes.push_back(add_body(model, buffer, body, skin, joints.nodes.size()));
+    for (std::size_t i = 0; i < meshes.size(); ++i)
+        scene.nodes.push_back(add_body(model, buffer, meshes[i], skin, joints.nodes.size(), looks[i], joints.names));
     model.scenes.push_back(std::move(scene));
     model.defaultScene = 0;
     return model;

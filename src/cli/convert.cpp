@@ -13,6 +13,7 @@
 #include "huecap/io/units.hpp"
 #include "input_options.hpp"
 #include "onto_options.hpp"
+#include "rig_character.hpp"
 
 namespace huecap::cli {
 
@@ -60,6 +61,8 @@ void convert_motion(const ConvertArgs& a, const Clip& clip) {
         write_bvh(clip, a.out, o);
     } else if (ext == ".gltf" || ext == ".glb") {
         GltfWriteOptions o;
+        const auto character = a.mesh.empty() ? rig_character_mesh(a.onto.rig) : std::nullopt;  // --onto rig's mesh
+        o.character = character ? &*character : nullptr;
         if (!a.mesh.empty()) {
             o.mesh_style = parse_body_mesh_style(a.mesh);
             o.mesh = o.mesh_style != BodyMeshStyle::None;

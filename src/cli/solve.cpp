@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "onto_options.hpp"
+#include "rig_character.hpp"
 #include "huecap/error.hpp"
 #include "huecap/exporters/bvh_writer.hpp"
 #include "huecap/exporters/gltf_writer.hpp"
@@ -97,11 +98,14 @@ void run(const SolveArgs& a) {
     result.report.markers_file = a.markers;
 
     const Clip animation = apply_onto(result.clip, a.onto, a.quiet);
+    const auto character = rig_character_mesh(a.onto.rig);  // the --onto rig's own mesh, if it has one
+    GltfWriteOptions gltf;
+    gltf.character = character ? &*character : nullptr;
     for (const auto& out : a.outputs) {
         if (lower_extension(out) == ".bvh") {
             write_bvh(animation, out);
         } else {
-            write_gltf(animation, out);
+            write_gltf(animation, out, gltf);
         }
         if (!a.quiet) std::printf("wrote %s\n", out.c_str());
     }

@@ -11,7 +11,12 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include <sstream>
+
 #include "huecap/atomic_file.hpp"
+#include "support/test_support.hpp"
 
 namespace huecap::test {
 
@@ -147,6 +152,39 @@ inline int find_node(const tinygltf::Model& model, const std::string& name) {
     for (std::size_t i = 0; i < model.nodes.size(); ++i)
         if (model.nodes[i].name == name) return static_cast<int>(i);
     return -1;
+}
+
+struct ValidatorReport {
+    int errors = -1, warnings = -1, infos = -1;
+    std::vector<std::string> messages;  // "CODE at POINTER: message"
+};
+
+// The Khronos validator (scripts/validate_gltf.mjs) on each file, by file name.
+inline std::map<std::string, ValidatorReport> run_validator(const std::vector<std::filesystem::path>& files) {
+    std::string cmd = "node " + shell_quote((scripts_dir() / "validate_gltf.mjs").string());
+    for (const auto& f : files) cmd += " " + shell_quote(f.string());
+    const auto result = run_command(cmd);
+    std::map<std::string, ValidatorReport> out;
+    std::istringstream lines(result.output);
+    std::string line;
+    while (std::getline(lines, line)) {
+        if (line.empty() || line.front() != '{') continue;
+        const auto j = nlohmann::json::parse(line, nullptr, false);
+        if (j.is_discarded() || !j.contains("numErrors")) continue;
+        ValidatorReport r{j["numErrors"], j["numWarnings"], j["numInfos"], {}};
+        for (const auto& m : j["messages"])
+            r.messages.push_back(m["code"].get<std::string>() + " at " + (m["pointer"].is_string() ? m["pointer"].get<std::string>() : "") +
+                                 ": " + m["message"].get<std::string>());
+        out[std::filesystem::path(j["file"].get<std::string>()).filename().string()] = r;
+    }
+    EXPECT_EQ(out.size(), files.size()) << "validator output:\n" << result.output;
+    return out;
+}
+
+inline std::string joined(const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& m : v) s += "  " + m + "\n";
+    return s;
 }
 
 }  // namespace huecap::test

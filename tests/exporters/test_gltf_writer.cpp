@@ -26,6 +26,9 @@ using test::make_chain_clip;
 using test::make_mixed_clip;
 using test::parse_gltf_bytes;
 using test::parse_gltf_file;
+using test::joined;
+using test::run_validator;
+using test::ValidatorReport;
 
 int end_site_count(const Skeleton& s) {
     int n = 0;
@@ -352,38 +355,6 @@ TEST(GltfWriter, BadClipsAreRefusedWithoutLeavingAFile) {
 }
 
 // --- the Khronos validator and assimp ---------------------------------------------------------
-
-struct ValidatorReport {
-    int errors = -1, warnings = -1, infos = -1;
-    std::vector<std::string> messages;  // "CODE at POINTER: message"
-};
-
-std::map<std::string, ValidatorReport> run_validator(const std::vector<fs::path>& files) {
-    std::string cmd = "node " + test::shell_quote((test::scripts_dir() / "validate_gltf.mjs").string());
-    for (const auto& f : files) cmd += " " + test::shell_quote(f.string());
-    const auto result = test::run_command(cmd);
-    std::map<std::string, ValidatorReport> out;
-    std::istringstream lines(result.output);
-    std::string line;
-    while (std::getline(lines, line)) {
-        if (line.empty() || line.front() != '{') continue;
-        const auto j = nlohmann::json::parse(line, nullptr, false);
-        if (j.is_discarded() || !j.contains("numErrors")) continue;
-        ValidatorReport r{j["numErrors"], j["numWarnings"], j["numInfos"], {}};
-        for (const auto& m : j["messages"])
-            r.messages.push_back(m["code"].get<std::string>() + " at " + (m["pointer"].is_string() ? m["pointer"].get<std::string>() : "") +
-                                 ": " + m["message"].get<std::string>());
-        out[fs::path(j["file"].get<std::string>()).filename().string()] = r;
-    }
-    EXPECT_EQ(out.size(), files.size()) << "validator output:\n" << result.output;
-    return out;
-}
-
-std::string joined(const std::vector<std::string>& v) {
-    std::string s;
-    for (const auto& m : v) s += "  " + m + "\n";
-    return s;
-}
 
 struct Written {
     fs::path path;

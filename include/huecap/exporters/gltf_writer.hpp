@@ -7,6 +7,10 @@
 //   identity rotation; End Sites as extra leaf joints named "<joint>_End" (option end_sites);
 // - a skin listing the joints (skeleton = the root joint) with the rest pose's inverse bind
 //   matrices; a mesh node "body" at the scene root (never under a joint) carries the skinned body;
+// - or, given a character mesh (character_mesh.hpp: a user's rig after retargeting), its parts
+//   instead of the body: a node per part at the scene root, skinned to the same joints with the
+//   inverse bind matrices of the character's bind pose, at most four influences per vertex, one
+//   pbrMetallicRoughness material per distinct material (baseColorFactor = its base colour);
 // - one animation "take": per joint a rotation channel (unit quaternions, kept in one hemisphere
 //   frame to frame) and, for the root and every joint with position channels or moving
 //   translations, a translation channel; key k at time k / rate seconds, LINEAR;
@@ -20,6 +24,7 @@
 
 #include "huecap/clip.hpp"
 #include "huecap/exporters/body_mesh.hpp"
+#include "huecap/exporters/character_mesh.hpp"
 
 namespace huecap {
 
@@ -30,11 +35,15 @@ struct GltfWriteOptions {
     BodyMeshStyle mesh_style = BodyMeshStyle::Capsule;
     bool end_sites = true;  // End Sites as leaf joints "<joint>_End"
     bool pretty = false;    // indented JSON in .gltf files
+    // The character's own skinned mesh, written instead of the simple body (mesh_style is then
+    // unused; mesh = false still leaves every mesh out). Not owned; must outlive the call. Its
+    // joints are found in the clip's skeleton by name.
+    const CharacterMesh* character = nullptr;
 };
 
 // Written to a temporary file and renamed into place. Throws Error: for an unknown extension
 // when binary is unset, an invalid skeleton, inconsistent clip sizes, non-finite values or a
-// clip with frames but no positive rate.
+// clip with frames but no positive rate; for a character mesh, as pack_character_part says.
 void write_gltf(const Clip& clip, const std::filesystem::path& path, const GltfWriteOptions& options);
 // Binary or not by the extension (.glb / .gltf).
 void write_gltf(const Clip& clip, const std::filesystem::path& path);
