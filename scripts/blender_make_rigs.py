@@ -10,7 +10,8 @@
 #       OUT_DIR/truth.json               what Blender reports for both: bone names, world bone heads
 #                                        at rest and at several frames
 #   blender -b --factory-startup --python blender_make_rigs.py -- dump OUT.json --fps RATE FILE...
-#       imports each FILE (.fbx, .glb/.gltf, .bvh) into an empty scene and writes the same report
+#       imports each FILE (.fbx, .glb/.gltf, .bvh) into an empty scene and writes the same report,
+#       keyed by the file's name
 #
 # Positions are in huecap's convention (metres, Y up, +Z forward): Blender (x, y, z) -> (x, z, -y).
 import json
@@ -116,6 +117,10 @@ def export_both(path_stem, object_types, mesh):
                               export_animations=True, export_skins=mesh, export_apply=False,
                               export_force_sampling=True, export_frame_step=1,
                               export_optimize_animation_size=False, export_materials='EXPORT')
+    if bpy.app.build_options.collada:
+        bpy.ops.wm.collada_export(filepath=path_stem + ".dae", include_animations=True,
+                                  sampling_rate=1, include_all_actions=False,
+                                  export_animation_type_selection='sample', keep_keyframes=False)
 
 
 def make_motion(out_dir, bvh, frames):
@@ -322,7 +327,7 @@ def main(argv):
             scene_frame_range(scene)
             r = report(scene, list(range(scene.frame_start, scene.frame_end + 1)))
             r["frame_start"], r["frame_end"] = scene.frame_start, scene.frame_end
-            result[path] = r
+            result[os.path.basename(path)] = r
         with open(out, "w") as f:
             json.dump(result, f)
     else:

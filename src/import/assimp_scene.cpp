@@ -29,7 +29,9 @@ std::string lower_extension(const fs::path& path) {
 std::optional<double> metadata_number(const aiMetadata* meta, const char* key) {
     if (!meta) return std::nullopt;
     const aiMetadataEntry* entry = nullptr;
-    if (!meta->Get(aiString(key), entry) || !entry || !entry->mData) return std::nullopt;
+    for (unsigned i = 0; i < meta->mNumProperties && !entry; ++i)
+        if (std::string(meta->mKeys[i].C_Str()) == key) entry = &meta->mValues[i];
+    if (!entry || !entry->mData) return std::nullopt;
     switch (entry->mType) {
         case AI_BOOL: return *static_cast<const bool*>(entry->mData) ? 1.0 : 0.0;
         case AI_INT32: return *static_cast<const std::int32_t*>(entry->mData);
@@ -62,7 +64,7 @@ Eigen::Affine3d local_transform(const aiNode& node) {
     return Eigen::Affine3d(e);
 }
 
-AssimpScene::AssimpScene(const fs::path& path)
+AssimpScene::AssimpScene(const fs::path& path, const AssimpReadOptions& options)
     : path_(path), importer_(std::make_unique<Assimp::Importer>()) {
     format_ = lower_extension(path);
     if (!format_.empty()) format_.erase(0, 1);
@@ -72,8 +74,11 @@ AssimpScene::AssimpScene(const fs::path& path)
     if (fs::is_directory(path)) throw Error(path.string() + ": is a folder, not a file");
 
     // Keep FBX pivots out of the node tree where assimp can: the rest are folded later.
-    importer_->SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
+    importer_->SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, options.keep_fbx_pivot_nodes);
     importer_->SetPropertyBool(AI_CONFIG_IMPORT_FBX_READ_ALL_MATERIALS, false);
+    // Collada nodes carry an id ("Armature_mixamorig_Hips") and a name ("mixamorig:Hips"): the
+    // name is what Blender and other tools show.
+    importer_->SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_USE_COLLADA_NAMES, true);
     const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                            aiProcess_LimitBoneWeights | aiProcess_SortByPType |
                            aiProcess_ValidateDataStructure;

@@ -150,6 +150,28 @@ NodeSkeleton build_node_skeleton(const AssimpScene& assimp) {
         gather(n, out);
         return out;
     };
+    // Nodes without a skin or a channel still belong to the skeleton when they hang below a joint
+    // (an unanimated Head under an animated Neck) or, in a file without skins, above the top one
+    // (an unanimated Hips above an animated Spine), except for containers: mesh nodes, the scene
+    // root, FBX Nulls (Blender's armature object).
+    std::function<void(const aiNode*)> add_below = [&](const aiNode* n) {
+        for (unsigned i = 0; i < n->mNumChildren; ++i) {
+            const aiNode* c = n->mChildren[i];
+            if (c->mNumMeshes > 0) continue;
+            if (!is_assimp_helper_node(c->mName.C_Str())) joints.insert(c);
+            add_below(c);
+        }
+    };
+    for (const aiNode* n : std::vector<const aiNode*>(joints.begin(), joints.end())) add_below(n);
+    if (bind.empty()) {
+        while (top->mParent && top->mParent != scene.mRootNode) {
+            const aiNode* p = top->mParent;
+            if (p->mNumMeshes > 0 || is_fbx_null(*p)) break;
+            if (!is_assimp_helper_node(p->mName.C_Str())) joints.insert(p);
+            top = p;
+        }
+    }
+
     // Containers above the root joint (the armature object, the scene root, mesh nodes) are part
     // of the world, not joints.
     while (joints.count(top) && !bind.count(top)) {

@@ -5,8 +5,12 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <string>
@@ -44,8 +48,55 @@ inline std::string blender_command(const std::string& script_args) {
            shell_quote((scripts_dir() / "blender_make_rigs.py").string()) + " -- " + script_args;
 }
 
-// Runs Blender once; returns the folder with motion.fbx/.glb, character.fbx/.glb, truth.json,
-// or nullopt with `why` set.
+// A stamp of the inputs a cached result was made from (file sizes and modification times), so
+// that CTest, which runs each test in its own process, runs Blender once, not once per test.
+inline std::string inputs_stamp(const std::vector<std::filesystem::path>& inputs) {
+    std::string stamp;
+    for (const auto& f : inputs) {
+        std::error_code ec;
+        const auto t = std::filesystem::last_write_time(f, ec);
+        const auto size = std::filesystem::file_size(f, ec);
+        stamp += f.string() + " " + std::to_string(ec ? 0 : static_cast<long long>(t.time_since_epoch().count())) + " " +
+                 std::to_string(ec ? 0 : size) + "\n";
+    }
+    return stamp;
+}
+
+// The folder `name` under the build tree's Testing/, made by `make` (which fills the folder it
+// is given) unless a folder made from the same inputs is already there. Made in a temporary
+// folder and renamed into place, so parallel test processes never see half of it.
+inline std::optional<std::filesystem::path> cached_folder(const std::string& name,
+                                                          const std::vector<std::filesystem::path>& inputs,
+                                                          const std::function<bool(const std::filesystem::path&)>& make) {
+    namespace fs = std::filesystem;
+    const char* build = std::getenv("HUECAP_BUILD_DIR");
+    const fs::path root = fs::path(build && *build ? build : fs::temp_directory_path().string()) / "Testing" / "cache";
+    const fs::path dir = root / name;
+    const std::string stamp = inputs_stamp(inputs);
+    auto stamped = [&](const fs::path& d) {
+        std::ifstream in(d / "inputs.stamp");
+        const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        return s == stamp;
+    };
+    if (stamped(dir)) return dir;
+    const fs::path tmp = root / (name + ".tmp" + std::to_string(::getpid()));
+    fs::remove_all(tmp);
+    fs::create_directories(tmp);
+    if (!make(tmp)) {
+        fs::remove_all(tmp);
+        return std::nullopt;
+    }
+    std::ofstream(tmp / "inputs.stamp") << stamp;
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+    fs::rename(tmp, dir, ec);
+    if (ec) fs::remove_all(tmp);  // another process got there first
+    return stamped(dir) ? std::optional<fs::path>(dir) : std::nullopt;
+}
+
+// Runs Blender (once for all test processes while the script and data stay the same); returns
+// the folder with motion.fbx/.glb/.dae, character.fbx/.glb/.dae, truth.json, or nullopt with
+// `why` set. `what`: "all", "motion" or "character".
 inline std::optional<std::filesystem::path> make_blender_rigs(const std::string& what, std::string& why) {
     if (!blender_available()) {
         why = "blender is not installed (scripts/setup.sh installs it): Blender-made rigs skipped";
@@ -56,15 +107,19 @@ inline std::optional<std::filesystem::path> make_blender_rigs(const std::string&
         why = "shared data not found (bvh/cmu_131_01.bvh): set HUECAP_DATA";
         return std::nullopt;
     }
-    const auto dir = scratch_dir("blender_rigs_" + what);
-    std::string args = "make " + shell_quote(dir.string()) + " --what " + what;
-    if (what != "character") args += " --bvh " + shell_quote(bvh.string()) + " --frames 240";
-    const auto r = run_command(blender_command(args));
-    if (r.exit_code != 0 || !std::filesystem::exists(dir / "truth.json")) {
-        why = "blender_make_rigs.py failed (exit " + std::to_string(r.exit_code) + "):\n" + r.output;
-        return std::nullopt;
-    }
-    return dir;
+    const auto script = scripts_dir() / "blender_make_rigs.py";
+    std::vector<std::filesystem::path> inputs{script};
+    if (what != "character") inputs.push_back(bvh);
+    return cached_folder("blender_rigs_" + what, inputs, [&](const std::filesystem::path& dir) {
+        std::string args = "make " + shell_quote(dir.string()) + " --what " + what;
+        if (what != "character") args += " --bvh " + shell_quote(bvh.string()) + " --frames 240";
+        const auto r = run_command(blender_command(args));
+        if (r.exit_code != 0 || !std::filesystem::exists(dir / "truth.json")) {
+            why = "blender_make_rigs.py failed (exit " + std::to_string(r.exit_code) + "):\n" + r.output;
+            return false;
+        }
+        return true;
+    });
 }
 
 inline Eigen::Vector3d json_point(const nlohmann::json& p) {

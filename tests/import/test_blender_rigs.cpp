@@ -89,7 +89,8 @@ double worst_rest_error(const huecap::Skeleton& s, const BlenderArmature& blende
     return worst;
 }
 
-// `has_rest`: an FBX without a skin stores no rest pose (its nodes hold the first frame).
+// `has_rest`: an FBX or Collada file without a skin stores no rest pose (its nodes hold the
+// first frame).
 void check_motion_file(const fs::path& file, const BlenderArmature& blender, double fps, bool has_rest = true) {
     const huecap::Clip clip = huecap::import_animation(file);
     expect_same_hierarchy(clip.skeleton, blender);
@@ -131,10 +132,26 @@ TEST(BlenderRigs, MixamoStyleCharacterAsGlbHasBlendersJointsAndAnimation) {
     check_motion_file(dir / "character.glb", t.armatures[0], t.fps);
 }
 
+// Collada: Blender writes it when built with OpenCOLLADA (Debian's is).
+TEST(BlenderRigs, BvhTakeExportedAsColladaReadsAsBlenderShowsIt) {
+    REQUIRE_RIGS(dir);
+    if (!fs::exists(dir / "motion.dae")) GTEST_SKIP() << "this Blender has no Collada exporter";
+    const auto t = truth(dir, "motion");
+    check_motion_file(dir / "motion.dae", t.armatures[0], t.fps, false);  // no skin: no rest pose either
+}
+
+TEST(BlenderRigs, MixamoStyleCharacterAsColladaHasBlendersJointsAndAnimation) {
+    REQUIRE_RIGS(dir);
+    if (!fs::exists(dir / "character.dae")) GTEST_SKIP() << "this Blender has no Collada exporter";
+    const auto t = truth(dir, "character");
+    check_motion_file(dir / "character.dae", t.armatures[0], t.fps);
+}
+
 TEST(BlenderRigs, CharacterBindPoseIsTheAPoseRest) {
     REQUIRE_RIGS(dir);
     const auto t = truth(dir, "character");
-    for (const char* name : {"character.fbx", "character.glb"}) {
+    for (const char* name : {"character.fbx", "character.glb", "character.dae"}) {
+        if (!fs::exists(dir / name)) continue;
         const huecap::Character c = huecap::import_character(dir / name);
         expect_same_hierarchy(c.skeleton, t.armatures[0]);
         EXPECT_LT(worst_rest_error(c.skeleton, t.armatures[0]), kMillimetre) << name;
@@ -147,7 +164,8 @@ TEST(BlenderRigs, CharacterBindPoseIsTheAPoseRest) {
 
 TEST(BlenderRigs, CharacterMeshesKeepWeightsColoursAndShape) {
     REQUIRE_RIGS(dir);
-    for (const char* name : {"character.fbx", "character.glb"}) {
+    for (const char* name : {"character.fbx", "character.glb", "character.dae"}) {
+        if (!fs::exists(dir / name)) continue;
         SCOPED_TRACE(name);
         const huecap::Character c = huecap::import_character(dir / name);
         // The script builds one box (8 corners, 12 triangles) per bone, 22 bones, 3 materials.

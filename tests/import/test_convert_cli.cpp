@@ -31,29 +31,38 @@ const Converted* converted(std::string& why) {
         const auto rigs = huecap::test::make_blender_rigs("motion", reason);
         if (!rigs) return std::nullopt;
         Converted out;
-        out.dir = *rigs;
-        const fs::path fbx = *rigs / "motion.fbx", bvh = *rigs / "out.bvh", glb = *rigs / "out.glb";
-        for (const auto& target : {bvh, glb}) {
-            const auto r = run_command(huecap_cmd("convert " + shell_quote(fbx.string()) + " " + shell_quote(target.string())));
-            out.log += r.output;
-            if (r.exit_code != 0) {
-                reason = "huecap convert failed: " + r.output;
-                ADD_FAILURE() << reason;
-                return std::nullopt;
-            }
-        }
-        const fs::path dump = *rigs / "dump.json";
-        const auto r = run_command(huecap::test::blender_command("dump " + shell_quote(dump.string()) + " --fps 120 " +
-                                                                 shell_quote(fbx.string()) + " " + shell_quote(bvh.string()) +
-                                                                 " " + shell_quote(glb.string())));
-        if (r.exit_code != 0 || !fs::exists(dump)) {
-            reason = "Blender could not import the outputs: " + r.output;
+        // huecap's outputs and Blender's imports of them, remade when huecap or the rigs change.
+        const auto made = huecap::test::cached_folder(
+            "convert_check", {huecap::test::huecap_exe(), *rigs / "motion.fbx", huecap::test::scripts_dir() / "blender_make_rigs.py"},
+            [&](const fs::path& dir) {
+                const fs::path fbx = *rigs / "motion.fbx", bvh = dir / "out.bvh", glb = dir / "out.glb";
+                for (const auto& target : {bvh, glb}) {
+                    const auto r = run_command(huecap_cmd("convert " + shell_quote(fbx.string()) + " " + shell_quote(target.string())));
+                    out.log += r.output;
+                    if (r.exit_code != 0) {
+                        reason = "huecap convert failed: " + r.output;
+                        return false;
+                    }
+                }
+                const auto r = run_command(huecap::test::blender_command(
+                    "dump " + shell_quote((dir / "dump.json").string()) + " --fps 120 " + shell_quote(fbx.string()) + " " +
+                    shell_quote(bvh.string()) + " " + shell_quote(glb.string())));
+                if (r.exit_code != 0 || !fs::exists(dir / "dump.json")) {
+                    reason = "Blender could not import the outputs: " + r.output;
+                    return false;
+                }
+                return true;
+            });
+        if (!made) {
             ADD_FAILURE() << reason;
             return std::nullopt;
         }
-        out.fbx = huecap::test::read_blender_report(dump, fbx.string());
-        out.bvh = huecap::test::read_blender_report(dump, bvh.string());
-        out.glb = huecap::test::read_blender_report(dump, glb.string());
+        out.dir = *rigs;
+        const fs::path fbx = *rigs / "motion.fbx", bvh = *made / "out.bvh", glb = *made / "out.glb";
+        const fs::path dump = *made / "dump.json";
+        out.fbx = huecap::test::read_blender_report(dump, fbx.filename().string());
+        out.bvh = huecap::test::read_blender_report(dump, bvh.filename().string());
+        out.glb = huecap::test::read_blender_report(dump, glb.filename().string());
         return out;
     }();
     why = reason;

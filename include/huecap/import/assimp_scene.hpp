@@ -20,11 +20,19 @@ namespace huecap {
 // not listed, although assimp can read it.
 bool is_assimp_file(const std::filesystem::path& path);
 
+struct AssimpReadOptions {
+    // FBX pivots, offsets and pre/post rotations: true (the default) keeps each as assimp's
+    // `$AssimpFbx$` helper node, which the skeleton importer folds into its joint. false lets
+    // assimp fold them itself, but assimp 5.2 then leaves the animation of a node with a pivot on
+    // a helper node it removed, and the motion is lost.
+    bool keep_fbx_pivot_nodes = true;
+};
+
 class AssimpScene {
 public:
     // Reads the file. Throws Error "FILE: assimp cannot read it: REASON" (assimp's own reason)
     // for a missing, broken or unsupported file, or one holding no nodes.
-    explicit AssimpScene(const std::filesystem::path& path);
+    explicit AssimpScene(const std::filesystem::path& path, const AssimpReadOptions& options = {});
     ~AssimpScene();
     AssimpScene(const AssimpScene&) = delete;
     AssimpScene& operator=(const AssimpScene&) = delete;
