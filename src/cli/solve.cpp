@@ -138,7 +138,7 @@ void add_solve_command(CLI::App& app) {
     cmd->add_option("--skeleton", args->skeleton,
                     "Skeleton template name (skeletons/NAME.skeleton.json), file, or a .bvh whose joints the "
                     "markers are named after (then no --markerset is needed)");
-    cmd->add_option("--calibrate", args->static_trial, "Static trial to take the bone lengths from")
+    cmd->add_option("--calibrate", args->static_trial, "Static trial: bone lengths from it, and where joints that follow a marker cluster sit (opensim-gait2392 knees, ankles)")
         ->check(CLI::ExistingFile);
     cmd->add_flag("--keep-lengths", args->keep_lengths, "Keep the template's bone lengths (no calibration)");
     cmd->add_option("--angles", args->angles, "Write bend angles (degrees) and root position per frame as CSV");
