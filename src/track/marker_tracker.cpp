@@ -130,7 +130,7 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
         if (!t.ever_seen) continue;
         if (t.missing <= options_.coast_frames) {
             rival[m] = t.position + t.velocity * (t.missing + 1);
-            rival_gate[m] = options_.gate_m + options_.growth_m_per_frame * t.missing;
+            rival_gate[m] = options_.gate_m + options_.growth_m_per_frame * t.missing + options_.speed_gate * t.velocity.norm();
         } else if (t.missing <= long_gap) {
             rival[m] = t.position + (body_ + body_velocity_ - t.body_at_last_seen);
             rival_gate[m] = options_.reacquire_gate_m;
@@ -181,7 +181,8 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
         Candidates& c = active[model_.markers[m].colour_class];
         c.markers.push_back(static_cast<int>(m));
         c.predicted.push_back(t.position + t.velocity * (t.missing + 1));
-        c.gate_base.push_back(options_.gate_m + options_.growth_m_per_frame * t.missing);
+        // Fast markers (a foot in swing) change velocity the most between frames.
+        c.gate_base.push_back(options_.gate_m + options_.growth_m_per_frame * t.missing + options_.speed_gate * t.velocity.norm());
     }
     run_stage(active, 1.0);
 

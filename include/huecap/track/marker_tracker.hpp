@@ -25,10 +25,12 @@ namespace huecap {
 struct TrackerOptions {
     double rate = 30.0;  // frames per second of the take
     // Gate around a constant-velocity prediction: gate_m plus depth_sigma_px eq. 11 steps (the
-    // measurement's own depth uncertainty) plus growth_m_per_frame per frame since last seen.
+    // measurement's own depth uncertainty) plus growth_m_per_frame per frame since last seen
+    // plus speed_gate times the marker's speed (m per frame).
     double gate_m = 0.10;
     double depth_sigma_px = 0.5;
     double growth_m_per_frame = 0.03;
+    double speed_gate = 0.5;  // plus this times the marker's speed in m per frame
     int coast_frames = 3;            // frames a track is predicted by its velocity before it counts as lost
     double reacquire_gate_m = 0.30;  // gate for lost markers
     double max_speed_m_s = 8.0;      // velocities are clamped to this
