@@ -449,21 +449,27 @@ TEST(GltfCharacterExternal, ValidatorAndAssimpAcceptTheCharacter) {
 
 // --- through the CLI: the CMU walk onto the Blender-made A-pose character ----------------------
 
-// The A-pose character scripts/blender_make_rigs.py builds (Mixamo names, three materials).
+// The A-pose character scripts/blender_make_rigs.py builds (Mixamo names, three materials), made
+// once per test run.
 std::optional<fs::path> blender_character(std::string& why) {
-    if (test::run_command("command -v blender >/dev/null").exit_code != 0) {
-        why = "blender is not installed (scripts/setup.sh installs it): Blender-made character skipped";
-        return std::nullopt;
-    }
-    const fs::path dir = test::scratch_dir("gltf_character_blender");
-    const auto r = test::run_command("blender -b --factory-startup --python " +
-                                     test::shell_quote((test::scripts_dir() / "blender_make_rigs.py").string()) +
-                                     " -- make " + test::shell_quote(dir.string()) + " --what character");
-    if (r.exit_code != 0 || !fs::exists(dir / "character.fbx")) {
-        why = "blender_make_rigs.py failed (exit " + std::to_string(r.exit_code) + "):\n" + r.output;
-        return std::nullopt;
-    }
-    return dir;
+    static std::string reason;
+    static const std::optional<fs::path> made = []() -> std::optional<fs::path> {
+        if (test::run_command("command -v blender >/dev/null").exit_code != 0) {
+            reason = "blender is not installed (scripts/setup.sh installs it): Blender-made character skipped";
+            return std::nullopt;
+        }
+        const fs::path dir = test::scratch_dir("gltf_character_blender");
+        const auto r = test::run_command("blender -b --factory-startup --python " +
+                                         test::shell_quote((test::scripts_dir() / "blender_make_rigs.py").string()) +
+                                         " -- make " + test::shell_quote(dir.string()) + " --what character");
+        if (r.exit_code != 0 || !fs::exists(dir / "character.fbx")) {
+            reason = "blender_make_rigs.py failed (exit " + std::to_string(r.exit_code) + "):\n" + r.output;
+            return std::nullopt;
+        }
+        return dir;
+    }();
+    why = reason;
+    return made;
 }
 
 // All vertices of Blender's own glTF export of the character, skinned at its rest.
@@ -534,6 +540,34 @@ TEST(GltfCharacterExternal, CmuWalkOntoTheBlenderCharacterCarriesItsMesh) {
         std::printf("%s: %d vertices, %zu weighted bones, rest surface within %.3g / %.3g mm of Blender's\n", rig,
                     vertices, a.bone_names.size(), 1e3 * ours_to_blender, 1e3 * blender_to_ours);
     }
+}
+
+// `huecap solve --onto`: the solver's skeleton retargeted onto the character, written with its mesh.
+TEST(GltfCharacterExternal, SolveOntoTheBlenderCharacterCarriesItsMesh) {
+    HUECAP_REQUIRE_DATA(c3d, "c3d/cmu_85_02.c3d");
+    std::string why;
+    const auto rigs = blender_character(why);
+    if (!rigs) GTEST_SKIP() << why;
+    const fs::path dir = test::scratch_dir("gltf_character_solve");
+    const fs::path out = dir / "solved.glb", bvh = dir / "solved.bvh";
+    const auto r = test::run_command(test::shell_quote(test::huecap_exe().string()) + " solve " +
+                                     test::shell_quote(c3d.string()) + " --markerset cmu41 -o " +
+                                     test::shell_quote(out.string()) + " -o " + test::shell_quote(bvh.string()) +
+                                     " --quiet --onto " + test::shell_quote((*rigs / "character.fbx").string()));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    expect_valid({out});
+    const AssimpMesh a = read_with_assimp(out);
+    EXPECT_EQ(a.materials, (std::set<std::string>{"Skin", "Shirt", "Trousers"}));
+    EXPECT_EQ(a.unweighted_vertices, 0);
+    EXPECT_LT(a.worst_weight_sum_error, 1e-6);
+    const auto model = test::parse_gltf_file(out);
+    EXPECT_EQ(test::find_node(model, "body"), -1);
+    int vertices = 0;
+    for (const auto& p : skinned_primitives(model)) vertices += static_cast<int>(p.positions.size());
+    EXPECT_EQ(vertices, a.vertices);
+    EXPECT_GT(vertices, 0);
+    ASSERT_FALSE(model.animations.empty());
+    EXPECT_GT(model.accessors.at(model.animations[0].samplers.at(0).input).count, 100u) << "the take's frames";
 }
 
 }  // namespace
