@@ -28,6 +28,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct CaptureArgs {
+    std::vector<std::string> views;
     std::string left, right, rig, markerset = "paper15", colours, output, debug_dir;
     std::string centres = "components", link = "optimal";
     double row_tolerance_px = 2.0;
@@ -261,8 +262,9 @@ void add_capture_command(CLI::App& app) {
         "them, and write a marker file (TRC, C3D or CSV; metres, Y up).\n"
         "L and R are video files or image sequences (a folder or a quoted glob), paired by frame index.\n"
         "Example: huecap capture --left take/left.mp4 --right take/right.mp4 --rig take/rig.json -o take/markers.trc");
-    cmd->add_option("--left", a->left, "Left view: video, folder or glob")->required();
-    cmd->add_option("--right", a->right, "Right view: video, folder or glob")->required();
+    cmd->add_option("--left", a->left, "Left view: video, folder or glob");
+    cmd->add_option("--right", a->right, "Right view: video, folder or glob");
+    cmd->add_option("views", a->views, "LEFT RIGHT, as an alternative to --left and --right")->expected(2);
     cmd->add_option("--rig", a->rig, "Rig file (huecap calibrate, huecap synth)")->required();
     cmd->add_option("--markerset", a->markerset, "Marker set: a shipped name or a .json file")->capture_default_str();
     cmd->add_option("--colours", a->colours, "Marker colour classes (default: skeletons/marker_colours.json)");
@@ -286,7 +288,15 @@ void add_capture_command(CLI::App& app) {
         ->capture_default_str()->check(CLI::NonNegativeNumber);
     cmd->add_flag("-q,--quiet", a->quiet, "No progress bar");
     cmd->add_option("-o,--output", a->output, "Marker file to write: .trc, .c3d or .csv")->required();
-    cmd->callback([a] { run(*a); });
+    cmd->callback([a] {
+        if (!a->views.empty()) {
+            if (!a->left.empty() || !a->right.empty()) throw Error("give the views either as LEFT RIGHT or with --left and --right");
+            a->left = a->views[0];
+            a->right = a->views[1];
+        }
+        if (a->left.empty() || a->right.empty()) throw Error("capture needs both views: --left L --right R (or LEFT RIGHT)");
+        run(*a);
+    });
 }
 
 }  // namespace huecap::cli
