@@ -120,6 +120,22 @@ Mesh upload(const std::vector<Vertex>& vertices, const std::vector<unsigned>& in
     return m;
 }
 
+// Re-fills a mesh's buffers in place (meshes that change every frame).
+void refill(Mesh& m, const std::vector<Vertex>& vertices, const std::vector<unsigned>& indices) {
+    if (!m.vao) {
+        m = upload(vertices, indices);
+        return;
+    }
+    glBindVertexArray(m.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
+                 vertices.data(), GL_STREAM_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(unsigned)),
+                 indices.data(), GL_STREAM_DRAW);
+    glBindVertexArray(0);
+    m.index_count = static_cast<GLsizei>(indices.size());
+}
+
 // Unit sphere, `segments` around and segments / 2 from pole to pole.
 Mesh make_sphere(int segments) {
     const int rings = std::max(segments / 2, 4);
@@ -247,6 +263,7 @@ struct Renderer::Impl {
     GLint u_model = -1, u_normal = -1, u_vp = -1, u_colour = -1, u_line = -1, u_spacing = -1,
           u_mode = -1, u_light_dir = -1, u_light = -1, u_eye = -1;
     Mesh sphere, cap, cylinder, cube, quad;  // cap: a coarse sphere for capsule ends and trails
+    Mesh streamed;                           // Scene::meshes, re-filled per mesh
     Target multisampled, resolved, counting;
     GLuint query = 0;
 
@@ -297,6 +314,19 @@ struct Renderer::Impl {
                     draw(cylinder, cylinder_model(t.points[i], t.points[i + 1], t.radius), t.colour);
                     draw(cap, sphere_model(t.points[i + 1], t.radius), t.colour);
                 }
+        for (const auto& mesh : scene.meshes) draw_triangles(mesh);
+    }
+
+    void draw_triangles(const TriangleMesh& mesh) {
+        if (mesh.indices.empty() || mesh.normals.size() != mesh.positions.size()) return;
+        std::vector<Vertex> vertices(mesh.positions.size());
+        for (std::size_t i = 0; i < vertices.size(); ++i)
+            for (int k = 0; k < 3; ++k) {
+                vertices[i].p[k] = mesh.positions[i][k];
+                vertices[i].n[k] = mesh.normals[i][k];
+            }
+        refill(streamed, vertices, mesh.indices);
+        draw(streamed, Eigen::Matrix4f::Identity(), mesh.colour);
     }
 
     void draw_ground(const Scene& scene) {

@@ -1,11 +1,13 @@
 #include "huecap/render/take_render.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "huecap/error.hpp"
 #include "huecap/render/body_scene.hpp"
 #include "huecap/render/overlay.hpp"
+#include "huecap/render/skinned_mesh.hpp"
 #include "huecap/solve/bend_angles.hpp"
 #include "huecap/solve/skeleton_template.hpp"
 
@@ -56,6 +58,13 @@ void TakeRenderer::init() {
         if (k < 0) throw Error("render: no joint or marker '" + t + "' for a trail");
         trails_.push_back(k);
     }
+    if (options_.character && options_.character->meshes.empty()) options_.character.reset();
+    if (options_.character && !clip_) throw Error("render: a character mesh needs a skeleton motion, not markers");
+    if (options_.character) {
+        character_joints_ = match_joints(options_.character->skeleton, clip_->skeleton);
+        if (std::count(character_joints_.begin(), character_joints_.end(), -1) == static_cast<long>(character_joints_.size()))
+            throw Error("render: no joint of the character's skeleton is in the motion (retarget it with --onto)");
+    }
     point_colours_ = marker_display_colours(names, "paper15", Colour(0.35f, 0.37f, 0.42f));
 
     // Frame the whole take (or the first frame when following the root).
@@ -102,11 +111,16 @@ cv::Mat TakeRenderer::render(int i) {
     if (clip_) {
         std::vector<Eigen::Isometry3d> world;
         world_transforms(*clip_, f, world);
-        BodyStyle style;
-        style.max_radius_per_height = 0.017;  // thinner than the coloured joint balls
-        add_body(scene, clip_->skeleton, world, style);
+        if (options_.character) {
+            add_skinned_character(scene, *options_.character,
+                                  character_pose(options_.character->skeleton, character_joints_, world));
+        } else {
+            BodyStyle style;
+            style.max_radius_per_height = 0.017;  // thinner than the coloured joint balls
+            add_body(scene, clip_->skeleton, world, style);
+        }
         // Joints that carry a paper15 marker are shown in its colour.
-        for (int j = 0; j < clip_->joint_count(); ++j)
+        for (int j = 0; j < clip_->joint_count() && !options_.character; ++j)
             if (point_colours_[j] != Colour(0.35f, 0.37f, 0.42f))
                 scene.spheres.push_back({p[j], 0.02 * clip_->skeleton.rest_height(), point_colours_[j], true});
     } else {

@@ -4,6 +4,7 @@
 // knows nothing of skeletons.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <vector>
 
 namespace huecap::render {
@@ -38,6 +39,15 @@ struct Polyline {
     Colour colour = Colour::Ones();
 };
 
+// A triangle mesh already placed in the world (a skinned character's deformed mesh, see
+// skinned_mesh.hpp). normals: one per position (world space).
+struct TriangleMesh {
+    std::vector<Eigen::Vector3f> positions;
+    std::vector<Eigen::Vector3f> normals;
+    std::vector<std::uint32_t> indices;  // triangles
+    Colour colour = Colour::Ones();
+};
+
 struct Ground {
     bool visible = true;
     double half_extent = 15.0;  // metres, centred on `centre`
@@ -61,6 +71,7 @@ struct Scene {
     std::vector<Capsule> capsules;
     std::vector<Box> boxes;
     std::vector<Polyline> trails;
+    std::vector<TriangleMesh> meshes;
     Ground ground;
     Lighting lighting;
     Colour background{0.86f, 0.88f, 0.91f};

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "huecap/clip.hpp"
+#include "huecap/import/character.hpp"
 #include "huecap/marker_sequence.hpp"
 #include "huecap/render/camera.hpp"
 #include "huecap/render/renderer.hpp"
@@ -26,6 +27,9 @@ struct TakeRenderOptions {
     std::vector<std::string> angles;  // bend angle names for the overlay ("l_knee_flexion", ...)
     RenderQuality quality{4, 1, 24};
     Colour background{0.86f, 0.88f, 0.91f};
+    // A character with skinned meshes: drawn deformed by the clip (joints matched by name,
+    // skinned_mesh.hpp) instead of the stick figure. Null or mesh-less: the stick figure.
+    std::shared_ptr<const Character> character;
 };
 
 class TakeRenderer {
@@ -52,6 +56,7 @@ private:
     Camera camera_;
     Eigen::Vector3d framed_root_ = Eigen::Vector3d::Zero();
     std::vector<int> trails_;
+    std::vector<int> character_joints_;  // per character joint, the clip joint driving it
     std::vector<Colour> point_colours_;
     struct Angles;
     std::unique_ptr<Angles> angles_;
