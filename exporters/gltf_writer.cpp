@@ -287,10 +287,9 @@ int add_material(tinygltf::Model& model, const MeshLook& look) {
     return static_cast<int>(model.materials.size() - 1);
 }
 
-// A skinned mesh and its node (at the scene root: a skinned mesh ignores its node's transforms).
-// Returns the node.
-int add_body(tinygltf::Model& model, BufferBuilder& buffer, const BodyMesh& body, int skin,
-             std::size_t skin_joints, const MeshLook& look, std::set<std::string>& names) {
+// One skinned triangle list with its material.
+tinygltf::Primitive add_primitive(tinygltf::Model& model, BufferBuilder& buffer, const BodyMesh& body,
+                                  std::size_t skin_joints, const MeshLook& look) {
 
     tinygltf::Primitive primitive;
     primitive.mode = TINYGLTF_MODE_TRIANGLES;
@@ -315,14 +314,20 @@ int add_body(tinygltf::Model& model, BufferBuilder& buffer, const BodyMesh& body
                             : add_indices<std::uint32_t>(buffer, body.indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
 
     primitive.material = add_material(model, look);
+    return primitive;
+}
 
+// A mesh of `primitives` and its node (at the scene root: a skinned mesh ignores its node's
+// transforms). Returns the node.
+int add_mesh_node(tinygltf::Model& model, const std::string& name, std::vector<tinygltf::Primitive> primitives,
+                  int skin, std::set<std::string>& names) {
     tinygltf::Mesh mesh;
-    mesh.name = look.name;
-    mesh.primitives.push_back(std::move(primitive));
+    mesh.name = name;
+    mesh.primitives = std::move(primitives);
     model.meshes.push_back(std::move(mesh));
 
     tinygltf::Node node;
-    node.name = unique_name(look.name.empty() ? "mesh" : look.name, names);
+    node.name = unique_name(name.empty() ? "mesh" : name, names);
     node.mesh = static_cast<int>(model.meshes.size() - 1);
     node.skin = skin;
     model.nodes.push_back(std::move(node));
@@ -371,8 +376,16 @@ tinygltf::Model build_model(const Clip& clip, const GltfWriteOptions& options) {
     tinygltf::Scene scene;
     scene.name = "huecap";
     scene.nodes.push_back(0);
-    for (std::size_t i = 0; i < meshes.size(); ++i)
-        scene.nodes.push_back(add_body(model, buffer, meshes[i], skin, joints.nodes.size(), looks[i], joints.names));
+    // Consecutive parts of one name (a file's mesh split by material) become one mesh with a
+    // primitive per material, as engines show one object with several material slots.
+    for (std::size_t i = 0; i < meshes.size();) {
+        std::vector<tinygltf::Primitive> primitives;
+        std::size_t end = i;
+        for (; end < meshes.size() && looks[end].name == looks[i].name; ++end)
+            primitives.push_back(add_primitive(model, buffer, meshes[end], joints.nodes.size(), looks[end]));
+        scene.nodes.push_back(add_mesh_node(model, looks[i].name, std::move(primitives), skin, joints.names));
+        i = end;
+    }
     model.scenes.push_back(std::move(scene));
     model.defaultScene = 0;
     return model;

@@ -220,6 +220,23 @@ TEST(GltfCharacter, PartsReplaceTheBodyWithTheirMaterials) {
     for (const auto& p : f.primitives) EXPECT_EQ(parent.at(test::find_node(f.model, p.node)), -1) << p.node;
 }
 
+TEST(GltfCharacter, PartsOfOneMeshShareANodeWithAPrimitivePerMaterial) {
+    const Clip clip = test::make_mixed_clip(4);
+    CharacterMesh mesh = make_tube_character(clip.skeleton);
+    mesh.parts[1].name = mesh.parts[0].name;  // as assimp splits one mesh by material
+    GltfWriteOptions o;
+    o.character = &mesh;
+    const auto model = parse_gltf_bytes(gltf_to_bytes(clip, o), true);
+    const auto primitives = skinned_primitives(model);
+    ASSERT_EQ(primitives.size(), 2u);
+    EXPECT_EQ(primitives[0].node, mesh.parts[0].name);
+    EXPECT_EQ(primitives[1].node, mesh.parts[0].name);
+    EXPECT_EQ(model.meshes.size(), 1u);
+    EXPECT_EQ(primitives[0].material, "Shirt");
+    EXPECT_EQ(primitives[1].material, "Skin");
+    EXPECT_EQ(primitives[1].positions.size(), mesh.parts[1].positions.size());
+}
+
 TEST(GltfCharacter, WeightsAreTheFourStrongestRenormalised) {
     const CharacterFile f = write_and_read(true);
     ASSERT_EQ(f.primitives.size(), f.mesh.parts.size());
@@ -432,7 +449,12 @@ TEST(GltfCharacterExternal, ValidatorAndAssimpAcceptTheCharacter) {
     o.character = &mesh;
     std::vector<fs::path> files{dir / "character.glb", dir / "character.gltf"};
     for (const auto& f : files) write_gltf(clip, f, o);
-    expect_valid(files);
+    CharacterMesh one_mesh = mesh;
+    one_mesh.parts[1].name = one_mesh.parts[0].name;
+    GltfWriteOptions one;
+    one.character = &one_mesh;
+    write_gltf(clip, dir / "one_mesh.glb", one);
+    expect_valid({files[0], files[1], dir / "one_mesh.glb"});
     for (const auto& f : files) {
         const AssimpMesh a = read_with_assimp(f);
         EXPECT_EQ(a.meshes, 2) << f;

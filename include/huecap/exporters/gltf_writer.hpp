@@ -8,9 +8,11 @@
 // - a skin listing the joints (skeleton = the root joint) with the rest pose's inverse bind
 //   matrices; a mesh node "body" at the scene root (never under a joint) carries the skinned body;
 // - or, given a character mesh (character_mesh.hpp: a user's rig after retargeting), its parts
-//   instead of the body: a node per part at the scene root, skinned to the same joints with the
-//   inverse bind matrices of the character's bind pose, at most four influences per vertex, one
-//   pbrMetallicRoughness material per distinct material (baseColorFactor = its base colour);
+//   instead of the body: a node per part at the scene root (consecutive parts of one name, a
+//   mesh split by material, share one node and mesh, a primitive each), skinned to the same
+//   joints with the inverse bind matrices of the character's bind pose, at most four influences
+//   per vertex, one pbrMetallicRoughness material per distinct material (baseColorFactor = its
+//   base colour);
 // - one animation "take": per joint a rotation channel (unit quaternions, kept in one hemisphere
 //   frame to frame) and, for the root and every joint with position channels or moving
 //   translations, a translation channel; key k at time k / rate seconds, LINEAR;
