@@ -78,6 +78,22 @@ void TakeRenderer::init() {
             world_transforms(*clip_, frames_[i], world);
             for (int j = 0; j < clip_->joint_count(); ++j)
                 if (clip_->skeleton.joints[j].end_site) all.push_back(world[j] * *clip_->skeleton.joints[j].end_site);
+            if (options_.character) {  // the mesh reaches past the joints (the top of the head)
+                Scene posed;
+                add_skinned_character(posed, *options_.character,
+                                      character_pose(options_.character->skeleton, character_joints_, world));
+                for (const auto& mesh : posed.meshes) {
+                    Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = -lo;
+                    for (const auto& v : mesh.positions) {
+                        lo = lo.cwiseMin(v);
+                        hi = hi.cwiseMax(v);
+                    }
+                    if (lo.x() <= hi.x()) {
+                        all.push_back(lo.cast<double>());
+                        all.push_back(hi.cast<double>());
+                    }
+                }
+            }
         }
     }
     if (options_.follow_root) framed_root_ = points(frames_[0])[0];

@@ -4,6 +4,8 @@
 #include "commands.hpp"
 #include "huecap/error.hpp"
 #include "huecap/import/animation.hpp"
+#include "huecap/import/character.hpp"
+#include "onto_options.hpp"
 #include "huecap/io/read.hpp"
 #include "huecap/render/frame_output.hpp"
 #include "huecap/render/take_render.hpp"
@@ -17,7 +19,24 @@ struct RenderArgs {
     double fps = 0.0;
     int supersample = 1;
     render::TakeRenderOptions options;
+    OntoOptions onto;
+    bool sticks = false;
 };
+
+bool is_rig_file(const std::string& path) {
+    const std::string ext = lower_extension(path);
+    return ext == ".glb" || ext == ".gltf" || ext == ".fbx" || ext == ".dae" || ext == ".x" || ext == ".md5mesh";
+}
+
+// The character whose own skinned mesh is drawn: the --onto rig's, else the input's; null for
+// bare skeletons (the stick figure).
+std::shared_ptr<const Character> preview_character(const RenderArgs& a) {
+    const std::string& file = a.onto.rig.empty() ? a.input : a.onto.rig;
+    if (a.sticks || !is_rig_file(file)) return nullptr;
+    auto character = std::make_shared<Character>(import_character(file));
+    if (character->meshes.empty()) return nullptr;
+    return character;
+}
 
 void parse_size(const std::string& text, int& w, int& h) {
     if (std::sscanf(text.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0 || w > 8192 || h > 8192)
@@ -29,13 +48,17 @@ void run(RenderArgs& a) {
     parse_size(a.size, a.options.width, a.options.height);
     a.options.quality.supersample = a.supersample;
     std::unique_ptr<render::TakeRenderer> take;
-    const std::string ext = lower_extension(a.input);
     if (is_marker_file(a.input)) {
+        if (!a.onto.rig.empty()) throw Error("render: --onto needs a motion, not a marker take");
         take = std::make_unique<render::TakeRenderer>(read_markers(a.input), a.options);
-    } else if (ext == ".glb" || ext == ".gltf" || ext == ".fbx" || ext == ".dae") {
-        take = std::make_unique<render::TakeRenderer>(import_animation(a.input), a.options);
     } else {
-        take = std::make_unique<render::TakeRenderer>(read_motion(a.input), a.options);
+        const Clip motion = is_rig_file(a.input) ? import_animation(a.input) : read_motion(a.input);
+        a.options.character = preview_character(a);
+        if (a.options.character)
+            std::printf("drawing %s's skinned mesh (%d vertices)\n",
+                        std::filesystem::path(a.onto.rig.empty() ? a.input : a.onto.rig).filename().c_str(),
+                        a.options.character->vertex_count());
+        take = std::make_unique<render::TakeRenderer>(apply_onto(motion, a.onto), a.options);
     }
     const double fps = a.fps > 0 ? a.fps : (take->rate() > 0 ? take->rate() / std::max(1, a.options.every) : 30.0);
     std::unique_ptr<render::VideoFileWriter> video;
@@ -63,8 +86,10 @@ void add_render_command(CLI::App& app) {
     auto a = std::make_shared<RenderArgs>();
     CLI::App* cmd = app.add_subcommand(
         "render",
-        "Renders a motion (.bvh, .glb/.gltf, builtin:walk) or a marker take (.trc, .c3d, .csv) to PNG\n"
-        "frames and/or an H.264 MP4 (yuv420p): body, coloured markers, floor grid, trails, overlay.\n"
+        "Renders a motion (.bvh, .glb/.gltf, .fbx, .dae, builtin:walk) or a marker take (.trc, .c3d, .csv) to\n"
+        "PNG frames and/or an H.264 MP4 (yuv420p): body, coloured markers, floor grid, trails, overlay.\n"
+        "A character file with a skinned mesh (the input or the --onto rig) is drawn as that mesh, deformed\n"
+        "by linear blend skinning; bare skeletons as a stick figure.\n"
         "Example: huecap render take.bvh --video preview.mp4 --size 1280x720 --trails l_ankle,r_ankle --angles l_knee_flexion");
     cmd->add_option("input", a->input, "motion or marker file")->required();
     cmd->add_option("-o,--frames", a->frames, "folder for numbered PNG frames");
@@ -82,6 +107,8 @@ void add_render_command(CLI::App& app) {
     cmd->add_option("--trail-seconds", a->options.trail_seconds, "trail length, seconds")->capture_default_str();
     cmd->add_option("--angles", a->options.angles, "bend angles shown in the overlay (l_knee_flexion,...)")->delimiter(',');
     cmd->add_flag("!--no-overlay", a->options.overlay, "no frame/time text");
+    add_onto_options(*cmd, a->onto);
+    cmd->add_flag("--sticks", a->sticks, "draw the stick figure even when the character has a mesh");
     cmd->add_option("--supersample", a->supersample, "N x N samples per pixel on top of 4x MSAA")->capture_default_str()->check(CLI::Range(1, 4));
     cmd->callback([a] { run(*a); });
 }
