@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config ccache
   libeigen3-dev libopencv-dev libassimp-dev libtinygltf-dev libosmesa6-dev libglm-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
-  ffmpeg blender nodejs npm
+  ffmpeg blender
   python3-numpy  # Blender's glTF exporter imports numpy
 )
 
@@ -16,6 +16,11 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# Node.js and npm run the glTF validator; machines that already have them (from Debian or
+# elsewhere) keep theirs, since Debian's npm package conflicts with other installs.
+command -v node >/dev/null 2>&1 || missing+=(nodejs)
+command -v npm >/dev/null 2>&1 || missing+=(npm)
+
 if [ ${#missing[@]} -gt 0 ]; then
   echo "huecap setup: installing ${missing[*]}"
   sudo_cmd=""
