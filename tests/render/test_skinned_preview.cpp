@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "huecap/error.hpp"
+#include "huecap/import/character.hpp"
+#include "import/blender_rigs.hpp"
 #include "huecap/render/renderer.hpp"
 #include "huecap/render/skinned_mesh.hpp"
 #include "huecap/render/take_render.hpp"
@@ -210,6 +213,97 @@ TEST(SkinnedPreview, TakeRendererDrawsTheCharacterPosedByTheClip) {
     EXPECT_GT(flat.width, 3 * flat.height) << "arm lying flat";
     EXPECT_GT(up.height, 3 * flat.height) << "forearm raised";
     EXPECT_LT(up.width, 0.75 * flat.width);
+}
+
+// The import colleague's Blender-made character (Mixamo names, A-pose, boxes skinned to the
+// bones), made once per build tree; skipped with the reason when Blender is missing.
+std::optional<std::filesystem::path> blender_character() {
+    static std::string why;
+    static const auto dir = huecap::test::make_blender_rigs("character", why);
+    if (!dir) std::cerr << why << "\n";
+    return dir;
+}
+
+// Its own mesh, in its rest pose through a known camera, covers every joint's projection except
+// the ends of chains (tips of fingers, toes and head sit on the mesh's surface) and leaves most of
+// the picture clear.
+TEST(SkinnedPreview, BlenderCharacterCoversItsJointsAtRest) {
+    const auto dir = blender_character();
+    if (!dir) GTEST_SKIP() << "no Blender-made character";
+    const Character c = import_character(*dir / "character.glb");
+    ASSERT_FALSE(c.meshes.empty());
+    std::vector<Eigen::Isometry3d> rest;
+    for (const auto& p : c.skeleton.rest_positions()) rest.emplace_back(Eigen::Translation3d(p));
+    const auto joints = c.skeleton.rest_positions();
+    Eigen::Vector3d lo = joints[0], hi = joints[0];
+    for (const auto& p : joints) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+    }
+    const Eigen::Vector3d centre = 0.5 * (lo + hi);
+    const Camera cam = look_at(centre + Eigen::Vector3d(0, 0, 2.2 * (hi - lo).maxCoeff()), centre, 40, 320, 240);
+    Scene scene = flat_scene();
+    add_skinned_character(scene, c, rest);
+    Renderer renderer(RenderQuality{1, 1, 24});
+    const cv::Mat image = renderer.render(scene, cam);
+
+    int inner = 0, covered = 0;
+    for (int j = 0; j < c.skeleton.joint_count(); ++j) {
+        if (c.skeleton.children(j).empty()) continue;
+        ++inner;
+        const Eigen::Vector2d q = cam.project(joints[j]);
+        const bool on = !is_background(image.at<cv::Vec3b>(int(std::lround(q.y())), int(std::lround(q.x()))));
+        covered += on;
+        EXPECT_TRUE(on) << c.skeleton.joints[j].name << " at " << q.transpose() << " is not covered";
+    }
+    EXPECT_GT(inner, 10);
+    cv::Mat clear;
+    cv::inRange(image, cv::Scalar(102, 77, 51), cv::Scalar(102, 77, 51), clear);
+    EXPECT_GT(cv::countNonZero(clear), image.total() / 2) << "the character fills the whole picture";
+}
+
+std::string huecap_cmd(const std::string& args) {
+    return huecap::test::shell_quote(huecap::test::huecap_exe().string()) + " " + args;
+}
+
+// Pixels of the character's blue shirt (no other part of the preview is that blue).
+int shirt_pixels(const std::filesystem::path& png) {
+    const cv::Mat im = cv::imread(png.string());
+    if (im.empty()) return -1;
+    int n = 0;
+    for (int y = 0; y < im.rows; ++y)
+        for (int x = 0; x < im.cols; ++x) {
+            const cv::Vec3b p = im.at<cv::Vec3b>(y, x);
+            n += p[0] > p[2] + 60;
+        }
+    return n;
+}
+
+// `huecap render` on the character file draws its mesh (--sticks: the stick figure), and so
+// does a BVH motion rendered `--onto` the character.
+TEST(SkinnedPreviewCli, RendersTheCharactersOwnMesh) {
+    const auto dir = blender_character();
+    if (!dir) GTEST_SKIP() << "no Blender-made character";
+    const auto out = huecap::test::scratch_dir("skinned_preview_cli");
+    const std::string glb = huecap::test::shell_quote((*dir / "character.glb").string());
+    const std::string common = " --size 320x240 --last 0 --no-overlay";
+    auto r = huecap::test::run_command(huecap_cmd("render " + glb + " -o " + (out / "mesh").string() + common));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("skinned mesh"), std::string::npos) << r.output;
+    r = huecap::test::run_command(huecap_cmd("render " + glb + " --sticks -o " + (out / "sticks").string() + common));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const int mesh = shirt_pixels(out / "mesh" / "frame_000001.png");
+    const int sticks = shirt_pixels(out / "sticks" / "frame_000001.png");
+    EXPECT_GT(mesh, 1000);
+    EXPECT_EQ(sticks, 0);
+
+    HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
+    r = huecap::test::run_command(huecap_cmd("render " + huecap::test::shell_quote(bvh.string()) + " --onto " +
+                                             huecap::test::shell_quote((*dir / "character.fbx").string()) +
+                                             " -o " + (out / "onto").string() +
+                                             " --size 320x240 --first 200 --last 200 --no-overlay"));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_GT(shirt_pixels(out / "onto" / "frame_000201.png"), 1000);
 }
 
 }  // namespace
