@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "huecap/error.hpp"
@@ -16,8 +17,17 @@ namespace {
 struct Candidates {
     std::vector<int> markers;
     std::vector<Eigen::Vector3d> predicted;
+    // A second guess for lost markers (the rest pose placed on this frame's labelled markers);
+    // NaN when there is none. A point is judged by the nearer of the two.
+    std::vector<Eigen::Vector3d> from_body;
     std::vector<double> gate_base;  // before the point's own depth uncertainty
 };
+
+double distance_to_prediction(const Candidates& c, std::size_t a, const Eigen::Vector3d& point) {
+    double d = (point - c.predicted[a]).norm();
+    if (a < c.from_body.size() && c.from_body[a].allFinite()) d = std::min(d, (point - c.from_body[a]).norm());
+    return d;
+}
 
 // Costs are squared distances over the gate (0..1 inside it); leaving a marker and a point
 // unpaired costs 0.5 each, so a lone marker takes any point in its gate, but a marker is never
@@ -29,7 +39,7 @@ std::vector<int> match(const Candidates& c, const std::vector<FramePoint>& point
         for (std::size_t b = 0; b < free_points.size(); ++b) {
             const FramePoint& p = points[static_cast<std::size_t>(free_points[b])];
             const double gate = c.gate_base[a] + depth_sigma_px * p.depth_resolution_m;
-            const double r = (p.position - c.predicted[a]).norm() / gate;
+            const double r = distance_to_prediction(c, a, p.position) / gate;
             cost(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) = r <= 1.0 ? r * r : kForbidden;
         }
     const std::vector<int> m = assign_min_cost(cost, 0.5);
@@ -156,7 +166,7 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
                 // A point that another marker of the same colour, left without a point, could
                 // claim almost as well (two markers merged into one blob, or one hidden and the
                 // point between them) is nobody's: a gap is better than a possible swap.
-                const double da = (pt.position - cand.predicted[a]).norm();
+                const double da = distance_to_prediction(cand, a, pt.position);
                 bool ambiguous = false;
                 for (std::size_t b = 0; b < n && !ambiguous; ++b) {
                     if (static_cast<int>(b) == cand.markers[a] || model_.markers[b].colour_class != cls ||
@@ -199,7 +209,10 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
     body_velocity_ = delta;
     body_ += delta;
 
-    // Stage 2: markers lost for longer or never seen, from the points left.
+    // Stage 2: markers lost for longer or never seen, from the points left. A lost marker's
+    // last position carried by the body drifts (a foot in swing moves unlike the body's mean,
+    // and the last point may have been a poor one from a part-hidden blob), so the rest pose
+    // placed on this frame's labelled markers gives a second guess.
     std::vector<Eigen::Vector3d> labelled(n, Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
     for (std::size_t m = 0; m < n; ++m)
         if (frame.point_of_marker[m] >= 0) labelled[m] = frame.positions[m].cast<double>();
@@ -208,13 +221,17 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
     for (std::size_t m = 0; m < n; ++m) {
         const Track& t = tracks_[m];
         if (frame.point_of_marker[m] >= 0 || (t.ever_seen && t.missing <= options_.coast_frames)) continue;
+        const Eigen::Vector3d from_body = fit.labelled >= 3
+                                              ? fit.place(model_.markers[m].rest_position)
+                                              : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
         Eigen::Vector3d predicted;
         if (t.ever_seen && t.missing <= long_gap) predicted = t.position + (body_ - t.body_at_last_seen);
-        else if (fit.labelled >= 3) predicted = fit.place(model_.markers[m].rest_position);
-        else continue;
+        else predicted = from_body;
+        if (!predicted.allFinite()) continue;
         Candidates& c = lost[model_.markers[m].colour_class];
         c.markers.push_back(static_cast<int>(m));
         c.predicted.push_back(predicted);
+        c.from_body.push_back(from_body);
         c.gate_base.push_back(options_.reacquire_gate_m);
     }
     run_stage(lost, 0.5);

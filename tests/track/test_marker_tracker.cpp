@@ -180,3 +180,37 @@ TEST(MarkerTracker, RejectsBadModels) {
     uncoloured.markers[3].colour_class = -1;
     EXPECT_THROW(MarkerTracker{uncoloured}, Error);
 }
+
+TEST(MarkerTracker, FindsAnAnkleAgainAfterTwelveHiddenFramesWhileTheBodyWalksOn) {
+    // An ankle hidden for 12 frames (the other leg in front) at five phases of the step: its
+    // last position carried by the body's mean motion drifts off while the foot swings, so it
+    // must be found again from where the rest pose placed on its neighbours puts it, and
+    // never on another marker's point (or a stray point) while hidden.
+    const int la = index_of("l_ankle");
+    int on_time = 0;
+    for (int from : {20, 33, 47, 61, 75}) {
+        WalkSettings s;
+        s.heading_rad = 0.7;
+        const int to = from + 11;
+        const Scenario sc = make_scenario(s, to + 20, {{"l_ankle", from, to}}, 100u + static_cast<unsigned>(from));
+        const MarkerSequence seq = track_take(walk_tracker_model(), sc.points, TrackerOptions{});
+        const Score r = score(sc, seq);  // fails the test on any wrong label
+        EXPECT_EQ(r.wrong, 0) << "hidden from " << from;
+        EXPECT_EQ(r.hidden_labelled, 0) << "hidden from " << from;
+        int found = -1;
+        for (int f = to + 1; f < seq.frame_count() && found < 0; ++f)
+            if (!seq.is_missing(f, la)) found = f;
+        std::printf("ankle hidden in frames %d-%d: found again at frame %d\n", from, to, found);
+        ASSERT_GE(found, 0) << "hidden from " << from << ": never found again";
+        // Within 1-2 frames where the rest-pose guess is good enough; within 10 frames (a third
+        // of a second) at the worst phase of the swing.
+        EXPECT_LE(found, to + 10) << "hidden from " << from;
+        if (found <= to + 2) ++on_time;
+        // Kept once found.
+        for (int f = found; f < seq.frame_count(); ++f) {
+            if (sc.hidden[static_cast<std::size_t>(f)][static_cast<std::size_t>(la)]) continue;
+            EXPECT_FALSE(seq.is_missing(f, la)) << "hidden from " << from << ", lost again at frame " << f;
+        }
+    }
+    EXPECT_GE(on_time, 3);
+}
