@@ -220,19 +220,22 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
     std::map<int, Candidates> lost;
     for (std::size_t m = 0; m < n; ++m) {
         const Track& t = tracks_[m];
-        if (frame.point_of_marker[m] >= 0 || (t.ever_seen && t.missing <= options_.coast_frames)) continue;
+        if (frame.point_of_marker[m] >= 0) continue;
+        const bool coasting = t.ever_seen && t.missing <= options_.coast_frames;
         const Eigen::Vector3d from_body = fit.labelled >= 3
                                               ? fit.place(model_.markers[m].rest_position)
                                               : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
         Eigen::Vector3d predicted;
-        if (t.ever_seen && t.missing <= long_gap) predicted = t.position + (body_ - t.body_at_last_seen);
+        if (coasting) predicted = from_body;  // its own velocity had its turn in stage 1
+        else if (t.ever_seen && t.missing <= long_gap) predicted = t.position + (body_ - t.body_at_last_seen);
         else predicted = from_body;
         if (!predicted.allFinite()) continue;
         Candidates& c = lost[model_.markers[m].colour_class];
         c.markers.push_back(static_cast<int>(m));
         c.predicted.push_back(predicted);
         c.from_body.push_back(from_body);
-        c.gate_base.push_back(options_.reacquire_gate_m);
+        // A coasting marker is still near its last track: no wider gate than stage 1's.
+        c.gate_base.push_back(coasting ? options_.gate_m + options_.growth_m_per_frame * t.missing : options_.reacquire_gate_m);
     }
     run_stage(lost, 0.5);
 
