@@ -18,7 +18,9 @@ TEST(MarkerSet, Paper15HasOneColouredMarkerPerJoint) {
         {"pelvis", "yellow"},   {"chest", "cyan"},     {"neck", "yellow"},    {"head", "magenta"},
         {"l_shoulder", "red"},  {"l_elbow", "blue"},   {"l_wrist", "magenta"}, {"l_hip", "red"},
         {"l_knee", "cyan"},     {"l_ankle", "red"},    {"r_shoulder", "green"}, {"r_elbow", "blue"},
-        {"r_wrist", "magenta"}, {"r_hip", "green"},    {"r_knee", "cyan"},    {"r_ankle", "green"}};
+        // The knees differ in colour: when the legs pass each other in a camera's view, two
+        // markers of one colour there would merge into one blob.
+        {"r_wrist", "magenta"}, {"r_hip", "green"},    {"r_knee", "yellow"},  {"r_ankle", "green"}};
     for (const auto& [name, colour] : colours) {
         const MarkerDefinition* m = set.find_marker(name);
         ASSERT_NE(m, nullptr) << name;
