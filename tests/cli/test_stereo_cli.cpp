@@ -1,5 +1,6 @@
 // huecap rig, huecap calibrate and huecap capture from the command line: output, exit codes, errors.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -150,7 +151,8 @@ TEST(CalibrateCli, BadInputs) {
 class CaptureCli : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
-        take_ = new std::filesystem::path(scratch_dir("capture_cli_take"));
+        // CTest runs each test of this suite in its own process, in parallel: one take each.
+        take_ = new std::filesystem::path(scratch_dir("capture_cli_take_" + std::to_string(::getpid())));
         const CommandResult synth = run_command(huecap_cmd("synth builtin:walk --seconds 0.5 --png --supersample 1 -o " +
                                                            shell_quote(take_->string())));
         synth_ok_ = synth.exit_code == 0;
@@ -161,7 +163,11 @@ protected:
         take_ = nullptr;
     }
     void SetUp() override {
-        if (!synth_ok_) GTEST_SKIP() << "huecap synth is not available in this build: " << synth_output_;
+#ifdef HUECAP_HAVE_RENDER
+        ASSERT_TRUE(synth_ok_) << "huecap synth failed: " << synth_output_;
+#else
+        if (!synth_ok_) GTEST_SKIP() << "huecap synth is not in this build (HUECAP_BUILD_RENDER=OFF)";
+#endif
     }
     static std::filesystem::path* take_;
     static bool synth_ok_;
