@@ -215,7 +215,7 @@ TEST(SkinnedPreview, TakeRendererDrawsTheCharacterPosedByTheClip) {
     EXPECT_LT(up.width, 0.75 * flat.width);
 }
 
-// The import colleague's Blender-made character (Mixamo names, A-pose, boxes skinned to the
+// The Blender-made test character (tests/import/blender_rigs.hpp) (Mixamo names, A-pose, boxes skinned to the
 // bones), made once per build tree; skipped with the reason when Blender is missing.
 std::optional<std::filesystem::path> blender_character() {
     static std::string why;
