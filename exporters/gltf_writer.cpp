@@ -11,6 +11,7 @@
 
 #include "huecap/atomic_file.hpp"
 #include "huecap/error.hpp"
+#include "huecap/io/read.hpp"
 #include "huecap/rotation.hpp"
 
 namespace huecap {
@@ -392,8 +393,7 @@ tinygltf::Model build_model(const Clip& clip, const GltfWriteOptions& options) {
 }
 
 bool binary_from_extension(const std::filesystem::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    const std::string ext = lower_extension(path);
     if (ext == ".glb") return true;
     if (ext == ".gltf") return false;
     throw Error("cannot tell glTF from GLB by the name " + path.string() + ": expected .gltf or .glb");

@@ -10,19 +10,13 @@
 #include <optional>
 
 #include "huecap/error.hpp"
+#include "huecap/io/read.hpp"
 
 namespace huecap {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string lower_extension(const fs::path& path) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
 
 // A numeric metadata entry whatever its stored type (FBX stores axes as int32, the unit as
 // float or double depending on the writer).

@@ -6,6 +6,7 @@
 
 #include "huecap/atomic_file.hpp"
 #include "huecap/io/bvh.hpp"
+#include "huecap/io/read.hpp"
 #include "huecap/io/units.hpp"
 #include "huecap/solve/marker_set.hpp"
 #include "json_fields.hpp"
@@ -186,14 +187,8 @@ SkeletonTemplate parse_skeleton_template(const std::string& text, const std::str
     return t;
 }
 
-static bool has_extension(const fs::path& p, const char* ext) {
-    std::string e = p.extension().string();
-    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-    return e == ext;
-}
-
 SkeletonTemplate load_skeleton_template(const fs::path& file) {
-    if (has_extension(file, ".bvh")) {
+    if (lower_extension(file) == ".bvh") {
         return template_from_skeleton(read_bvh_skeleton(file), file.stem().string());
     }
     return parse_skeleton_template(read_file(file), file.string());
