@@ -47,8 +47,9 @@ TEST(BuiltinMotions, WalkKeepsFeetOnTheFloorAndMovesForward) {
         min_knee = std::min(min_knee, knee);
         // Knees rotate about their hinge axis only.
         const Eigen::AngleAxisd aa(walk.rotation(f, lk));
-        if (aa.angle() > 1e-6)
+        if (aa.angle() > 1e-6) {
             EXPECT_GT(std::abs(aa.axis().dot(tpl.hinges[lk]->axis)), 1 - 1e-9);
+        }
         // A planted foot does not slide: the lower ankle moves little between frames.
         if (f > 0) {
             const int stance = t[la].translation().y() < t[ra].translation().y() ? la : ra;
