@@ -13,6 +13,7 @@ namespace huecap {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr int kOutlineRays = 48;  // for the partial-disc fit
 
 inline int find_root(std::vector<int>& parent, int i) {
     while (parent[i] != i) {
@@ -193,7 +194,9 @@ bool MarkerDetector::measure(const cv::Mat& bgr, const Component& c, Blob& blob)
     ring_.clear();
     long deep = 0;
     double sw = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+    local_coverage_.assign(static_cast<size_t>(n), 0.0f);
     const auto add = [&](int i, double weight) {
+        local_coverage_[static_cast<size_t>(i)] = static_cast<float>(weight);
         const double gx = wx0 + i % w, gy = wy0 + i / w;
         sw += weight;
         sx += weight * gx;
@@ -371,7 +374,20 @@ bool MarkerDetector::measure(const cv::Mat& bgr, const Component& c, Blob& blob)
     const bool clipped = c.x0 == 0 || c.y0 == 0 || c.x1 == bgr.cols - 1 || c.y1 == bgr.rows - 1;
     if (!clipped && roundness < options_.min_roundness) return false;
 
+    // A marker partly hidden (by a limb in front, another marker or the image border) has its
+    // centroid pulled towards the visible part: the circle through the visible outline gives
+    // the whole disc's centre and size.
     blob.centre = {cx, cy};
+    blob.radius = std::sqrt(sw / kPi);
+    blob.visible_fraction = 1.0;
+    outline_.clear();
+    ray_outline(local_coverage_, w, h, Eigen::Vector2d(wx0, wy0), Eigen::Vector2d(cx, cy), kOutlineRays, outline_);
+    const DiscFit disc = fit_visible_disc(outline_);
+    if (disc.ok && disc.hidden >= options_.partial_disc_min_hidden_rays) {
+        blob.centre = disc.centre;
+        blob.radius = disc.radius;
+        blob.visible_fraction = std::min(1.0, sw / (kPi * disc.radius * disc.radius));
+    }
     blob.colour_class = c.colour_class;
     blob.area = sw;
     blob.roundness = roundness;
@@ -455,6 +471,7 @@ void MarkerDetector::detect_paper(const cv::Mat& bgr, std::vector<Blob>& blobs) 
             blob.centre = {e.h, e.v};
             blob.colour_class = static_cast<int>(k);
             blob.area = static_cast<double>(e.pixels);
+            blob.radius = std::sqrt(blob.area / kPi);
             blob.confidence = std::min(1.0, blob.area / (4.0 * std::max(1.0, options_.min_area)));
             blobs.push_back(blob);
         }

@@ -73,7 +73,7 @@ cv::Mat render_synthetic_markers(const SyntheticImageSpec& spec, std::vector<Syn
     const Eigen::Vector3d light = spec.light_dir.normalized();
 
     // Bodies: 4 x 4 supersampled coverage, brightness falling across the ellipse.
-    for (const auto& b : spec.bodies) {
+    const auto draw_body = [&](const SyntheticBody& b) {
         const double ca = std::cos(b.angle_rad), sa = std::sin(b.angle_rad);
         const double reach = std::max(b.semi_axes_px.x(), b.semi_axes_px.y()) + 1;
         const int x0 = std::max(0, static_cast<int>(b.centre_px.x() - reach)), x1 = std::min(W - 1, static_cast<int>(b.centre_px.x() + reach));
@@ -96,7 +96,8 @@ cv::Mat render_synthetic_markers(const SyntheticImageSpec& spec, std::vector<Syn
                 double* p = &img[3 * (static_cast<size_t>(y) * W + x)];
                 for (int ch = 0; ch < 3; ++ch) p[ch] = alpha * colour[ch] + (1 - alpha) * p[ch];
             }
-    }
+    };
+    for (const auto& b : spec.bodies) draw_body(b);
 
     // Spheres far to near, each as its exact disc coverage.
     std::vector<const SyntheticSphere*> order;
@@ -138,6 +139,8 @@ cv::Mat render_synthetic_markers(const SyntheticImageSpec& spec, std::vector<Syn
             truth->push_back(t);
         }
     }
+
+    for (const auto& b : spec.occluders) draw_body(b);
 
     cv::Mat out(H, W, CV_8UC3);
     std::mt19937 rng(spec.seed);

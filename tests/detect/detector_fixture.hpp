@@ -3,6 +3,7 @@
 // paper's wavelength codes) built once per test program, and matching of detections to truth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -38,9 +39,10 @@ inline std::vector<Match> match_blobs(const std::vector<Blob>& blobs, const std:
         int best_t = -1;
         for (size_t t = 0; t < truth.size(); ++t) {
             if (truth[t].colour_class != blobs[b].colour_class || hit[t] >= 0) continue;
-            // A clipped marker shows only part of its disc: its blob is judged by that part.
-            const Eigen::Vector2d& at = truth[t].clipped ? truth[t].coverage_centroid_px : truth[t].centre_px;
-            const double d = (blobs[b].centre - at).norm();
+            // A clipped marker shows only part of its disc: its blob may be placed at the whole
+            // disc's centre (when enough of the outline shows) or at the visible part's centroid.
+            double d = (blobs[b].centre - truth[t].centre_px).norm();
+            if (truth[t].clipped) d = std::min(d, (blobs[b].centre - truth[t].coverage_centroid_px).norm());
             if (d <= std::max(1.5, radius_factor * truth[t].radius_px) && d < best) {
                 best = d;
                 best_t = static_cast<int>(t);

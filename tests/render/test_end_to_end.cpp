@@ -101,14 +101,14 @@ TEST(EndToEnd, LabelsAreRightAndMarkersWithinTheDepthResolution) {
     EXPECT_LE(o.markers.rms_mm, 1.5 * o.depth_resolution_mm);
 }
 
-// Not met yet (measured: 94 % of wholly visible samples found, knee flexion RMS 22 deg): the
-// tracker does not take an ankle or knee back for many frames after the other leg has passed
-// in front of it, and the solve holds the last pose through those gaps. Enable with
-// --gtest_also_run_disabled_tests.
-TEST(EndToEnd, DISABLED_EveryVisibleMarkerIsFoundAndKneesFollowTheTruth) {
+// Partly hidden markers (a leg passing in front of the other) are placed by the circle through
+// their visible outline; with the centroid alone the knee flexion RMS was 13 deg here.
+TEST(EndToEnd, EveryVisibleMarkerIsFoundAndKneesFollowTheTruth) {
     const Outcome& o = outcome();
-    EXPECT_GE(o.found, o.visible * 98 / 100);
+    EXPECT_GT(o.visible, 500);
+    EXPECT_EQ(o.found, o.visible);
     EXPECT_LT(o.motion.knee_rms_deg, 5.0);
+    EXPECT_LT(o.motion.elbow_rms_deg, 5.0);
 }
 
 }  // namespace

@@ -8,7 +8,11 @@ namespace huecap {
 struct Blob {
     Eigen::Vector2d centre = Eigen::Vector2d::Zero();
     int colour_class = -1;   // index into the detector's colour classes
-    double area = 0.0;       // pixels
+    double area = 0.0;       // pixels (coverage-weighted), of the visible part
+    // The whole disc's radius (pixels) and the share of it that is visible: below 1 when part of
+    // the marker is hidden and its centre and radius come from the visible outline.
+    double radius = 0.0;
+    double visible_fraction = 1.0;
     double confidence = 0.0; // 0..1
     // sqrt(minor / major) of the blob's second moments: 1 for a disc.
     double roundness = 0.0;

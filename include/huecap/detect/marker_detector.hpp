@@ -9,7 +9,8 @@
 //   runs; each centre is the coverage-weighted centroid over the blob and a 2-pixel fringe
 //   around it, where a pixel's weight is its estimated marker coverage (its colour unmixed
 //   between the local background and the nearest fully-covered marker pixels), so anti-aliased
-//   edges count by how much of the pixel the marker covers. Area, roundness and border limits
+//   edges count by how much of the pixel the marker covers. A partly hidden marker's centre is
+//   the centre of the circle through its visible outline instead. Area, roundness and border limits
 //   reject what is not a marker; each blob gets a confidence.
 // - `paper`: the paper's method (section 5.1): the mode of the wavelength histogram over each
 //   pixel's n x n neighbourhood as its dominant wavelength, then the marker table, steps 1-7,
@@ -24,6 +25,7 @@
 
 #include "huecap/colour/marker_class_lut.hpp"
 #include "huecap/detect/blob.hpp"
+#include "huecap/detect/disc_fit.hpp"
 #include "huecap/detect/class_runs.hpp"
 #include "huecap/detect/marker_colours_file.hpp"
 
@@ -42,6 +44,10 @@ struct DetectorOptions {
     // Mean colour difference of the blob from its local background in the opponent plane
     // (8-bit units): below it a "blob" is noise on a surface of nearly the class's hue.
     double min_contrast = 15.0;
+    // A blob whose outline dips well inside the circle through the rest of it on this many of
+    // 48 rays is a partly hidden marker: its centre and radius come from that circle (see
+    // disc_fit.hpp).
+    int partial_disc_min_hidden_rays = 3;
     // The paper's method.
     int paper_window = 3;                       // n of the n x n neighbourhood (odd)
     double paper_distance_threshold_px = 16.0;  // d_thr: see paper_distance_threshold()
@@ -100,6 +106,8 @@ private:
     std::vector<int> fringe_list_;              // window pixels within the fringe, not deep
     std::vector<Eigen::Vector2f> local_ref_;    // reference marker colour (opponent plane)
     std::vector<std::uint8_t> local_known_;     // pass at which local_ref_ became known, 0 not yet
+    std::vector<float> local_coverage_;         // per window pixel: its weight in the centroid
+    std::vector<OutlinePoint> outline_;           // sub-pixel outline, for the partial-disc fit
     std::vector<std::array<float, 4>> ring_;    // background ring: x, y, q
     std::vector<float> scratch_;
     std::vector<Eigen::Vector3f> bin_q_;        // background per direction: q, filled flag

@@ -35,6 +35,8 @@ struct SyntheticImageSpec {
     Eigen::Vector2d principal_px{319.5, 239.5};
     std::array<std::uint8_t, 3> background{110, 110, 110};
     std::vector<SyntheticBody> bodies;
+    // Drawn over the spheres (a limb in front of a marker); the truth ignores them.
+    std::vector<SyntheticBody> occluders;
     std::vector<SyntheticSphere> spheres;
     Eigen::Vector3d light_dir{-0.45, -0.55, -0.7};  // towards the light, camera frame
     double min_brightness = 0.3;                     // the unlit side of every sphere and body

@@ -1,0 +1,60 @@
+#pragma once
+// The whole disc behind a partly hidden marker.
+//
+// A marker is a ball, so its image is a disc. When a limb in front hides part of it, the
+// coverage centroid moves towards the visible part (by up to half a radius), and since the two
+// cameras see different parts hidden, the triangulated marker lands tens of centimetres off in
+// depth. The visible arc of the outline still lies on the disc's circle, while the occluder's
+// edge lies inside it and faces another way. So the circle is fitted to the outline points that
+// are not inside it and face away from its centre, starting from the smallest circle that holds
+// them all, which is the disc's own circle whenever the visible arc spans half the circle or more.
+#include <Eigen/Core>
+#include <vector>
+
+namespace huecap {
+
+struct OutlinePoint {
+    Eigen::Vector2d at = Eigen::Vector2d::Zero();
+    Eigen::Vector2d outward = Eigen::Vector2d::UnitX();  // unit normal, away from the blob
+};
+
+// The outline of a blob seen from `centre` (inside it), from its coverage map
+// (`coverage[y * width + x]` in [0, 1], pixel centres at origin + (x, y)): along each of `rays`
+// evenly spread rays, the point at the distance the coverage along the ray adds up to. Appends
+// `rays` points to `outline`.
+void ray_outline(const std::vector<float>& coverage, int width, int height, const Eigen::Vector2d& origin,
+                 const Eigen::Vector2d& centre, int rays, std::vector<OutlinePoint>& outline);
+
+struct DiscFitOptions {
+    // An outline point further inside the circle than this is the occluder's edge, not the
+    // disc's: generous at first (pixels plus a fraction of the radius; the enclosing circle can be
+    // too large by the outline's noise), halved each round down to the final tolerance.
+    double first_inside_tolerance_px = 0.6;
+    double first_inside_tolerance_of_radius = 0.08;
+    double inside_tolerance_px = 0.4;
+    // An outline point further outside than this is noise.
+    double outside_tolerance_px = 1.0;
+    // A point on the disc's circle faces away from its centre; one whose outline normal is
+    // further than this from that direction is on the occluder's edge.
+    double max_normal_angle_deg = 30.0;
+    int rounds = 6;  // reject / refit rounds
+    // An outline point this far inside the fitted circle (pixels plus a fraction of the radius)
+    // shows a part of the disc hidden.
+    double hidden_depth_px = 0.8;
+    double hidden_depth_of_radius = 0.1;
+};
+
+struct DiscFit {
+    bool ok = false;  // enough points on the circle, over enough of it, closely
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    double radius = 0.0;
+    int inliers = 0;       // outline points on the fitted circle
+    double rms_px = 0.0;   // their distance from it
+    double arc_deg = 0.0;  // how much of the circle they span (360 minus the largest gap)
+    int hidden = 0;        // outline points well inside the circle: where something hides the disc
+};
+
+// Needs 8 points on the circle spanning 150 degrees or more for `ok`.
+DiscFit fit_visible_disc(const std::vector<OutlinePoint>& outline, const DiscFitOptions& options = {});
+
+}  // namespace huecap

@@ -1,0 +1,171 @@
+#include "huecap/detect/disc_fit.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace huecap {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+void ray_outline(const std::vector<float>& coverage, int width, int height, const Eigen::Vector2d& origin,
+                 const Eigen::Vector2d& centre, int rays, std::vector<OutlinePoint>& outline) {
+    // Coverage between pixel centres, bilinear; 0 outside the map.
+    const auto at = [&](double x, double y) {
+        const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+        const double fx = x - x0, fy = y - y0;
+        const auto px = [&](int xi, int yi) {
+            return xi < 0 || yi < 0 || xi >= width || yi >= height ? 0.0 : static_cast<double>(coverage[static_cast<std::size_t>(yi * width + xi)]);
+        };
+        return (1 - fy) * ((1 - fx) * px(x0, y0) + fx * px(x0 + 1, y0)) + fy * ((1 - fx) * px(x0, y0 + 1) + fx * px(x0 + 1, y0 + 1));
+    };
+    const Eigen::Vector2d start = centre - origin;
+    const double reach = std::hypot(width, height);
+    constexpr double step = 0.5;
+    const std::size_t first = outline.size();
+    for (int k = 0; k < rays; ++k) {
+        const double angle = 2 * kPi * k / rays;
+        const Eigen::Vector2d u(std::cos(angle), std::sin(angle));
+        // Coverage summed along the ray is the distance to where it falls to one half, however
+        // blurred the edge (video halves the colour resolution) as long as the blur is symmetric.
+        double extent = 0.0;
+        for (double s = 0.5 * step; s < reach; s += step) {
+            const Eigen::Vector2d q = start + s * u;
+            if (q.x() < -1 || q.y() < -1 || q.x() > width || q.y() > height) break;
+            extent += step * at(q.x(), q.y());
+        }
+        outline.push_back({centre + extent * u, u});
+    }
+    // Each point's normal: across the chord to its neighbours, facing outwards.
+    const std::size_t n = outline.size() - first;
+    for (std::size_t k = 0; k < n; ++k) {
+        const Eigen::Vector2d& before = outline[first + (k + n - 1) % n].at;
+        const Eigen::Vector2d& after = outline[first + (k + 1) % n].at;
+        Eigen::Vector2d normal(after.y() - before.y(), before.x() - after.x());
+        if (normal.norm() < 1e-9) continue;  // keep the ray's direction
+        normal.normalize();
+        if (normal.dot(outline[first + k].outward) < 0) normal = -normal;
+        outline[first + k].outward = normal;
+    }
+}
+
+namespace {
+
+struct Circle {
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    double radius = 0.0;
+    bool holds(const Eigen::Vector2d& p) const { return (p - centre).norm() <= radius * (1 + 1e-9) + 1e-9; }
+};
+
+Circle diametral(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return {0.5 * (a + b), 0.5 * (a - b).norm()}; }
+
+Circle through(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+    const Eigen::Vector2d ab = b - a, ac = c - a;
+    const double d = 2.0 * (ab.x() * ac.y() - ab.y() * ac.x());
+    if (std::abs(d) < 1e-12) {  // collinear: the widest pair spans them
+        Circle best = diametral(a, b);
+        for (const Circle& k : {diametral(a, c), diametral(b, c)})
+            if (k.radius > best.radius) best = k;
+        return best;
+    }
+    const Eigen::Vector2d o(ac.y() * ab.squaredNorm() - ab.y() * ac.squaredNorm(),
+                            ab.x() * ac.squaredNorm() - ac.x() * ab.squaredNorm());
+    const Eigen::Vector2d centre = a + o / d;
+    return {centre, (a - centre).norm()};
+}
+
+// Smallest circle holding every point (incremental construction, expected linear time for
+// points in general order; outlines are short).
+Circle smallest_enclosing(const std::vector<OutlinePoint>& p) {
+    Circle c{p[0].at, 0.0};
+    for (std::size_t i = 1; i < p.size(); ++i) {
+        if (c.holds(p[i].at)) continue;
+        c = {p[i].at, 0.0};
+        for (std::size_t j = 0; j < i; ++j) {
+            if (c.holds(p[j].at)) continue;
+            c = diametral(p[i].at, p[j].at);
+            for (std::size_t k = 0; k < j; ++k)
+                if (!c.holds(p[k].at)) c = through(p[i].at, p[j].at, p[k].at);
+        }
+    }
+    return c;
+}
+
+}  // namespace
+
+DiscFit fit_visible_disc(const std::vector<OutlinePoint>& outline, const DiscFitOptions& options) {
+    DiscFit fit;
+    if (outline.size() < 8) return fit;
+    Circle circle = smallest_enclosing(outline);
+    const double min_cos = std::cos(options.max_normal_angle_deg * kPi / 180.0);
+    double inside = 0.0;
+    const auto on_circle = [&](const Circle& k, const OutlinePoint& p) {
+        const Eigen::Vector2d d = p.at - k.centre;
+        const double len = d.norm(), r = len - k.radius;
+        return r >= -inside && r <= options.outside_tolerance_px && len > 1e-9 && p.outward.dot(d) >= min_cos * len;
+    };
+    for (int round = 0; round < options.rounds; ++round) {
+        const Circle from = circle;
+        inside = std::max(options.inside_tolerance_px,
+                          std::ldexp(options.first_inside_tolerance_px + options.first_inside_tolerance_of_radius * circle.radius, -round));
+        // Gauss-Newton on the geometric distance, over the points on the circle this round began with.
+        for (int it = 0; it < 5; ++it) {
+            Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
+            Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
+            int used = 0;
+            for (const OutlinePoint& p : outline) {
+                if (!on_circle(from, p)) continue;
+                const Eigen::Vector2d d = p.at - circle.centre;
+                const double len = d.norm();
+                if (len < 1e-9) continue;
+                const Eigen::Vector3d j(-d.x() / len, -d.y() / len, -1.0);
+                jtj += j * j.transpose();
+                jtr += j * (len - circle.radius);
+                ++used;
+            }
+            if (used < 3) return fit;
+            const Eigen::Vector3d step = jtj.ldlt().solve(-jtr);
+            if (!step.allFinite()) return fit;
+            circle.centre += step.head<2>();
+            circle.radius += step.z();
+            if (step.norm() < 1e-4) break;
+        }
+        if (!(circle.radius > 0)) return fit;
+        if ((circle.centre - from.centre).norm() < 1e-3 && std::abs(circle.radius - from.radius) < 1e-3 &&
+            inside <= options.inside_tolerance_px)
+            break;
+    }
+
+    // How the points on the final circle spread: their count, distance and angular span.
+    std::array<bool, 72> bins{};  // 5 degrees each
+    double sum_sq = 0.0;
+    const double hidden_depth = options.hidden_depth_px + options.hidden_depth_of_radius * circle.radius;
+    for (const OutlinePoint& p : outline) {
+        fit.hidden += (p.at - circle.centre).norm() < circle.radius - hidden_depth;
+        if (!on_circle(circle, p)) continue;
+        const Eigen::Vector2d d = p.at - circle.centre;
+        const double r = d.norm() - circle.radius;
+        sum_sq += r * r;
+        ++fit.inliers;
+        const double angle = std::atan2(d.y(), d.x()) + kPi;  // 0..2 pi
+        bins[static_cast<std::size_t>(std::min(71.0, angle / (2 * kPi) * 72))] = true;
+    }
+    if (fit.inliers == 0) return fit;
+    int longest_gap = 0;
+    for (std::size_t start = 0; start < bins.size(); ++start) {
+        int gap = 0;
+        while (gap < 72 && !bins[(start + static_cast<std::size_t>(gap)) % 72]) ++gap;
+        longest_gap = std::max(longest_gap, gap);
+    }
+    fit.centre = circle.centre;
+    fit.radius = circle.radius;
+    fit.rms_px = std::sqrt(sum_sq / fit.inliers);
+    fit.arc_deg = 5.0 * (72 - longest_gap);
+    fit.ok = fit.inliers >= 8 && fit.arc_deg >= 150.0 && fit.rms_px < 0.5;
+    return fit;
+}
+
+}  // namespace huecap
