@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "ffmpeg_decoder.hpp"
 #include "huecap/error.hpp"
 
 namespace huecap {
@@ -85,9 +86,19 @@ public:
     explicit VideoSource(const fs::path& file) : file_(file) {
         if (!capture_.open(file.string(), cv::CAP_FFMPEG) && !capture_.open(file.string()))
             throw Error("cannot open video " + file.string() + " (not a video OpenCV's FFmpeg backend reads)");
+        // OpenCV reads the video's size, rate and length; ffmpeg, when there, decodes the
+        // frames with the colour interpolated (see ffmpeg_decoder.hpp).
+        const int width = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_WIDTH));
+        const int height = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_HEIGHT));
+        if (FfmpegDecoder::available() && width > 0 && height > 0)
+            decoder_ = std::make_unique<FfmpegDecoder>(file, width, height);
     }
     bool read(cv::Mat& bgr) override {
-        if (!capture_.read(bgr) || bgr.empty()) return false;
+        if (decoder_) {
+            if (!decoder_->read(bgr)) return false;
+        } else if (!capture_.read(bgr) || bgr.empty()) {
+            return false;
+        }
         ++frames_read_;
         to_bgr(bgr);
         return true;
@@ -107,6 +118,7 @@ public:
 private:
     fs::path file_;
     mutable cv::VideoCapture capture_;
+    std::unique_ptr<FfmpegDecoder> decoder_;
     int frames_read_ = 0;
 };
 

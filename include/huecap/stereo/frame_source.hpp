@@ -1,6 +1,7 @@
 #pragma once
-// Where camera frames come from: a video file (OpenCV's FFmpeg backend), a folder of images or
-// a glob of images. Frames are read one at a time, so memory does not grow with the take.
+// Where camera frames come from: a video file (decoded by the ffmpeg tool with full-resolution
+// colour when it is installed, else by OpenCV's FFmpeg backend), a folder of images or a glob
+// of images. Frames are read one at a time, so memory does not grow with the take.
 #include <filesystem>
 #include <memory>
 #include <opencv2/core/mat.hpp>

@@ -1,0 +1,92 @@
+#include "ffmpeg_decoder.hpp"
+
+#include <cerrno>
+#include <csignal>
+#include <cstdlib>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
+#include "huecap/error.hpp"
+
+namespace huecap {
+
+bool FfmpegDecoder::available() {
+    static const bool found = std::system("ffmpeg -version > /dev/null 2>&1") == 0;
+    return found;
+}
+
+FfmpegDecoder::FfmpegDecoder(const std::filesystem::path& file, int width, int height)
+    : file_(file), width_(width), height_(height) {
+    if (width <= 0 || height <= 0) throw Error("cannot decode " + file.string() + ": unknown frame size");
+    int fd[2];
+    if (::pipe(fd) != 0) throw Error("cannot decode " + file.string() + ": no pipe");
+    const std::string size = std::to_string(width) + "x" + std::to_string(height);
+    // The file name goes to ffmpeg as one argument: no shell, no quoting.
+    std::vector<std::string> args{"ffmpeg", "-nostdin", "-loglevel", "error", "-i", file.string(),
+                                  "-map", "0:v:0", "-s", size, "-sws_flags", "bicubic+full_chroma_int+accurate_rnd",
+                                  "-f", "rawvideo", "-pix_fmt", "bgr24", "pipe:1"};
+    child_ = ::fork();
+    if (child_ < 0) {
+        ::close(fd[0]);
+        ::close(fd[1]);
+        throw Error("cannot decode " + file.string() + ": cannot start ffmpeg");
+    }
+    if (child_ == 0) {
+        ::dup2(fd[1], STDOUT_FILENO);
+        ::close(fd[0]);
+        ::close(fd[1]);
+        std::vector<char*> argv;
+        for (auto& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        ::execvp("ffmpeg", argv.data());
+        ::_exit(127);
+    }
+    ::close(fd[1]);
+    pipe_ = ::fdopen(fd[0], "rb");
+    if (!pipe_) {
+        ::close(fd[0]);
+        finish();
+        throw Error("cannot decode " + file.string() + ": cannot read from ffmpeg");
+    }
+}
+
+FfmpegDecoder::~FfmpegDecoder() {
+    if (pipe_) std::fclose(pipe_);
+    pipe_ = nullptr;
+    if (child_ > 0) {
+        ::kill(child_, SIGTERM);
+        finish();
+    }
+}
+
+void FfmpegDecoder::finish() {
+    if (child_ <= 0) return;
+    int status = 0;
+    while (::waitpid(child_, &status, 0) < 0 && errno == EINTR) {
+    }
+    child_ = -1;
+}
+
+bool FfmpegDecoder::read(cv::Mat& bgr) {
+    if (!pipe_) return false;
+    bgr.create(height_, width_, CV_8UC3);
+    const std::size_t bytes = static_cast<std::size_t>(width_) * height_ * 3;
+    const std::size_t got = std::fread(bgr.data, 1, bytes, pipe_);
+    if (got == bytes) return true;
+    std::fclose(pipe_);
+    pipe_ = nullptr;
+    int status = 0;
+    if (child_ > 0) {
+        while (::waitpid(child_, &status, 0) < 0 && errno == EINTR) {
+        }
+        child_ = -1;
+    }
+    if (got != 0) throw Error(file_.string() + ": ffmpeg stopped in the middle of a frame");
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+        throw Error(file_.string() + ": ffmpeg could not decode the video (see its message above)");
+    return false;
+}
+
+}  // namespace huecap
