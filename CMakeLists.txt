@@ -51,7 +51,7 @@ huecap_library(huecap_io        src/io      huecap_core)
 huecap_library(huecap_colour    src/colour  huecap_core)
 huecap_library(huecap_detect    src/detect  huecap_colour nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 huecap_library(huecap_stereo    src/stereo  huecap_core nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-huecap_library(huecap_track     src/track   huecap_stereo)
+huecap_library(huecap_track     src/track   huecap_stereo huecap_detect huecap_solve)
 huecap_library(huecap_solve     src/solve   huecap_io nlohmann_json::nlohmann_json)
 # TinyGLTF before assimp: assimp pulls in libdraco, which carries another copy of tinygltf.
 huecap_library(huecap_exporters exporters   huecap_io TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)

@@ -16,10 +16,10 @@
 #include "huecap/exporters/marker_writers.hpp"
 #include "huecap/io/read.hpp"
 #include "huecap/solve/marker_set.hpp"
-#include "huecap/solve/skeleton_template.hpp"
 #include "huecap/stereo/frame_source.hpp"
 #include "huecap/stereo/rig.hpp"
 #include "huecap/track/capture_session.hpp"
+#include "huecap/track/marker_set_tracker_model.hpp"
 
 namespace huecap::cli {
 
@@ -39,56 +39,6 @@ struct CaptureArgs {
     int debug_count = 3;
     bool quiet = false;
 };
-
-// Rest positions for the tracker: the marker set's skeleton in its rest pose with the arms
-// hanging down (a T-pose template is far from how people stand when a take starts).
-std::vector<Eigen::Vector3d> arms_down_rest(const SkeletonTemplate& t) {
-    std::vector<Eigen::Vector3d> rest = t.skeleton.rest_positions();
-    auto hang = [&](Role shoulder, Role elbow, Role wrist) {
-        const int s = t.role(shoulder), e = t.role(elbow), w = t.role(wrist);
-        if (s < 0 || e < 0) return;
-        const auto si = static_cast<std::size_t>(s), ei = static_cast<std::size_t>(e);
-        const double upper = (rest[ei] - rest[si]).norm();
-        Eigen::Vector3d elbow_pos = rest[si] - Eigen::Vector3d(0, upper, 0);
-        if (w >= 0) {
-            const auto wi = static_cast<std::size_t>(w);
-            const double fore = (rest[wi] - rest[ei]).norm();
-            rest[wi] = elbow_pos - Eigen::Vector3d(0, fore, 0);
-        }
-        rest[ei] = elbow_pos;
-    };
-    hang(Role::LeftShoulder, Role::LeftElbow, Role::LeftWrist);
-    hang(Role::RightShoulder, Role::RightElbow, Role::RightWrist);
-    return rest;
-}
-
-TrackerModel tracker_model_from(const MarkerSet& set, const MarkerColourSet& colours,
-                                std::vector<std::string>& optional_markers) {
-    if (set.default_skeleton.empty())
-        throw Error("marker set '" + set.name + "' names no skeleton template, which capture needs for the rest pose");
-    const SkeletonTemplate tmpl = find_skeleton_template(set.default_skeleton);
-    const std::vector<Eigen::Vector3d> rest = arms_down_rest(tmpl);
-    TrackerModel model;
-    for (const MarkerDefinition& d : set.markers) {
-        if (d.colour.empty())
-            throw Error("marker set '" + set.name + "': marker '" + d.name + "' has no colour, so it cannot be captured");
-        TrackerMarker m;
-        m.name = d.name;
-        m.colour_class = colours.index_of(d.colour);
-        if (m.colour_class < 0)
-            throw Error("marker set '" + set.name + "': marker '" + d.name + "' has colour '" + d.colour +
-                        "', which the marker colour file does not define");
-        int joint = tmpl.skeleton.find(d.joint.empty() ? d.name : d.joint);
-        if (joint < 0) joint = tmpl.skeleton.find(d.name);
-        if (joint < 0)
-            throw Error("marker set '" + set.name + "': marker '" + d.name + "' sits on joint '" + d.joint +
-                        "', which skeleton '" + tmpl.name + "' does not have");
-        m.rest_position = rest[static_cast<std::size_t>(joint)];
-        model.markers.push_back(m);
-        if (d.optional) optional_markers.push_back(d.name);
-    }
-    return model;
-}
 
 class ProgressBar {
 public:
@@ -157,8 +107,8 @@ void run(const CaptureArgs& a) {
     const StereoRig rig = load_rig(a.rig);
     const MarkerSet set = find_marker_set(a.markerset);
     const MarkerColourSet colours = a.colours.empty() ? default_marker_colours() : load_marker_colours(a.colours);
-    std::vector<std::string> optional_markers;
-    const TrackerModel model = tracker_model_from(set, colours, optional_markers);
+    const std::vector<std::string> optional_markers = optional_marker_names(set);
+    const TrackerModel model = tracker_model_from_marker_set(set, colours);
     CaptureOptions options;
     if (a.link == "paper") options.link.method = LinkMethod::paper_greedy;
     else if (a.link != "optimal") throw Error("--link '" + a.link + "': expected optimal or paper");
