@@ -1,6 +1,7 @@
 #include "huecap/render/accuracy.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -89,6 +90,117 @@ MotionAccuracy compare_motions(const Clip& solved, const Clip& truth, const std:
     a.knee_rms_deg = rms("l_knee_flexion", "r_knee_flexion");
     a.elbow_rms_deg = rms("l_elbow_flexion", "r_elbow_flexion");
     return a;
+}
+
+int JointTracks::find(const std::string& name) const {
+    const auto it = std::find(names.begin(), names.end(), name);
+    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
+}
+
+JointTracks joint_tracks(const Clip& clip, const std::vector<std::string>& names) {
+    const SkeletonTemplate roles = template_from_skeleton(clip.skeleton, "clip");
+    JointTracks t;
+    std::vector<int> joints;
+    for (const std::string& name : names) {
+        int joint = -1;
+        for (int r = 0; r < kRoleCount && joint < 0; ++r)
+            if (name == role_name(static_cast<Role>(r))) joint = roles.roles[r];
+        if (joint < 0) joint = clip.skeleton.find(name);
+        if (joint < 0) continue;
+        t.names.push_back(name);
+        joints.push_back(joint);
+    }
+    t.frames = clip.frame_count();
+    t.positions.reserve(static_cast<std::size_t>(t.frames) * names.size());
+    for (int f = 0; f < t.frames; ++f) {
+        const auto p = world_positions(clip, f);
+        for (int j : joints) t.positions.push_back(p[static_cast<std::size_t>(j)]);
+    }
+    return t;
+}
+
+JointTracks truth_joint_tracks(const SynthPlan& plan) {
+    JointTracks t;
+    t.names = plan.truth.names;
+    t.frames = static_cast<int>(plan.source_frames.size());
+    t.positions.reserve(static_cast<std::size_t>(t.frames) * t.names.size());
+    for (int source : plan.source_frames) {
+        const auto p = world_positions(plan.motion, source);
+        for (int j : plan.marker_joint) t.positions.push_back(p[static_cast<std::size_t>(j)]);
+    }
+    return t;
+}
+
+namespace {
+
+// Degrees between the segment into the middle joint and the one out of it (0 = straight).
+double flexion_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+    const Eigen::Vector3d u = b - a, v = c - b;
+    return std::atan2(u.cross(v).norm(), u.dot(v)) * 180.0 / M_PI;
+}
+
+}  // namespace
+
+MotionAccuracy compare_joint_tracks(const JointTracks& solved, const JointTracks& truth) {
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    MotionAccuracy a;
+    a.frames = std::min(solved.frames, truth.frames);
+    std::vector<std::pair<int, int>> pairs;  // (solved, truth)
+    for (int j = 0; j < static_cast<int>(truth.names.size()); ++j) {
+        const int s = solved.find(truth.names[static_cast<std::size_t>(j)]);
+        if (s >= 0) pairs.emplace_back(s, j);
+    }
+    if (pairs.empty()) throw Error("accuracy: the solve has none of the truth's joints");
+    double total = 0;
+    long count = 0;
+    for (auto [s, t] : pairs) {
+        double sum = 0;
+        long n = 0;
+        for (int f = 0; f < a.frames; ++f) {
+            const double e2 = (solved.at(f, s) - truth.at(f, t)).squaredNorm();
+            if (!std::isfinite(e2)) continue;
+            sum += e2;
+            ++n;
+        }
+        a.joint_names.push_back(truth.names[static_cast<std::size_t>(t)]);
+        a.rms_mm_per_joint.push_back(n ? 1000 * std::sqrt(sum / n) : nan);
+        total += sum;
+        count += n;
+    }
+    a.joint_rms_mm = count ? 1000 * std::sqrt(total / count) : nan;
+
+    // RMS over both sides and all frames of the flexion error at `middle`.
+    auto flexion_rms = [&](Role l_upper, Role l_middle, Role l_lower, Role r_upper, Role r_middle, Role r_lower) {
+        double sum = 0;
+        long n = 0;
+        for (const auto& side : {std::array<Role, 3>{l_upper, l_middle, l_lower}, std::array<Role, 3>{r_upper, r_middle, r_lower}}) {
+            std::array<int, 3> s{}, t{};
+            bool have = true;
+            for (std::size_t k = 0; k < 3; ++k) {
+                s[k] = solved.find(role_name(side[k]));
+                t[k] = truth.find(role_name(side[k]));
+                have = have && s[k] >= 0 && t[k] >= 0;
+            }
+            if (!have) continue;
+            for (int f = 0; f < a.frames; ++f) {
+                const double d = flexion_deg(solved.at(f, s[0]), solved.at(f, s[1]), solved.at(f, s[2])) -
+                                 flexion_deg(truth.at(f, t[0]), truth.at(f, t[1]), truth.at(f, t[2]));
+                if (!std::isfinite(d)) continue;
+                sum += d * d;
+                ++n;
+            }
+        }
+        return n ? std::sqrt(sum / n) : nan;
+    };
+    a.knee_rms_deg = flexion_rms(Role::LeftHip, Role::LeftKnee, Role::LeftAnkle, Role::RightHip, Role::RightKnee, Role::RightAnkle);
+    a.elbow_rms_deg = flexion_rms(Role::LeftShoulder, Role::LeftElbow, Role::LeftWrist, Role::RightShoulder,
+                                  Role::RightElbow, Role::RightWrist);
+    return a;
+}
+
+MotionAccuracy compare_with_synth_truth(const Clip& solved, const SynthPlan& plan) {
+    const JointTracks truth = truth_joint_tracks(plan);
+    return compare_joint_tracks(joint_tracks(solved, truth.names), truth);
 }
 
 }  // namespace huecap::render

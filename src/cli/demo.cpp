@@ -1,6 +1,8 @@
-// huecap demo: the whole chain on a built-in walk, with its accuracy against the ground truth.
+// huecap demo: the whole chain on a built-in walk (or any motion file), with its accuracy against
+// the ground truth.
 //   synth (paper rig, actor 4-8 m) -> capture (detect, link, triangulate, track) -> solve
 //   -> BVH, GLB, bend-angle CSV -> preview MP4 and contact sheet -> accuracy table.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,7 +15,6 @@
 #include "huecap/exporters/bvh_writer.hpp"
 #include "huecap/exporters/gltf_writer.hpp"
 #include "huecap/exporters/marker_writers.hpp"
-#include "huecap/io/builtin_motions.hpp"
 #include "huecap/io/read.hpp"
 #include "huecap/render/accuracy.hpp"
 #include "huecap/render/frame_output.hpp"
@@ -23,6 +24,7 @@
 #include "huecap/solve/solve.hpp"
 #include "huecap/stereo/frame_source.hpp"
 #include "huecap/track/capture_session.hpp"
+#include "huecap/track/marker_set_tracker_model.hpp"
 
 namespace huecap::cli {
 
@@ -40,26 +42,6 @@ struct DemoArgs {
 using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// The tracker tells same-coloured markers apart by where they sit on a person standing with
-// arms down: the first frame of the built-in squat is that pose on paper15.
-TrackerModel paper15_tracker_model(const MarkerSet& set, const MarkerColourSet& colours,
-                                   std::vector<std::string>& optional_markers) {
-    const Clip standing = builtin_squat({30.0, 0.1});
-    const auto rest = world_positions(standing, 0);
-    TrackerModel model;
-    for (const auto& d : set.markers) {
-        const int joint = standing.skeleton.find(d.joint.empty() ? d.name : d.joint);
-        if (joint < 0) throw Error("demo: paper15 marker '" + d.name + "' has no joint");
-        TrackerMarker m;
-        m.name = d.name;
-        m.colour_class = colours.index_of(d.colour);
-        m.rest_position = rest[joint];
-        model.markers.push_back(m);
-        if (d.optional) optional_markers.push_back(d.name);
-    }
-    return model;
-}
 
 void run(const DemoArgs& a) {
     const auto start = Clock::now();
@@ -84,10 +66,10 @@ void run(const DemoArgs& a) {
     const StereoRig rig = load_rig(take_dir / "rig.json");
     const MarkerSet set = find_marker_set("paper15");
     const MarkerColourSet colours = default_marker_colours();
-    std::vector<std::string> optional_markers;
+    const std::vector<std::string> optional_markers = optional_marker_names(set);
     CaptureOptions capture_options;
     capture_options.tracker.rate = plan.truth.rate;
-    CaptureSession session(rig, paper15_tracker_model(set, colours, optional_markers), capture_options);
+    CaptureSession session(rig, tracker_model_from_marker_set(set, colours), capture_options);
     MarkerDetector detector(colours);
     auto left = open_frame_source((take_dir / "left.mp4").string());
     auto right = open_frame_source((take_dir / "right.mp4").string());
@@ -147,7 +129,12 @@ void run(const DemoArgs& a) {
 
     // 5. Accuracy against the ground truth.
     const render::MarkerAccuracy ma = render::compare_markers(captured, plan.truth);
-    const render::MotionAccuracy mo = render::compare_motions(solved.clip, render::truth_clip(plan), plan.truth.names);
+    // The solved paper15 joints against the source motion's joints under the truth markers, so a
+    // motion on any skeleton (CMU, Mixamo) is judged like the built-in ones.
+    const render::MotionAccuracy mo = render::compare_with_synth_truth(solved.clip, plan);
+    std::size_t worst = 0;
+    for (std::size_t j = 1; j < mo.rms_mm_per_joint.size(); ++j)
+        if (!(mo.rms_mm_per_joint[j] <= mo.rms_mm_per_joint[worst])) worst = j;
     long visible = 0, visible_found = 0;
     for (int f = 0; f < n; ++f)
         for (int m = 0; m < plan.truth.marker_count(); ++m) {
@@ -172,6 +159,7 @@ void run(const DemoArgs& a) {
     std::printf("  %-44s %9.1f %%\n", "visible markers captured (seen by both)", visible ? 100.0 * visible_found / visible : 0.0);
     std::printf("  %-44s %10ld of %ld\n", "mislabelled marker samples", ma.mislabelled, ma.samples);
     std::printf("  %-44s %10.1f mm\n", "joint position RMS error (solved skeleton)", mo.joint_rms_mm);
+    std::printf("  %-44s %10.1f mm\n", ("worst joint (" + mo.joint_names[worst] + ")").c_str(), mo.rms_mm_per_joint[worst]);
     std::printf("  %-44s %10.2f deg\n", "knee flexion RMS error", mo.knee_rms_deg);
     std::printf("  %-44s %10.2f deg\n", "elbow flexion RMS error", mo.elbow_rms_deg);
     std::printf("\n  %-44s %10s\n", "time per stage", "");
@@ -185,9 +173,11 @@ void add_demo_command(CLI::App& app) {
     auto a = std::make_shared<DemoArgs>();
     CLI::App* cmd = app.add_subcommand(
         "demo",
-        "The whole chain on a built-in walk: synthetic stereo video -> capture -> solve -> BVH, GLB,\n"
-        "bend-angle CSV, preview MP4 and contact sheet, then the accuracy against the ground truth\n"
-        "and the time per stage. Example: huecap demo -o out/");
+        "The whole chain on a built-in walk or a motion file: synthetic stereo video -> capture -> solve\n"
+        "-> BVH, GLB, bend-angle CSV, preview MP4 and contact sheet, then the accuracy against the ground\n"
+        "truth (the solved paper15 joints against the motion's joints under the markers, whatever its\n"
+        "skeleton) and the time per stage.\n"
+        "Example: huecap demo -o out/   or   huecap demo --motion take.bvh --seconds 5 -o out/");
     cmd->add_option("-o,--output", a->output, "output folder")->capture_default_str();
     cmd->add_option("--motion", a->motion, "motion to film (builtin:walk, builtin:squat or a .bvh)")->capture_default_str();
     cmd->add_option("--seconds", a->seconds, "length of the take")->capture_default_str();

@@ -6,6 +6,7 @@
 
 #include "huecap/clip.hpp"
 #include "huecap/marker_sequence.hpp"
+#include "huecap/render/synth.hpp"
 
 namespace huecap::render {
 
@@ -25,10 +26,48 @@ struct MotionAccuracy {
     double knee_rms_deg = 0.0;  // flexion, both knees
     double elbow_rms_deg = 0.0;
     int frames = 0;
+    // compare_joint_tracks only: the joints compared and the RMS error of each (mm).
+    std::vector<std::string> joint_names;
+    std::vector<double> rms_mm_per_joint;
 };
 
 // Frames matched by index. `joints`: names to compare, empty for all shared names.
 MotionAccuracy compare_motions(const Clip& solved, const Clip& truth, const std::vector<std::string>& joints = {});
+
+// World positions of named joints, frame by frame: what a solved skeleton and the truth of a
+// synthetic take both reduce to, so that skeletons named and built differently (paper15, CMU,
+// Mixamo) are judged the same way.
+struct JointTracks {
+    std::vector<std::string> names;
+    int frames = 0;
+    std::vector<Eigen::Vector3d> positions;  // frame-major: frame * names.size() + joint; metres
+
+    const Eigen::Vector3d& at(int frame, int joint) const {
+        return positions[static_cast<std::size_t>(frame) * names.size() + static_cast<std::size_t>(joint)];
+    }
+    int find(const std::string& name) const;  // -1 when absent
+};
+
+// The joints of `clip` for `names`, each a body role (role_name: "l_knee", ...) played by one of
+// the clip's joints, else a joint name, as plan_synth places markers. Names that find no joint
+// are left out.
+JointTracks joint_tracks(const Clip& clip, const std::vector<std::string>& names);
+
+// The ground truth of a synthetic take for the joints its markers mark: under each truth
+// marker's name (a paper15 joint), the source motion's joint that marker sits on, per output frame.
+JointTracks truth_joint_tracks(const SynthPlan& plan);
+
+// Frames matched by index, joints by name (those of `truth` that `solved` has; throws Error when
+// none). Knee and elbow flexion: the angle between the upper and the lower segment at the joint
+// (hip-knee-ankle, shoulder-elbow-wrist; 0 = straight), from each side's joint positions alike,
+// so it does not depend on how either rig splits rotations between joints. Non-finite positions
+// are left out; a figure with nothing to compare is NaN.
+MotionAccuracy compare_joint_tracks(const JointTracks& solved, const JointTracks& truth);
+
+// A solve of a synthetic take against its truth: the solved joints playing the roles the truth
+// markers are named after, against the source motion's joints under those markers, whatever
+// skeleton the source motion has.
+MotionAccuracy compare_with_synth_truth(const Clip& solved, const SynthPlan& plan);
 
 // The paper's eq. 11: depth change for one pixel of disparity at depth z, K = f_px b.
 inline double depth_resolution_m(double disparity_constant_px_m, double depth_m) {

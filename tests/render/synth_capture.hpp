@@ -1,0 +1,51 @@
+#pragma once
+// The capture half of the chain on a synthetic take, in memory (no video codec in between):
+// each frame drawn, detected in both views, linked, triangulated and tracked with the marker
+// set's tracker model, with how much of each truth marker each camera saw.
+#include <vector>
+
+#include "huecap/detect/marker_colours_file.hpp"
+#include "huecap/detect/marker_detector.hpp"
+#include "huecap/render/synth.hpp"
+#include "huecap/track/capture_session.hpp"
+#include "huecap/track/marker_set_tracker_model.hpp"
+
+namespace huecap::test {
+
+struct SynthCapture {
+    MarkerSequence captured;
+    // Per output frame, per truth marker: the fraction of its ball each camera saw.
+    std::vector<std::vector<double>> left_seen, right_seen;
+
+    // Truth samples whose ball both cameras saw at least `fraction` of.
+    bool seen_by_both(int frame, int marker, double fraction) const {
+        return left_seen[frame][marker] >= fraction && right_seen[frame][marker] >= fraction;
+    }
+};
+
+inline SynthCapture capture_synth_take(const render::SynthPlan& plan, const render::SynthOptions& options,
+                                       const MarkerSet& set) {
+    render::SynthRenderer synth(plan, options);
+    const MarkerColourSet colours = default_marker_colours();
+    CaptureOptions capture_options;
+    capture_options.tracker.rate = plan.truth.rate;
+    CaptureSession session(plan.rig, tracker_model_from_marker_set(set, colours), capture_options);
+    MarkerDetector detector(colours);
+    SynthCapture out;
+    std::vector<Blob> lb, rb;
+    std::vector<render::MarkerVisibility> lv, rv;
+    for (int i = 0; i < synth.frame_count(); ++i) {
+        const render::SynthFrame frame = synth.render(i, &lv, &rv);
+        detector.detect(frame.left, lb);
+        detector.detect(frame.right, rb);
+        session.add_frame(lb, rb);
+        out.left_seen.emplace_back();
+        out.right_seen.emplace_back();
+        for (const auto& v : lv) out.left_seen.back().push_back(v.fraction());
+        for (const auto& v : rv) out.right_seen.back().push_back(v.fraction());
+    }
+    out.captured = session.result(optional_marker_names(set));
+    return out;
+}
+
+}  // namespace huecap::test
