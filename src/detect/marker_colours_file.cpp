@@ -58,17 +58,26 @@ MarkerColourSet parse_marker_colours(const std::string& text, const std::string&
         j = json::parse(text);
     } catch (const json::parse_error& e) {
         throw ParseError(file, at_byte(static_cast<long long>(e.byte)), "malformed JSON");
+    } catch (const json::exception& e) {  // a number beyond double range (1e400)
+        throw ParseError(file, "", std::string("malformed JSON: ") + e.what());
     }
-    if (!j.is_object() || j.value("format", "") != "huecap-marker-colours")
+    // Not json::value(): it throws type_error for a member that is there but not a string.
+    if (!j.is_object() || !j.contains("format") || j["format"] != "huecap-marker-colours")
         throw ParseError(file, "", "expected an object with \"format\": \"huecap-marker-colours\"");
-    if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() != 1)
+    if (!j.contains("version") || !j["version"].is_number_integer() || j["version"] != 1)
         throw ParseError(file, "", "expected \"version\": 1");
     MarkerColourSet set;
     if (j.contains("colour_model")) {
         const json& m = j["colour_model"];
+        const auto name = [&](const char* key) {
+            if (!m.is_object()) throw ParseError(file, "colour_model", "expected an object");
+            if (!m.contains(key)) return std::string("srgb");
+            if (!m[key].is_string()) throw ParseError(file, std::string("colour_model.") + key, "expected a string");
+            return m[key].get<std::string>();
+        };
         try {
-            set.model.primaries = primaries_by_name(m.value("primaries", "srgb"));
-            set.model.transfer = transfer_by_name(m.value("transfer", "srgb"));
+            set.model.primaries = primaries_by_name(name("primaries"));
+            set.model.transfer = transfer_by_name(name("transfer"));
         } catch (const ParseError&) {
             throw;
         } catch (const Error& e) {

@@ -300,7 +300,9 @@ Clip parse_bvh(std::string_view text, const std::string& file, const BvhReadOpti
     tok.expect("Time:", "after 'Frame'");
     const std::string_view time_text = tok.next();
     double frame_time;
-    if (!parse_double(time_text, frame_time) || !std::isfinite(frame_time) || !(frame_time > 0))
+    // A frame time so small that its rate overflows (1e-320) is as unusable as zero.
+    if (!parse_double(time_text, frame_time) || !std::isfinite(frame_time) || !(frame_time > 0) ||
+        !std::isfinite(1.0 / frame_time))
         throw tok.error("expected a positive 'Frame Time:' in seconds, found " + describe(time_text));
     clip.rate = rate_from_frame_time(frame_time, time_text);
 
@@ -317,6 +319,15 @@ Clip parse_bvh(std::string_view text, const std::string& file, const BvhReadOpti
                              " bytes of motion follow (truncated file or wrong count)");
     const int frames = static_cast<int>(frames_value);
     if (frames > 0 && channels == 0) throw tok.error("the hierarchy has no channels to animate");
+    // The clip stores every joint in every frame, animated or not: a few channels driving
+    // thousands of channel-less joints would make a small file fill the memory. Real files
+    // spend far more than a byte of text per joint and frame.
+    const double joint_frames = frames_value * static_cast<double>(clip.skeleton.joints.size());
+    if (joint_frames > static_cast<double>(text.size()))
+        throw ParseError(file, at_line(frames_line),
+                         "'Frames: " + std::to_string(frames) + "' of " + std::to_string(clip.skeleton.joint_count()) +
+                             " joints is more joint poses than the file's " + std::to_string(text.size()) +
+                             " bytes describe (wrong count, or joints without channels by the thousand)");
 
     tok.skip_to_next_line();
     LineCursor lines(tok.remaining());

@@ -129,7 +129,7 @@ MarkerSequence parse_markers_csv(std::string_view text, const std::string& file,
         append_xyz_cells(cells, 2, markers, metres, seq.positions, [&](std::size_t c, std::string_view cell) {
             return ParseError(file, at_line(ln),
                               "column " + std::to_string(c + 1) + " (" + seq.names[(c - 2) / 3] + "_" +
-                                  "xyz"[(c - 2) % 3] + "): expected a number or an empty cell, found " + excerpt(cell));
+                                  "xyz"[(c - 2) % 3] + "): expected a number (within float range) or an empty cell, found " + excerpt(cell));
         });
     }
     if (rate) seq.rate = *rate;

@@ -31,6 +31,7 @@ std::optional<double> rate_from_times(const std::vector<double>& times) {
     const double span = times[last] - times[first];
     if (!(span > 0)) return std::nullopt;
     double rate = static_cast<double>(last - first) / span;
+    if (!(std::isfinite(rate) && rate > 0)) return std::nullopt;  // times 1e-320 or 1e308 apart
     const double whole = std::round(rate);
     if (whole > 0 && std::abs(rate - whole) <= 5e-4 * whole) rate = whole;
     return rate;

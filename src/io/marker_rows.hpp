@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,7 +18,8 @@ namespace huecap::io_detail {
 
 // Appends `markers` positions read from cells[first], cells[first+1], ... (x, y, z each),
 // scaled by `metres_per_unit`. A marker with an empty, absent or NaN coordinate is missing.
-// A cell that is not a number throws make_error(column index, cell).
+// A cell that is not a number, or whose metres a float cannot hold (inf, 1e39), throws
+// make_error(column index, cell).
 template <class MakeError>
 void append_xyz_cells(const std::vector<std::string_view>& cells, std::size_t first, int markers,
                       double metres_per_unit, std::vector<Eigen::Vector3f>& positions,
@@ -32,13 +34,15 @@ void append_xyz_cells(const std::vector<std::string_view>& cells, std::size_t fi
                 missing = true;
                 continue;
             }
-            if (!parse_double(cells[col], xyz[k]) || std::isinf(xyz[k])) throw make_error(col, cells[col]);
+            if (!parse_double(cells[col], xyz[k])) throw make_error(col, cells[col]);
+            xyz[k] *= metres_per_unit;
+            // Positions are floats: a value beyond their range would become infinite.
+            if (std::fabs(xyz[k]) > std::numeric_limits<float>::max()) throw make_error(col, cells[col]);
             if (std::isnan(xyz[k])) missing = true;
         }
         positions.push_back(missing ? missing_position()
-                                    : Eigen::Vector3f(static_cast<float>(xyz[0] * metres_per_unit),
-                                                      static_cast<float>(xyz[1] * metres_per_unit),
-                                                      static_cast<float>(xyz[2] * metres_per_unit)));
+                                    : Eigen::Vector3f(static_cast<float>(xyz[0]), static_cast<float>(xyz[1]),
+                                                      static_cast<float>(xyz[2])));
     }
 }
 
@@ -49,7 +53,7 @@ void make_names_unique(std::vector<std::string>& names, const std::function<void
 // Frames per second from per-row times (NaN where a row has none): (rows apart) / (seconds
 // apart) between the first and last timed rows, snapped to a whole number when within 0.05%
 // (times printed with three decimals make 30 Hz look like 30.003 Hz). nullopt when fewer than
-// two rows are timed or the times do not increase.
+// two rows are timed, the times do not increase, or they give no finite positive rate.
 std::optional<double> rate_from_times(const std::vector<double>& times);
 
 }  // namespace huecap::io_detail

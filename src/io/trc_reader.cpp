@@ -196,7 +196,7 @@ MarkerSequence parse_trc(std::string_view text, const std::string& file,
                              return ParseError(file, at_line(line_no),
                                                "column " + std::to_string(c + 1) + " (" + seq.names[(c - 2) / 3] +
                                                    " " + "XYZ"[(c - 2) % 3] +
-                                                   "): expected a number or an empty cell, found " + excerpt(cell));
+                                                   "): expected a number (within float range) or an empty cell, found " + excerpt(cell));
                          });
         ++rows;
     };

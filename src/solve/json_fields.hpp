@@ -12,12 +12,24 @@ namespace huecap::json_fields {
 
 using nlohmann::json;
 
+// Deeper than huecap's documents ever nest (they need four levels). The error messages below
+// print values with json::dump(), which recurses: a document nested 300000 deep would
+// overflow the stack there, so it is refused while parsing.
+inline constexpr int kMaxDepth = 64;
+
 inline json parse_document(const std::string& text, const std::string& source) {
+    const json::parser_callback_t limit_depth = [&source](int depth, json::parse_event_t, json&) {
+        if (depth > kMaxDepth)
+            throw ParseError(source, "", "nested deeper than " + std::to_string(kMaxDepth) + " levels");
+        return true;
+    };
     try {
-        return json::parse(text);
+        return json::parse(text, limit_depth);
     } catch (const json::parse_error& e) {
         throw ParseError(source, at_byte(static_cast<long long>(e.byte)),
                          std::string("not valid JSON: ") + e.what());
+    } catch (const json::exception& e) {  // a number beyond double range (1e400)
+        throw ParseError(source, "", std::string("not valid JSON: ") + e.what());
     }
 }
 
@@ -70,7 +82,7 @@ inline void check_format(const json& doc, const char* format, const std::string&
     const std::string f = string_field(doc, "format", source, "", true);
     if (f != format) fail(source, "format", "expected \"" + std::string(format) + "\", found \"" + f + "\"");
     const auto v = doc.find("version");
-    if (v != doc.end() && (!v->is_number_integer() || v->get<int>() != 1))
+    if (v != doc.end() && (!v->is_number_integer() || *v != 1))  // get<int>() wraps 4294967297 to 1
         fail(source, "version", "this huecap reads version 1, found " + v->dump());
 }
 

@@ -1,6 +1,9 @@
 // rig.json: reading and writing the versioned rig file.
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 #include "huecap/atomic_file.hpp"
 #include "huecap/error.hpp"
@@ -54,7 +57,25 @@ public:
     int integer(const json& obj, const std::string& parent, const char* name) const {
         const json& v = member(obj, parent, name);
         if (!v.is_number_integer()) fail(join(parent, name), "expected an integer");
+        // get<int>() would wrap 4294967297 round to 1.
+        const bool fits = v.is_number_unsigned() ? v.get<std::uint64_t>() <= INT_MAX
+                                                 : v.get<std::int64_t>() >= INT_MIN && v.get<std::int64_t>() <= INT_MAX;
+        if (!fits) fail(join(parent, name), "expected an integer, found " + v.dump() + ", out of range");
         return v.get<int>();
+    }
+
+    // An image size: positive, and small enough for the rectification maps (four floats per
+    // pixel and camera) to fit in memory; 8K video is 33 megapixels.
+    cv::Size image_size(const json& obj, const std::string& parent) const {
+        constexpr int kMaxSide = 16384;
+        constexpr long long kMaxPixels = 1LL << 26;
+        const int width = integer(obj, parent, "width"), height = integer(obj, parent, "height");
+        if (width <= 0 || height <= 0 || width > kMaxSide || height > kMaxSide ||
+            static_cast<long long>(width) * height > kMaxPixels)
+            fail(join(parent, "width"), "expected an image size from 1x1 to " + std::to_string(kMaxSide) + " pixels a side and " +
+                                            std::to_string(kMaxPixels >> 20) + " megapixels, found " +
+                                            std::to_string(width) + "x" + std::to_string(height));
+        return {width, height};
     }
 
     std::vector<double> numbers(const json& v, const std::string& key) const {
@@ -151,6 +172,8 @@ StereoRig rig_from_json(const std::string& text, const std::string& source_name)
     } catch (const json::parse_error& e) {
         throw ParseError(source_name, at_byte(static_cast<long long>(e.byte)),
                          std::string("not valid JSON: ") + e.what());
+    } catch (const json::exception& e) {  // a number beyond double range (1e400)
+        throw ParseError(source_name, "", std::string("not valid JSON: ") + e.what());
     }
     const Reader rd(source_name);
     if (!j.is_object()) rd.fail("", "expected a JSON object (a huecap rig file)");
@@ -179,15 +202,17 @@ StereoRig rig_from_json(const std::string& text, const std::string& source_name)
             m.focal_mm = rd.number(p, "parallel", "focal_mm");
             m.sensor_width_mm = rd.number(p, "parallel", "sensor_width_mm");
             m.sensor_height_mm = rd.number(p, "parallel", "sensor_height_mm");
-            m.width = rd.integer(p, "parallel", "width");
-            m.height = rd.integer(p, "parallel", "height");
+            const cv::Size size = rd.image_size(p, "parallel");
+            m.width = size.width;
+            m.height = size.height;
             return StereoRig::parallel(m, pose);
         }
         if (kind == "calibrated") {
             const json& c = rd.member(j, "", "calibrated");
             CalibratedRigModel m;
-            m.width = rd.integer(c, "calibrated", "width");
-            m.height = rd.integer(c, "calibrated", "height");
+            const cv::Size size = rd.image_size(c, "calibrated");
+            m.width = size.width;
+            m.height = size.height;
             m.left = read_camera(rd, rd.member(c, "calibrated", "left"), "calibrated.left");
             m.right = read_camera(rd, rd.member(c, "calibrated", "right"), "calibrated.right");
             m.R = rd.matrix(c, "calibrated", "R", 3, 3);
@@ -199,6 +224,8 @@ StereoRig rig_from_json(const std::string& text, const std::string& source_name)
         throw;
     } catch (const Error& e) {
         throw ParseError(source_name, "", e.what());
+    } catch (const cv::Exception& e) {  // OpenCV's rectification refusing what the file holds
+        throw ParseError(source_name, "calibrated", std::string("OpenCV cannot rectify this calibration: ") + e.what());
     }
     rd.fail("model", "expected \"parallel\" or \"calibrated\", found \"" + kind + "\"");
 }

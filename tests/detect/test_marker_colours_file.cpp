@@ -102,3 +102,23 @@ TEST(MarkerColoursFile, LoadsFromAFile) {
     std::ofstream(path) << kValid;
     EXPECT_EQ(load_marker_colours(path).classes.size(), 2u);
 }
+
+// Inputs tests/fuzz/fuzz_marker_colours found escaping as nlohmann exceptions (or accepted).
+TEST(MarkerColoursFile, FuzzFoundInputsGiveParseErrors) {
+    const std::string s = kValid;
+    auto with = [&](const std::string& from, const std::string& to) {
+        return std::string(s).replace(s.find(from), from.size(), to);
+    };
+    // json::value() threw type_error for a "format" or "primaries" that is not a string, and for
+    // a colour_model that is not an object.
+    EXPECT_NE(message_of(with("\"huecap-marker-colours\"", "1")).find("huecap-marker-colours"), std::string::npos);
+    EXPECT_NE(message_of(with("\"ebu\"", "7")).find("colours.json: colour_model.primaries: expected a string"),
+              std::string::npos) << message_of(with("\"ebu\"", "7"));
+    EXPECT_NE(message_of(with(R"({"primaries": "ebu", "transfer": "linear"})", "[]"))
+                  .find("colours.json: colour_model: expected an object"),
+              std::string::npos);
+    // A number beyond double range was out_of_range; version 4294967297 read as 1.
+    EXPECT_NE(message_of(with("0.5", "1e400")).find("colours.json: malformed JSON"), std::string::npos);
+    EXPECT_NE(message_of(with("\"version\": 1", "\"version\": 4294967297")).find("version"), std::string::npos);
+    EXPECT_EQ(message_of(s), "");
+}

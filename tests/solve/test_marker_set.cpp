@@ -107,3 +107,32 @@ TEST(MarkerSet, LabelsLoseSubjectPrefixesAndUnlabelledPointsAreRecognised) {
     EXPECT_FALSE(is_unlabelled("LKNE"));
     EXPECT_FALSE(is_unlabelled("*LKNE"));
 }
+
+// Inputs tests/fuzz/fuzz_marker_set and fuzz_skeleton_template found crashing or escaping as
+// nlohmann exceptions.
+TEST(MarkerSet, FuzzFoundInputsGiveParseErrors) {
+    auto template_error = [](const std::string& json) {
+        try {
+            parse_skeleton_template(json, "mine.skeleton.json");
+        } catch (const ParseError& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    // A version nested 300000 arrays deep overflowed the stack when its error message dumped it.
+    const std::string deep(300000, '[');
+    const std::string nested = R"({"format":"huecap-markerset","version":)" + deep + std::string(deep.size(), ']') + "}";
+    EXPECT_NE(error_of(nested).find("mine.json: nested deeper than 64 levels"), std::string::npos);
+    EXPECT_NE(template_error(R"({"format":"huecap-skeleton","name":)" + deep).find("nested deeper"), std::string::npos);
+    // A number beyond double range was nlohmann's out_of_range.
+    const std::string overflow = R"({"format":"huecap-markerset","name":"x","joints":{"k":{"mean":{"K":1e400}}}})";
+    EXPECT_NE(error_of(overflow).find("mine.json: not valid JSON"), std::string::npos) << error_of(overflow);
+    EXPECT_NE(template_error(R"({"format":"huecap-skeleton","name":"x","joints":[{"name":"r","offset":[0,0,-1e999]}]})")
+                  .find("not valid JSON"),
+              std::string::npos);
+    // get<int>() read version 4294967297 as 1.
+    EXPECT_NE(error_of(R"({"format":"huecap-markerset","version":4294967297,"name":"x","joints":{"k":{"mean":"K"}}})")
+                  .find("field 'version'"),
+              std::string::npos);
+    EXPECT_EQ(error_of(R"({"format":"huecap-markerset","version":1,"name":"x","joints":{"k":{"mean":"K"}}})"), "");
+}

@@ -175,3 +175,28 @@ TEST(RigFile, BadFilesGiveClearErrors) {
     EXPECT_NE(error_of(bad_model).find("found \"fisheye\""), std::string::npos) << error_of(bad_model);
     EXPECT_THROW(load_rig("/nonexistent/rig.json"), Error);
 }
+
+// Inputs tests/fuzz/fuzz_rig_json found escaping as other exceptions or allocating without bound.
+TEST(RigFile, FuzzFoundInputsGiveParseErrors) {
+    const std::string good = rig_to_json(StereoRig::paper());
+    auto with = [&](const std::string& from, const std::string& to) {
+        std::string s = good;
+        s.replace(s.find(from), from.size(), to);
+        return s;
+    };
+    // A number beyond double range was nlohmann's out_of_range, not a ParseError.
+    const std::string overflow = error_of(with("\"baseline_mm\": 240.0", "\"baseline_mm\": 1e400"));
+    EXPECT_NE(overflow.find("bad_rig.json: not valid JSON"), std::string::npos) << overflow;
+    // get<int>() wrapped 4294967297 round to version 1.
+    EXPECT_NE(error_of(with("\"version\": 1", "\"version\": 4294967297")).find("key 'version': expected an integer"),
+              std::string::npos);
+    // A calibrated rig 100000 pixels square asked OpenCV for 160 GB of rectification maps.
+    const StereoRig calibrated = StereoRig::calibrated(
+        CalibratedRigModel{64, 48, {}, {}, Eigen::Matrix3d::Identity(), Eigen::Vector3d(-0.1, 0, 0)});
+    std::string huge = rig_to_json(calibrated);
+    huge.replace(huge.find("\"width\": 64"), 11, "\"width\": 100000");
+    huge.replace(huge.find("\"height\": 48"), 12, "\"height\": 100000");
+    EXPECT_NE(error_of(huge).find("key 'calibrated.width': expected an image size"), std::string::npos) << error_of(huge);
+    EXPECT_NE(error_of(with("\"width\": 640", "\"width\": 20000")).find("found 20000x480"), std::string::npos);
+    EXPECT_EQ(error_of(rig_to_json(calibrated)), "no error");
+}
