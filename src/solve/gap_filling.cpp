@@ -13,11 +13,13 @@ static void bridge(JointTargets& t, int joint, int a, int b) {
         const double s = (f - a) / h, s2 = s * s, s3 = s2 * s;
         t.at(f, joint) = (2 * s3 - 3 * s2 + 1) * pa + (s3 - 2 * s2 + s) * h * ma +
                          (-2 * s3 + 3 * s2) * pb + (s3 - s2) * h * mb;
+        t.bridged[static_cast<std::size_t>(f) * t.joints + joint] = 1;
     }
 }
 
 std::vector<TargetGap> fill_target_gaps(JointTargets& t, int max_gap_frames) {
     std::vector<TargetGap> gaps;
+    if (t.bridged.size() != t.positions.size()) t.bridged.assign(t.positions.size(), 0);
     for (int j = 0; j < t.joints; ++j) {
         if (!t.targeted(j)) continue;
         int f = 0;

@@ -253,10 +253,10 @@ void IkSolver::apply_step(const SkeletonPose& from, SkeletonPose& to) const {
     }
 }
 
-FrameFit IkSolver::solve(const Eigen::Vector3d* targets, SkeletonPose& pose) {
+FrameFit IkSolver::solve(const Eigen::Vector3d* targets, SkeletonPose& pose, const std::uint8_t* bridged) {
     FrameFit fit;
     for (int j = 0; j < n_; ++j) {
-        w_[j] = targets[j].allFinite() ? weight_[j] : 0.0;
+        w_[j] = targets[j].allFinite() ? weight_[j] * (bridged && bridged[j] ? options_.bridged_weight : 1.0) : 0.0;
         fit.targets += w_[j] > 0;
     }
     if (fit.targets == 0) {

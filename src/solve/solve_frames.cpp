@@ -22,7 +22,9 @@ void solve_chunk(const JointTargets& targets, const std::vector<std::optional<Hi
     SkeletonPose pose = SkeletonPose::rest(n);
     const int start = std::max(0, begin - kRunIn);
     for (int f = start; f < end; ++f) {
-        const FrameFit fit = solver.solve(&targets.positions[static_cast<std::size_t>(f) * n], pose);
+        const std::size_t row = static_cast<std::size_t>(f) * n;
+        const FrameFit fit = solver.solve(&targets.positions[row], pose,
+                                          targets.bridged.size() == targets.positions.size() ? &targets.bridged[row] : nullptr);
         if (f < begin) continue;
         fits[f] = fit;
         clip.translation(f, 0) = pose.root_position;

@@ -29,6 +29,7 @@
 //    child), so those stay at the warm start.
 //  - The previous frame's pose is the warm start; quaternions are kept in its hemisphere.
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -53,6 +54,10 @@ struct IkOptions {
     double initial_damping = 1e-4;     // lambda relative to each block's trace
     double cost_tolerance = 1e-14;     // stop when the cost (m^2) falls below this
     double relative_decrease = 1e-4;   // stop when an iteration lowers the cost by less than this part
+    // A target bridged across a marker gap is a guess: it only steers what the measured targets
+    // leave free (with hip and ankle seen and the bone lengths fixed, the knee's bend is set;
+    // an interpolated knee only says which way it points).
+    double bridged_weight = 0.1;
 };
 
 struct FrameFit {
@@ -68,9 +73,10 @@ public:
     IkSolver(const Skeleton& skeleton, const std::vector<std::optional<Hinge>>& hinges,
              const std::vector<double>& weights, const IkOptions& options = {});
 
-    // Solves one frame. `targets` holds joint_count() positions (NaN = missing); `pose` is the
-    // warm start on entry and the solution on return. No allocation.
-    FrameFit solve(const Eigen::Vector3d* targets, SkeletonPose& pose);
+    // Solves one frame. `targets` holds joint_count() positions (NaN = missing); `bridged`, when
+    // given, flags per joint the targets interpolated across a gap (weighed by bridged_weight);
+    // `pose` is the warm start on entry and the solution on return. No allocation.
+    FrameFit solve(const Eigen::Vector3d* targets, SkeletonPose& pose, const std::uint8_t* bridged = nullptr);
 
     // World joint positions of the pose last solved.
     const std::vector<Eigen::Vector3d>& positions() const { return p_; }

@@ -2,6 +2,7 @@
 // Joint targets: the marker set applied to a take, giving per frame the position each joint
 // of the skeleton should reach (NaN where the markers are missing or the joint has no formula).
 #include <Eigen/Core>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -56,6 +57,7 @@ struct JointTargets {
     std::vector<Eigen::Vector3d> positions;  // frame-major; NaN when missing
     std::vector<double> weights;             // per joint: cost weight, 0 for joints without a formula
     std::vector<std::string> sources;        // per joint: the markers it is made of, "" for none
+    std::vector<std::uint8_t> bridged;       // frame-major, empty or 1 where a gap was bridged
 
     Eigen::Vector3d& at(int frame, int joint) { return positions[static_cast<std::size_t>(frame) * joints + joint]; }
     const Eigen::Vector3d& at(int frame, int joint) const {
