@@ -13,39 +13,59 @@ namespace huecap::c3d {
 namespace {
 
 std::vector<std::string> all_labels(const ParameterSection& parameters) {
+    // Indexed first (the first of a repeated name counts, as in ParameterSection::find): a file
+    // may hold LABELS2 ... LABELS50000, and a lookup per part took minutes.
+    std::unordered_map<std::string, const Parameter*> parts;
+    for (const Parameter& p : parameters.parameters)
+        if (io_detail::equals_nocase(p.group, "POINT") && io_detail::starts_with_nocase(p.name, "LABELS"))
+            parts.emplace(p.name, &p);
     std::vector<std::string> labels;
     for (int part = 1;; ++part) {
-        const std::string name = part == 1 ? "LABELS" : "LABELS" + std::to_string(part);
-        const Parameter* p = parameters.find("POINT", name);
-        if (!p) break;
-        labels.insert(labels.end(), p->strings.begin(), p->strings.end());
+        const auto it = parts.find(part == 1 ? "LABELS" : "LABELS" + std::to_string(part));
+        if (it == parts.end()) break;
+        labels.insert(labels.end(), it->second->strings.begin(), it->second->strings.end());
     }
     return labels;
 }
 
-std::string strip_prefix(const std::string& label, const std::vector<std::string>& prefixes) {
-    std::size_t best = 0;
-    for (const std::string& prefix : prefixes)
-        if (!prefix.empty() && prefix.size() > best && prefix.size() < label.size() &&
-            label.compare(0, prefix.size(), prefix) == 0)
-            best = prefix.size();
-    return label.substr(best);
-}
+// SUBJECTS:LABEL_PREFIXES, looked up by length: a file may list thousands of prefixes for
+// thousands of labels, and comparing every pair took minutes.
+class Prefixes {
+public:
+    explicit Prefixes(const std::vector<std::string>& prefixes) {
+        for (const std::string& p : prefixes)
+            if (!p.empty() && names_.insert(p).second) lengths_.insert(p.size());
+    }
+    // Without the longest listed prefix that is shorter than the label.
+    std::string strip(const std::string& label) const {
+        for (auto it = lengths_.rbegin(); it != lengths_.rend(); ++it)
+            if (*it < label.size() && names_.count(label.substr(0, *it))) return label.substr(*it);
+        return label;
+    }
+
+private:
+    std::unordered_set<std::string> names_;
+    std::set<std::size_t> lengths_;
+};
 
 // Names listed by the parameters that classify points as model outputs.
-std::unordered_set<std::string> listed_non_markers(const ParameterSection& parameters,
-                                                   const std::vector<std::string>& prefixes) {
+std::unordered_set<std::string> listed_non_markers(const ParameterSection& parameters, const Prefixes& prefixes) {
     std::set<std::string> lists = {"ANGLES", "FORCES", "MOMENTS", "POWERS", "SCALARS", "REACTIONS"};
     if (const Parameter* groups = parameters.find("POINT", "TYPE_GROUPS"))
-        for (const std::string& s : groups->strings) lists.insert(s);
+        for (const std::string& s : groups->strings) lists.insert(io_detail::upper(s));
+    // One pass over the parameters (TYPE_GROUPS may name thousands of lists); the first of a
+    // repeated name counts, as in ParameterSection::find.
+    std::set<std::string> seen;
     std::unordered_set<std::string> names;
-    for (const std::string& list : lists) {
-        const Parameter* p = parameters.find("POINT", list);
-        if (!p || p->type != -1 || list == "LABELS" || list == "DESCRIPTIONS" || list == "UNITS") continue;
-        for (const std::string& s : p->strings) {
+    for (const Parameter& parameter : parameters.parameters) {
+        const std::string& list = parameter.name;  // upper case
+        if (!io_detail::equals_nocase(parameter.group, "POINT") || !lists.count(list) || !seen.insert(list).second)
+            continue;
+        if (parameter.type != -1 || list == "LABELS" || list == "DESCRIPTIONS" || list == "UNITS") continue;
+        for (const std::string& s : parameter.strings) {
             if (s.empty()) continue;
             names.insert(s);
-            names.insert(strip_prefix(s, prefixes));
+            names.insert(prefixes.strip(s));
         }
     }
     return names;
@@ -114,11 +134,11 @@ PointSelection select_points(const ParameterSection& parameters, std::size_t use
     if (unlabelled > 0)
         selection.notes.push_back(std::to_string(unlabelled) + " of " + std::to_string(used) +
                                   " points have no POINT:LABELS entry; named unlabelled_N");
-    std::vector<std::string> prefixes;
-    if (const Parameter* p = parameters.find("SUBJECTS", "LABEL_PREFIXES")) prefixes = p->strings;
+    const Parameter* listed_prefixes = parameters.find("SUBJECTS", "LABEL_PREFIXES");
+    const Prefixes prefixes(listed_prefixes ? listed_prefixes->strings : std::vector<std::string>());
     std::vector<std::string> stripped;
     stripped.reserve(raw.size());
-    for (const std::string& label : raw) stripped.push_back(strip_prefix(label, prefixes));
+    for (const std::string& label : raw) stripped.push_back(prefixes.strip(label));
 
     std::vector<bool> model_point(raw.size(), false);
     if (!options.keep_non_markers) {

@@ -11,12 +11,6 @@ namespace huecap::c3d {
 
 namespace {
 
-std::string upper(std::string_view s) {
-    std::string out(s);
-    for (char& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    return out;
-}
-
 std::string trim_right(std::string_view s) {
     std::size_t n = s.size();
     while (n > 0 && (s[n - 1] == ' ' || s[n - 1] == '\0')) --n;
@@ -93,7 +87,7 @@ ParameterSection parse_parameters(const Bytes& bytes, std::size_t start, std::si
         if (pointer_at + 2 > end)
             bytes.fail(p, "record name of " + std::to_string(name_length) +
                               " characters runs past the parameter section's end at byte " + std::to_string(end));
-        const std::string name = upper(bytes.text(p + 2, static_cast<std::size_t>(name_length), "a name"));
+        const std::string name = io_detail::upper(bytes.text(p + 2, static_cast<std::size_t>(name_length), "a name"));
         const int pointer = bytes.i16(pointer_at, proc, "the pointer to the next record");
         if (pointer < 0)
             bytes.fail(pointer_at, "expected a forward pointer to the next record after " + name + ", found " +

@@ -51,6 +51,12 @@ bool equals_nocase(std::string_view a, std::string_view b) {
     return true;
 }
 
+std::string upper(std::string_view s) {
+    std::string out(s);
+    for (char& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    return out;
+}
+
 void split_on(std::string_view line, char separator, std::vector<std::string_view>& cells) {
     cells.clear();
     std::size_t start = 0;

@@ -33,6 +33,7 @@ std::string_view trim(std::string_view s);
 bool is_blank(std::string_view s);
 bool starts_with_nocase(std::string_view s, std::string_view prefix);
 bool equals_nocase(std::string_view a, std::string_view b);
+std::string upper(std::string_view s);  // ASCII letters only, as C3D names
 
 // Splits on `separator`, keeping empty cells, each cell trimmed of spaces and tabs.
 void split_on(std::string_view line, char separator, std::vector<std::string_view>& cells);

@@ -5,9 +5,11 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "huecap/error.hpp"
 #include "huecap/io/bvh.hpp"
+#include "huecap/io/c3d.hpp"
 #include "huecap/io/csv.hpp"
 #include "huecap/io/trc.hpp"
 
@@ -34,6 +36,42 @@ std::string trc_error(const std::string& text) {
 std::string bvh_error(const std::string& text) {
     return parse_error_of([&] { parse_bvh(text, "found.bvh"); });
 }
+
+// A C3D file of parameter records and no frames, Intel, built by hand: the last record's
+// pointer is 0, so its data may run to the end of the file (past what an i16 pointer reaches).
+std::string c3d_record(int id, const std::string& name, const std::string& body, bool last = false) {
+    const int pointer = last ? 0 : static_cast<int>(2 + body.size());
+    std::string r{static_cast<char>(name.size()), static_cast<char>(id)};
+    return r + name + static_cast<char>(pointer & 0xff) + static_cast<char>((pointer >> 8) & 0xff) + body;
+}
+// A type -1 parameter body: strings of dims[0] characters, `chars` holding them all.
+std::string c3d_strings(const std::vector<int>& dims, const std::string& chars) {
+    std::string body{static_cast<char>(-1), static_cast<char>(dims.size())};
+    for (int d : dims) body += static_cast<char>(d);
+    return body + chars + '\0';
+}
+std::string c3d_int(int value) {
+    return std::string{2, 0, static_cast<char>(value & 0xff), static_cast<char>((value >> 8) & 0xff), 0};
+}
+std::string c3d_file(const std::string& records, int points) {
+    const std::size_t blocks = (4 + records.size() + 2 + 511) / 512;
+    std::string header(512, '\0');
+    header[0] = 2;
+    header[1] = 0x50;
+    header[2] = static_cast<char>(points & 0xff);
+    header[3] = static_cast<char>(points >> 8);
+    header[6] = 1;  // first frame 1, last frame 0: no frames
+    const unsigned char minus_one[4] = {0x00, 0x00, 0x80, 0xbf}, hundred[4] = {0x00, 0x00, 0xc8, 0x42};
+    header.replace(12, 4, reinterpret_cast<const char*>(minus_one), 4);  // float storage
+    header[16] = static_cast<char>((2 + blocks) & 0xff);
+    header[17] = static_cast<char>((2 + blocks) >> 8);
+    header.replace(20, 4, reinterpret_cast<const char*>(hundred), 4);
+    std::string section{1, 0x50, static_cast<char>(blocks < 256 ? blocks : 0), 84};
+    section += records + std::string(2, '\0');
+    section.resize(blocks * 512, '\0');
+    return header + section;
+}
+std::string c3d_group(int id, const std::string& name) { return c3d_record(-id, name, std::string(1, '\0')); }
 
 const std::string kTrcHead =
     "PathFileType\t4\t(X/Y/Z)\tfound.trc\n"
@@ -98,4 +136,44 @@ TEST(FuzzRegressions, BvhWithMoreJointPosesThanBytesIsRefusedBeforeAllocating) {
         "ok.bvh");
     EXPECT_EQ(clip.frame_count(), 2);
     EXPECT_EQ(clip.translation(1, 0), Eigen::Vector3d(1, 2, 3));
+}
+
+// fuzz_c3d (and reading the code it pointed at): the label rules compared every label with
+// every subject prefix, looked LABELS2, LABELS3 ... up one by one, and every TYPE_GROUPS list
+// likewise, each lookup a walk over all parameters. Each file below took the old reader from
+// minutes to hours; read now in well under a second.
+TEST(FuzzRegressions, C3dWithThousandsOfPrefixesForThousandsOfLabelsReadsQuickly) {
+    std::string labels, prefixes;
+    for (int i = 0; i < 60000; ++i) labels += std::string("B") + static_cast<char>('A' + i % 26);
+    for (int i = 0; i < 250 * 250 * 8; ++i) prefixes += static_cast<char>('a' + i % 26);  // none matches
+    std::string records = c3d_group(1, "POINT") + c3d_group(2, "SUBJECTS") + c3d_record(1, "USED", c3d_int(60000 - 65536));
+    for (int part = 0; part < 4; ++part)
+        records += c3d_record(1, part == 0 ? "LABELS" : "LABELS" + std::to_string(part + 1),
+                              c3d_strings({2, 250, 60}, labels.substr(30000 * part, 30000)));
+    records += c3d_record(2, "LABEL_PREFIXES", c3d_strings({1, 250, 250, 8}, prefixes), true);
+    const MarkerSequence m = read_c3d_bytes(c3d_file(records, 60000), "prefixes.c3d");
+    ASSERT_EQ(m.marker_count(), 60000);
+    EXPECT_EQ(m.names[0], "BA");
+    EXPECT_EQ(m.names[26], "BA_2");
+}
+
+TEST(FuzzRegressions, C3dWithAHundredThousandLabelPartsReadsQuickly) {
+    std::string records = c3d_group(1, "POINT") + c3d_record(1, "USED", c3d_int(3));
+    for (int part = 1; part <= 100000; ++part)
+        records += c3d_record(1, part == 1 ? "LABELS" : "LABELS" + std::to_string(part),
+                              c3d_strings({1, 1}, std::string(1, static_cast<char>('a' + part % 26))));
+    const MarkerSequence m = read_c3d_bytes(c3d_file(records, 3), "parts.c3d");
+    EXPECT_EQ(m.names, (std::vector<std::string>{"b", "c", "d"}));
+}
+
+TEST(FuzzRegressions, C3dWithAQuarterMillionTypeGroupsReadsQuickly) {
+    std::string lists;  // "L000000", "L000001", ... (any case: names are case-insensitive)
+    for (int i = 0; i < 250 * 250 * 4; ++i) lists += "l" + std::to_string(1000000 + i).substr(1);
+    std::string records = c3d_group(1, "POINT") + c3d_record(1, "USED", c3d_int(2)) +
+                          c3d_record(1, "LABELS", c3d_strings({1, 2}, "AK"));
+    for (int i = 0; i < 50000; ++i) records += c3d_record(1, "P" + std::to_string(i), c3d_int(i));
+    records += c3d_record(1, "L012345", c3d_strings({1, 1}, "K"));  // one of the lists: K is a model output
+    records += c3d_record(1, "TYPE_GROUPS", c3d_strings({7, 250, 250, 4}, lists), true);
+    const MarkerSequence m = read_c3d_bytes(c3d_file(records, 2), "groups.c3d");
+    EXPECT_EQ(m.names, (std::vector<std::string>{"A"}));
 }
