@@ -1,5 +1,6 @@
 #include "marker_rows.hpp"
 
+#include <map>
 #include <set>
 
 namespace huecap::io_detail {
@@ -8,9 +9,11 @@ void make_names_unique(std::vector<std::string>& names, const std::function<void
     std::set<std::string> seen(names.begin(), names.end());
     if (seen.size() == names.size()) return;
     std::set<std::string> used;
+    // Where each name's suffixes go on: 30000 repeats of one name must not retry _2, _3 ... each.
+    std::map<std::string, int> next_suffix;
     for (std::string& name : names) {
         if (used.insert(name).second) continue;
-        int k = 2;
+        int& k = next_suffix.try_emplace(name, 2).first->second;
         std::string renamed;
         do renamed = name + "_" + std::to_string(k++);
         while (seen.count(renamed) || used.count(renamed));

@@ -177,3 +177,20 @@ TEST(FuzzRegressions, C3dWithAQuarterMillionTypeGroupsReadsQuickly) {
     const MarkerSequence m = read_c3d_bytes(c3d_file(records, 2), "groups.c3d");
     EXPECT_EQ(m.names, (std::vector<std::string>{"A"}));
 }
+
+// Repeated marker names were renamed by trying _2, _3 ... afresh for every repeat: a 120 kB
+// TRC naming one marker 30000 times took 80 s. Same rule in the CSV reader.
+TEST(FuzzRegressions, ThirtyThousandRepeatsOfOneNameAreRenamedQuickly) {
+    std::string names, columns;
+    for (int i = 0; i < 30000; ++i) {
+        names += "\tA\t\t";
+        columns += ",A_x,A_y,A_z";
+    }
+    const MarkerSequence trc = parse_trc(kTrcHead + "60\t60\t1\t30000\tmm\nFrame#\tTime" + names + "\n1\t0\n", "repeats.trc");
+    ASSERT_EQ(trc.marker_count(), 30000);
+    EXPECT_EQ(trc.names[1], "A_2");
+    EXPECT_EQ(trc.names[29999], "A_30000");
+    const MarkerSequence csv = parse_markers_csv("# rate=60\nframe,time" + columns + "\n", "repeats.csv");
+    ASSERT_EQ(csv.marker_count(), 30000);
+    EXPECT_EQ(csv.names[29999], "A_30000");
+}
