@@ -52,6 +52,13 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, con
                 continue;
             }
         }
+        // Both views see one ball at one depth, so the same radius; a partly hidden marker whose
+        // disc was recovered wrongly in one view (too little of its outline showed) does not.
+        if (options_.max_radius_mismatch > 0 && a.radius > 0 && b.radius > 0 &&
+            std::abs(a.radius - b.radius) > options_.max_radius_mismatch * std::max(a.radius, b.radius)) {
+            ++stats_.rejected_size;
+            continue;
+        }
         FramePoint p;
         p.position = l.point.world;
         p.colour_class = l.colour_class;

@@ -5,91 +5,56 @@
 
 #include <iostream>
 
-#include "huecap/detect/marker_colours_file.hpp"
-#include "huecap/detect/marker_detector.hpp"
 #include "huecap/io/builtin_motions.hpp"
 #include "huecap/render/accuracy.hpp"
 #include "huecap/render/synth.hpp"
 #include "huecap/solve/solve.hpp"
-#include "huecap/track/capture_session.hpp"
+#include "synth_capture.hpp"
 
 namespace {
 
 using namespace huecap;
 
 struct Outcome {
-    long visible = 0, found = 0;  // wholly visible truth samples, and those captured
+    long visible = 0, found = 0;  // truth samples wholly seen by both cameras, and those captured
     render::MarkerAccuracy markers;
     render::MotionAccuracy motion;
     double depth_resolution_mm = 0.0;
 };
 
-// Runs the chain once for all tests of this file.
+// Runs the chain once for all tests of this file: 2 s of the walk at 30 frames/s.
 const Outcome& outcome() {
     static const Outcome result = [] {
-    Outcome out;
-    render::SynthOptions options;
-    options.max_seconds = 2.0;
-    options.rate = 30.0;
-    options.noise_sigma = 1.5;
-    const render::SynthPlan plan = render::plan_synth(builtin_walk(), options);
-    render::SynthRenderer synth(plan, options);
-
-    const MarkerSet set = find_marker_set("paper15");
-    const MarkerColourSet colours = default_marker_colours();
-    const auto rest = world_positions(builtin_squat({30.0, 0.1}), 0);  // standing, arms down
-    const Skeleton skeleton = paper15_skeleton();
-    TrackerModel model;
-    std::vector<std::string> optional;
-    for (const auto& d : set.markers) {
-        model.markers.push_back({d.name, colours.index_of(d.colour), rest[skeleton.find(d.name)]});
-        if (d.optional) optional.push_back(d.name);
-    }
-    CaptureOptions capture_options;
-    capture_options.tracker.rate = plan.truth.rate;
-    CaptureSession session(plan.rig, model, capture_options);
-    MarkerDetector detector(colours);
-    std::vector<std::vector<render::MarkerVisibility>> left_seen, right_seen;
-    std::vector<Blob> lb, rb;
-    for (int i = 0; i < synth.frame_count(); ++i) {
-        std::vector<render::MarkerVisibility> lv, rv;
-        const render::SynthFrame frame = synth.render(i, &lv, &rv);
-        detector.detect(frame.left, lb);
-        detector.detect(frame.right, rb);
-        session.add_frame(lb, rb);
-        left_seen.push_back(lv);
-        right_seen.push_back(rv);
-    }
-    const MarkerSequence captured = session.result(optional);
-    long& visible = out.visible;
-    long& found = out.found;
-
-    // Labels: where both cameras see a ball whole, the marker is found under its own name.
-    for (int f = 0; f < plan.truth.frame_count(); ++f)
-        for (int m = 0; m < plan.truth.marker_count(); ++m) {
-            if (left_seen[f][m].fraction() < 0.95 || right_seen[f][m].fraction() < 0.95) continue;
-            ++visible;
-            const int c = captured.find(plan.truth.names[m]);
-            if (c >= 0 && !captured.is_missing(f, c)) ++found;
-        }
-    const render::MarkerAccuracy ma = render::compare_markers(captured, plan.truth);
-    double depth = 0;
-    for (int f = 0; f < plan.truth.frame_count(); ++f)
-        for (int m = 0; m < plan.truth.marker_count(); ++m)
-            depth += plan.rig.world_to_rig(plan.truth.at(f, m).cast<double>()).z();
-    depth /= plan.truth.frame_count() * plan.truth.marker_count();
-    const double dz_mm = 1000 * render::depth_resolution_m(plan.rig.disparity_constant(), depth);
-
-    const SolveResult solved = solve_markers(captured, set, find_skeleton_template("paper15"));
-    const render::MotionAccuracy mo = render::compare_motions(solved.clip, render::truth_clip(plan), plan.truth.names);
-    std::cout << "end to end: " << found << "/" << visible << " visible samples found, " << ma.mislabelled
-              << " mislabelled of " << ma.samples << "; marker RMS " << ma.rms_mm << " mm (max " << ma.max_mm
-              << ", depth resolution " << dz_mm << " mm at " << depth << " m); joint RMS " << mo.joint_rms_mm
-              << " mm; knee RMS " << mo.knee_rms_deg << " deg, elbow RMS " << mo.elbow_rms_deg << " deg\n";
-    out.markers = ma;
-    out.motion = mo;
-    out.depth_resolution_mm = dz_mm;
-    return out;
+        Outcome out;
+        render::SynthOptions options;
+        options.max_seconds = 2.0;
+        options.rate = 30.0;
+        options.noise_sigma = 1.5;
+        const render::SynthPlan plan = render::plan_synth(builtin_walk(), options);
+        const MarkerSet set = find_marker_set("paper15");
+        const test::SynthCapture capture = test::capture_synth_take(plan, options, set);
+        const MarkerSequence& captured = capture.captured;
+        double depth = 0;
+        for (int f = 0; f < plan.truth.frame_count(); ++f)
+            for (int m = 0; m < plan.truth.marker_count(); ++m) {
+                depth += plan.rig.world_to_rig(plan.truth.at(f, m).cast<double>()).z();
+                if (!capture.seen_by_both(f, m, 0.95)) continue;
+                ++out.visible;
+                const int c = captured.find(plan.truth.names[m]);
+                if (c >= 0 && !captured.is_missing(f, c)) ++out.found;
+            }
+        depth /= plan.truth.frame_count() * plan.truth.marker_count();
+        out.depth_resolution_mm = 1000 * render::depth_resolution_m(plan.rig.disparity_constant(), depth);
+        out.markers = render::compare_markers(captured, plan.truth);
+        const SolveResult solved = solve_markers(captured, set, find_skeleton_template("paper15"));
+        out.motion = render::compare_with_synth_truth(solved.clip, plan);
+        std::cout << "end to end: " << out.found << "/" << out.visible << " visible samples found, "
+                  << out.markers.mislabelled << " mislabelled of " << out.markers.samples << "; marker RMS "
+                  << out.markers.rms_mm << " mm (max " << out.markers.max_mm << ", depth resolution "
+                  << out.depth_resolution_mm << " mm at " << depth << " m); joint RMS " << out.motion.joint_rms_mm
+                  << " mm; knee RMS " << out.motion.knee_rms_deg << " deg, elbow RMS " << out.motion.elbow_rms_deg
+                  << " deg\n";
+        return out;
     }();
     return result;
 }

@@ -22,13 +22,16 @@ struct CaptureOptions {
     // good matches on synthetic takes and drop most merged or half-hidden ones.
     double max_size_ratio = 1.15;
     double min_size_ratio = 0.7;
+    // A link is dropped when its blobs' radii (of the whole disc, see Blob) differ by more than
+    // this fraction of the larger: one view's partial disc was recovered wrongly. 0 turns it off.
+    double max_radius_mismatch = 0.07;
 };
 
 struct CaptureStats {
     int frames = 0;
     long left_blobs = 0, right_blobs = 0;  // summed over frames
     long points = 0;                       // triangulated links, summed
-    long rejected_size = 0;                // links dropped by the size test, summed
+    long rejected_size = 0;                // links dropped by the size or radius test, summed
     long labelled = 0;                     // labelled marker samples, summed
     double abs_row_mismatch_px = 0.0;      // summed over links
     double depth_resolution_m = 0.0;       // eq. 11, summed over links
