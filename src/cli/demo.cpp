@@ -95,8 +95,10 @@ void run(const DemoArgs& a) {
     const SolveResult solved = solve_markers(captured, set, find_skeleton_template("paper15"));
     times.emplace_back("solve (joint targets, bone lengths, IK)", since(t));
     t = Clock::now();
-    write_bvh(solved.clip, out / "walk.bvh");
-    write_gltf(solved.clip, out / "walk.glb");
+    // Named after the motion: walk.bvh for builtin:walk, 131_01.bvh for 131_01.bvh.
+    const std::string name = a.motion.rfind("builtin:", 0) == 0 ? a.motion.substr(8) : fs::path(a.motion).stem().string();
+    write_bvh(solved.clip, out / (name + ".bvh"));
+    write_gltf(solved.clip, out / (name + ".glb"));
     write_bend_angles_csv(solved.angles, solved.clip.rate, solved.clip.first_frame, out / "bend_angles.csv");
     times.emplace_back("export (BVH, GLB, bend-angle CSV)", since(t));
 
@@ -148,8 +150,8 @@ void run(const DemoArgs& a) {
 
     std::printf("\nhuecap demo: %s, %d frames at %.0f fps, paper rig (640x480, f 8 mm, b 240 mm)\n", a.motion.c_str(), n,
                 plan.truth.rate);
-    std::printf("  outputs in %s: take/ (left.mp4, right.mp4, rig.json, truth, markers.trc), walk.bvh, walk.glb,\n"
-                "  bend_angles.csv, preview.mp4, contact_sheet.png\n\n", out.string().c_str());
+    std::printf("  outputs in %s: take/ (left.mp4, right.mp4, rig.json, truth, markers.trc), %s.bvh, %s.glb,\n"
+                "  bend_angles.csv, preview.mp4, contact_sheet.png\n\n", out.string().c_str(), name.c_str(), name.c_str());
     std::printf("  %-44s %10s\n", "accuracy against the ground truth", "");
     std::printf("  %-44s %10.2f m\n", "mean actor depth", summary.mean_depth_m);
     std::printf("  %-44s %10.1f mm\n", "depth resolution at that depth (eq. 11)", 1000 * dz);
@@ -163,7 +165,7 @@ void run(const DemoArgs& a) {
     std::printf("  %-44s %10.2f deg\n", "knee flexion RMS error", mo.knee_rms_deg);
     std::printf("  %-44s %10.2f deg\n", "elbow flexion RMS error", mo.elbow_rms_deg);
     std::printf("\n  %-44s %10s\n", "time per stage", "");
-    for (const auto& [name, s] : times) std::printf("  %-44s %9.2f s\n", name.c_str(), s);
+    for (const auto& [stage, s] : times) std::printf("  %-44s %9.2f s\n", stage.c_str(), s);
     std::printf("  %-44s %9.2f s\n", "total", since(start));
 }
 
