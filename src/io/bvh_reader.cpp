@@ -138,6 +138,12 @@ Skeleton parse_hierarchy(BvhTokens& tok, double scale) {
     auto start_joint = [&](int parent) {
         std::string name(tok.rest_of_line());
         if (name.empty()) throw tok.error("expected a joint name after ROOT/JOINT");
+        // Every message about the joint quotes its name, and each OFFSET or CHANNELS line
+        // builds one: a name of a megabyte made reading quadratic.
+        constexpr std::size_t kMaxName = 1024;
+        if (name.size() > kMaxName)
+            throw tok.error("expected a joint name of at most " + std::to_string(kMaxName) + " characters, found " +
+                            std::to_string(name.size()) + ": " + excerpt(name));
         if (!names.insert(name).second) throw tok.error("joint name " + excerpt(name) + " repeats");
         Joint j;
         j.name = name;
@@ -178,6 +184,13 @@ Skeleton parse_hierarchy(BvhTokens& tok, double scale) {
     }
     skel.validate();
     return skel;
+}
+
+// "15000", "2.9e+100": a count for a message, without a cast that overflows.
+std::string shortest_text(double value) {
+    char text[32];
+    const auto r = std::to_chars(text, text + sizeof text, value);
+    return std::string(text, r.ptr);
 }
 
 // Decimals printed in a number's text ("0.0083333" -> 7).
@@ -314,7 +327,7 @@ Clip parse_bvh(std::string_view text, const std::string& file, const BvhReadOpti
     const double room = static_cast<double>(tok.remaining().size()) / (2.0 * static_cast<double>(std::max<std::size_t>(channels, 1)));
     if (frames_value > room + 1)
         throw ParseError(file, at_line(frames_line),
-                         "'Frames: " + std::to_string(static_cast<long long>(frames_value)) + "' but only " +
+                         "'Frames: " + shortest_text(frames_value) + "' but only " +
                              std::to_string(tok.remaining().size()) +
                              " bytes of motion follow (truncated file or wrong count)");
     const int frames = static_cast<int>(frames_value);

@@ -2,6 +2,7 @@
 // Reading the skeletons/*.json documents with errors that name the file and the field, so a
 // user writing their own template or marker set sees what to fix.
 #include <Eigen/Core>
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -14,17 +15,35 @@ using nlohmann::json;
 
 // Deeper than huecap's documents ever nest (they need four levels). The error messages below
 // print values with json::dump(), which recurses: a document nested 300000 deep would
-// overflow the stack there, so it is refused while parsing.
+// overflow the stack there, so it is refused before parsing. (Not with a parser callback:
+// nlohmann's callback parser rescans an object's members after each one, quadratic in them.)
 inline constexpr int kMaxDepth = 64;
 
+// The deepest nesting of [ and { outside strings.
+inline int nesting_depth(const std::string& text) {
+    int depth = 0, deepest = 0;
+    bool in_string = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (in_string) {
+            if (c == '\\') ++i;
+            else if (c == '"') in_string = false;
+        } else if (c == '"') {
+            in_string = true;
+        } else if (c == '[' || c == '{') {
+            deepest = std::max(deepest, ++depth);
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+    return deepest;
+}
+
 inline json parse_document(const std::string& text, const std::string& source) {
-    const json::parser_callback_t limit_depth = [&source](int depth, json::parse_event_t, json&) {
-        if (depth > kMaxDepth)
-            throw ParseError(source, "", "nested deeper than " + std::to_string(kMaxDepth) + " levels");
-        return true;
-    };
+    if (nesting_depth(text) > kMaxDepth)
+        throw ParseError(source, "", "nested deeper than " + std::to_string(kMaxDepth) + " levels");
     try {
-        return json::parse(text, limit_depth);
+        return json::parse(text);
     } catch (const json::parse_error& e) {
         throw ParseError(source, at_byte(static_cast<long long>(e.byte)),
                          std::string("not valid JSON: ") + e.what());

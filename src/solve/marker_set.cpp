@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <map>
 #include <set>
 
 #include "huecap/atomic_file.hpp"
@@ -14,9 +15,10 @@ using namespace json_fields;
 
 std::vector<std::string> JointFormula::all_markers() const {
     std::vector<std::string> out;
+    std::set<std::string> seen;  // a formula may name tens of thousands of markers
     auto add = [&](const std::vector<std::string>& names) {
         for (const auto& n : names)
-            if (std::find(out.begin(), out.end(), n) == out.end()) out.push_back(n);
+            if (seen.insert(n).second) out.push_back(n);
     };
     add(markers);
     if (frame) {
@@ -132,23 +134,23 @@ MarkerSet parse_marker_set(const std::string& text, const std::string& source) {
         }
     }
     // Every marker a formula reads must be declared; undeclared ones are declared here so that
-    // a set may list only its formulas.
+    // a set may list only its formulas. (Looked up by name: a set may declare many thousands.)
+    std::map<std::string, std::size_t> declared;
+    for (std::size_t i = 0; i < set.markers.size(); ++i) declared.emplace(set.markers[i].name, i);
     for (const auto& f : set.joints) {
         std::vector<std::string> read = f.all_markers();
         read.insert(read.end(), f.cluster.begin(), f.cluster.end());
         for (const auto& n : read) {
-            MarkerDefinition* d = nullptr;
-            for (auto& m : set.markers)
-                if (m.name == n) d = &m;
-            if (!d) {
-                set.markers.push_back({n, "", f.joint, f.optional});
-                d = &set.markers.back();
-            }
-            if (d->joint.empty()) d->joint = f.joint;
+            const auto [it, added] = declared.emplace(n, set.markers.size());
+            if (added) set.markers.push_back({n, "", f.joint, f.optional});
+            MarkerDefinition& d = set.markers[it->second];
+            if (d.joint.empty()) d.joint = f.joint;
         }
     }
+    std::set<std::string> joint_names;
+    for (const auto& f : set.joints) joint_names.insert(f.joint);
     for (const auto& m : set.markers)
-        if (!m.joint.empty() && !set.find_joint(m.joint))
+        if (!m.joint.empty() && !joint_names.count(m.joint))
             fail(source, "markers", "marker " + m.name + " follows joint " + m.joint +
                                         ", which has no formula under \"joints\"");
     return set;

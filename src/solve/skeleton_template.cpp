@@ -126,6 +126,7 @@ SkeletonTemplate parse_skeleton_template(const std::string& text, const std::str
     if (joints == doc.end() || !joints->is_array() || joints->empty())
         fail(source, "joints", "expected a non-empty list of joints");
     std::vector<std::optional<Hinge>> hinges;
+    std::map<std::string, int> index;  // joints by name, for the parents (a file may list thousands)
     for (std::size_t i = 0; i < joints->size(); ++i) {
         const json& j = (*joints)[i];
         const std::string path = "joints[" + std::to_string(i) + "].";
@@ -136,7 +137,8 @@ SkeletonTemplate parse_skeleton_template(const std::string& text, const std::str
         if (i == 0 && !parent.empty()) fail(source, path + "parent", "the first joint is the root: null");
         if (i > 0) {
             if (parent.empty()) fail(source, path + "parent", "only the first joint may be the root");
-            joint.parent = t.skeleton.find(parent);
+            const auto it = index.find(parent);
+            joint.parent = it == index.end() ? -1 : it->second;
             if (joint.parent < 0)
                 fail(source, path + "parent", "joint '" + parent + "' is not listed before '" + joint.name + "'");
         }
@@ -162,6 +164,7 @@ SkeletonTemplate parse_skeleton_template(const std::string& text, const std::str
             }
             hinge = hg;
         }
+        index.emplace(joint.name, static_cast<int>(t.skeleton.joints.size()));  // the first of a repeated name, as find()
         t.skeleton.joints.push_back(joint);
         hinges.push_back(hinge);
     }

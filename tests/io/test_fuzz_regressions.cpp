@@ -194,3 +194,29 @@ TEST(FuzzRegressions, ThirtyThousandRepeatsOfOneNameAreRenamedQuickly) {
     ASSERT_EQ(csv.marker_count(), 30000);
     EXPECT_EQ(csv.names[29999], "A_30000");
 }
+
+// A joint name of a megabyte was copied into the context of every OFFSET read inside it: a
+// 2 MB file took over 100 s. Names are at most 1024 characters now.
+TEST(FuzzRegressions, BvhJointNameOfAMegabyteIsRefused) {
+    std::string text = "HIERARCHY\nROOT " + std::string(1000000, 'a') + "\n{\n";
+    for (int i = 0; i < 80000; ++i) text += "OFFSET 0 0 0\n";
+    text += "}\nMOTION\nFrames: 0\nFrame Time: 0.1\n";
+    const std::string message = bvh_error(text);
+    EXPECT_NE(message.find("found.bvh: line 2: expected a joint name of at most 1024 characters, found 1000000"),
+              std::string::npos) << message.substr(0, 200);
+    EXPECT_EQ(parse_bvh("HIERARCHY\nROOT " + std::string(1024, 'a') + "\n{\nOFFSET 0 0 0\n}\nMOTION\nFrames: 0\nFrame Time: 0.1\n",
+                        "ok.bvh").skeleton.joints[0].name.size(), 1024u);
+}
+
+// fuzz_bvh: 'Frames: 888...8' (101 digits) is a whole number, and its error message cast it
+// to long long: undefined behaviour for a value beyond that type's range.
+TEST(FuzzRegressions, BvhFrameCountBeyondEveryIntegerTypeIsRefusedWithoutOverflow) {
+    const std::string text = "HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\nFrames: " +
+                             std::string(101, '8') + "\nFrame Time: 0.1\n5\n";
+    const std::string message = bvh_error(text);
+    EXPECT_NE(message.find("found.bvh: line 8: 'Frames: 8.88"), std::string::npos) << message;
+    EXPECT_NE(message.find("e+100' but only 3 bytes of motion follow"), std::string::npos) << message;
+    EXPECT_NE(bvh_error("HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\nCHANNELS 1 Xrotation\n}\nMOTION\nFrames: 15000\nFrame Time: 0.1\n5\n")
+                  .find("'Frames: 15000' but only"),
+              std::string::npos);
+}

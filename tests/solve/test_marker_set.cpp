@@ -136,3 +136,31 @@ TEST(MarkerSet, FuzzFoundInputsGiveParseErrors) {
               std::string::npos);
     EXPECT_EQ(error_of(R"({"format":"huecap-markerset","version":1,"name":"x","joints":{"k":{"mean":"K"}}})"), "");
 }
+
+// Lookups by walking lists made these documents quadratic: one formula naming 60000 markers,
+// 60000 declared markers each with its joint, a skeleton of 60000 joints each naming its
+// parent. Each took over two minutes; they read in well under a second now.
+TEST(MarkerSet, DocumentsOfTensOfThousandsOfEntriesReadInLinearTime) {
+    constexpr int n = 60000;
+    std::string mean, markers, joints, skeleton;
+    for (int i = 0; i < n; ++i) {
+        const std::string m = "\"m" + std::to_string(i) + "\"";
+        mean += (i ? "," : "") + m;
+        markers += std::string(i ? "," : "") + "{\"name\":" + m + ",\"joint\":\"j" + std::to_string(i) + "\"}";
+        joints += std::string(i ? "," : "") + "\"j" + std::to_string(i) + "\":{\"mean\":" + m + "}";
+        skeleton += std::string(i ? "," : "") + "{\"name\":\"j" + std::to_string(i) + "\",\"parent\":" +
+                    (i ? "\"j" + std::to_string(i - 1) + "\"" : std::string("null")) + ",\"offset\":[0,0.01,0]}";
+    }
+    const MarkerSet wide =
+        parse_marker_set(R"({"format":"huecap-markerset","name":"wide","joints":{"k":{"mean":[)" + mean + "]}}}", "wide.json");
+    ASSERT_EQ(wide.markers.size(), static_cast<std::size_t>(n));
+    EXPECT_EQ(wide.markers[n - 1].joint, "k");
+    const MarkerSet many = parse_marker_set(
+        R"({"format":"huecap-markerset","name":"many","markers":[)" + markers + "],\"joints\":{" + joints + "}}", "many.json");
+    ASSERT_EQ(many.joints.size(), static_cast<std::size_t>(n));
+    EXPECT_EQ(many.find_marker("m59999")->joint, "j59999");
+    const SkeletonTemplate chain =
+        parse_skeleton_template(R"({"format":"huecap-skeleton","name":"chain","joints":[)" + skeleton + "]}", "chain.json");
+    ASSERT_EQ(chain.skeleton.joint_count(), n);
+    EXPECT_EQ(chain.skeleton.joints[n - 1].parent, n - 2);
+}
