@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libopencv-dev libassimp-dev libtinygltf-dev libosmesa6-dev libglm-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
   ffmpeg blender
+  clang libclang-rt-14-dev  # libFuzzer and the sanitizer runtimes (scripts/fuzz.sh, CI's fuzz smoke)
   python3-numpy  # Blender's glTF exporter imports numpy
 )
 

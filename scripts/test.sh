@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs every test: the Release suite, then the parser tests again under
-# AddressSanitizer and UndefinedBehaviorSanitizer.
+# AddressSanitizer and UndefinedBehaviorSanitizer, then a short libFuzzer run of each file reader.
 set -euo pipefail
 top="$(cd "$(dirname "$0")/.." && pwd)"
 "$top/scripts/setup.sh"
@@ -16,3 +16,6 @@ cmake -S "$top" -B "$asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHUECAP_S
 cmake --build "$asan" --parallel "$(nproc)" --target huecap_parser_tests
 (cd "$asan" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --output-on-failure --parallel "$(nproc)" -L '^(core|io)$')
+
+echo "huecap tests: fuzz smoke, each file reader under libFuzzer for 10 s"
+"$top/scripts/fuzz.sh" --readers 10
