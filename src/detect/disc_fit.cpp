@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numeric>
 
 namespace huecap {
 
@@ -32,10 +33,13 @@ void ray_outline(const std::vector<float>& coverage, int width, int height, cons
         // Coverage summed along the ray is the distance to where it falls to one half, however
         // blurred the edge (video halves the colour resolution) as long as the blur is symmetric.
         double extent = 0.0;
-        for (double s = 0.5 * step; s < reach; s += step) {
+        int empty = 0;  // samples in a row with no coverage: 3 px of them end the blob
+        for (double s = 0.5 * step; s < reach && empty < 6; s += step) {
             const Eigen::Vector2d q = start + s * u;
             if (q.x() < -1 || q.y() < -1 || q.x() > width || q.y() > height) break;
-            extent += step * at(q.x(), q.y());
+            const double c = at(q.x(), q.y());
+            extent += step * c;
+            empty = c > 0.0 ? 0 : empty + 1;
         }
         outline.push_back({centre + extent * u, u});
     }
@@ -77,18 +81,23 @@ Circle through(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::
     return {centre, (a - centre).norm()};
 }
 
-// Smallest circle holding every point (incremental construction, expected linear time for
-// points in general order; outlines are short).
-Circle smallest_enclosing(const std::vector<OutlinePoint>& p) {
-    Circle c{p[0].at, 0.0};
-    for (std::size_t i = 1; i < p.size(); ++i) {
-        if (c.holds(p[i].at)) continue;
-        c = {p[i].at, 0.0};
+// Smallest circle holding every point (incremental construction: expected linear time when the
+// points come in no particular order, so an outline, which runs round the blob, is visited with
+// a stride coprime to its length).
+Circle smallest_enclosing(const std::vector<OutlinePoint>& outline) {
+    const std::size_t n = outline.size();
+    std::size_t stride = n / 2 + 1;
+    while (std::gcd(stride, n) != 1) ++stride;
+    const auto p = [&](std::size_t i) -> const Eigen::Vector2d& { return outline[(i * stride) % n].at; };
+    Circle c{p(0), 0.0};
+    for (std::size_t i = 1; i < n; ++i) {
+        if (c.holds(p(i))) continue;
+        c = {p(i), 0.0};
         for (std::size_t j = 0; j < i; ++j) {
-            if (c.holds(p[j].at)) continue;
-            c = diametral(p[i].at, p[j].at);
+            if (c.holds(p(j))) continue;
+            c = diametral(p(i), p(j));
             for (std::size_t k = 0; k < j; ++k)
-                if (!c.holds(p[k].at)) c = through(p[i].at, p[j].at, p[k].at);
+                if (!c.holds(p(k))) c = through(p(i), p(j), p(k));
         }
     }
     return c;

@@ -376,13 +376,16 @@ bool MarkerDetector::measure(const cv::Mat& bgr, const Component& c, Blob& blob)
 
     // A marker partly hidden (by a limb in front, another marker or the image border) has its
     // centroid pulled towards the visible part: the circle through the visible outline gives
-    // the whole disc's centre and size.
+    // the whole disc's centre and size. A blob this round is whole enough for its centroid.
     blob.centre = {cx, cy};
     blob.radius = std::sqrt(sw / kPi);
     blob.visible_fraction = 1.0;
+    if (clipped || roundness < options_.partial_disc_max_roundness) {
+        outline_.clear();
+        ray_outline(local_coverage_, w, h, Eigen::Vector2d(wx0, wy0), Eigen::Vector2d(cx, cy), kOutlineRays, outline_);
+    }
+    const DiscFit disc = outline_.empty() ? DiscFit{} : fit_visible_disc(outline_);
     outline_.clear();
-    ray_outline(local_coverage_, w, h, Eigen::Vector2d(wx0, wy0), Eigen::Vector2d(cx, cy), kOutlineRays, outline_);
-    const DiscFit disc = fit_visible_disc(outline_);
     if (disc.ok && disc.hidden >= options_.partial_disc_min_hidden_rays) {
         blob.centre = disc.centre;
         blob.radius = disc.radius;

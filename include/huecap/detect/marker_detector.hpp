@@ -48,6 +48,9 @@ struct DetectorOptions {
     // 48 rays is a partly hidden marker: its centre and radius come from that circle (see
     // disc_fit.hpp).
     int partial_disc_min_hidden_rays = 3;
+    // Only blobs less round than this (or at the image border) are tried: a disc with 2% hidden
+    // has roundness 0.97 and its centroid 0.02 radii off, with 5% hidden 0.92 and 0.05 radii.
+    double partial_disc_max_roundness = 0.97;
     // The paper's method.
     int paper_window = 3;                       // n of the n x n neighbourhood (odd)
     double paper_distance_threshold_px = 16.0;  // d_thr: see paper_distance_threshold()
