@@ -3,80 +3,117 @@
 #include <GL/osmesa.h>
 #include <GL/glcorearb.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
 #include "huecap/error.hpp"
+#include "shape_meshes.hpp"
 
 namespace huecap::render {
 
 namespace {
 
-const char* const kMeshVertex = R"(#version 330 core
+using detail::ShapeMesh;
+using detail::ShapeVertex;
+
+// One vertex shader for every program: shapes are instanced (a model matrix, a capsule axis and
+// a linear colour per instance); the ground and triangle meshes set those as constant
+// attributes. gl_Position is invariant so the depth-only passes reproduce the picture's depths
+// exactly (the visibility tests compare them for equality).
+const char* const kVertex = R"(#version 330 core
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
-uniform mat4 model;
-uniform mat3 normal_matrix;
+layout(location = 2) in float end;
+layout(location = 3) in vec4 model0;
+layout(location = 4) in vec4 model1;
+layout(location = 5) in vec4 model2;
+layout(location = 6) in vec4 model3;
+layout(location = 7) in vec3 axis;
+layout(location = 8) in vec3 linear_colour;
 uniform mat4 view_projection;
+invariant gl_Position;
 out vec3 world_normal;
 out vec3 world_position;
+flat out vec3 albedo;
 void main() {
-    vec4 w = model * vec4(position, 1.0);
+    mat4 model = mat4(model0, model1, model2, model3);
+    vec4 w = model * vec4(position, 1.0) + vec4(end * axis, 0.0);
     world_position = w.xyz;
-    world_normal = normal_matrix * normal;
+    // Uniform scale (spheres, capsules, meshes) or axis-aligned face normals (boxes): the
+    // model's own linear part turns normals the right way; the fragment normalises.
+    world_normal = mat3(model) * normal;
+    albedo = linear_colour;
     gl_Position = view_projection * w;
 }
 )";
 
-// Lighting in linear light, output sRGB-encoded. mode 0: lit mesh, 1: flat colour,
-// 2: ground plane with an anti-aliased grid.
-const char* const kMeshFragment = R"(#version 330 core
-in vec3 world_normal;
-in vec3 world_position;
-uniform vec3 colour;
-uniform vec3 line_colour;
-uniform float grid_spacing;
-uniform int mode;
-uniform vec3 towards_light;
-uniform vec4 light;  // directional, sky ambient, ground ambient, specular
-uniform vec3 eye;
-out vec4 fragment;
-vec3 to_linear(vec3 c) {
-    return mix(c / 12.92, pow((c + 0.055) / 1.055, vec3(2.4)), step(0.04045, c));
-}
+const char* const kSrgb = R"(
 vec3 to_srgb(vec3 c) {
     c = clamp(c, 0.0, 1.0);
     return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
 }
+)";
+
+// Lit shapes in linear light, written sRGB-encoded: directional light, sky/ground ambient,
+// a little specular. Open shapes (meshes) are lit on both sides.
+const char* const kLitFragment = R"(
+in vec3 world_normal;
+in vec3 world_position;
+flat in vec3 albedo;
+uniform vec3 towards_light;
+uniform vec4 light;  // directional, sky ambient, ground ambient, specular
+uniform vec3 eye;
+out vec4 fragment;
 void main() {
-    if (mode == 1) { fragment = vec4(colour, 1.0); return; }
-    vec3 albedo = to_linear(colour);
     vec3 n = normalize(world_normal);
-    if (mode == 2) {
-        n = vec3(0.0, 1.0, 0.0);
-        vec2 g = world_position.xz / grid_spacing;
-        vec2 d = abs(fract(g - 0.5) - 0.5) / max(fwidth(g), vec2(1e-6));
-        float on_line = 1.0 - min(min(d.x, d.y), 1.0);
-        // Lines closer than about two pixels would alias into moire: fade them out.
-        on_line *= clamp(1.6 - 2.0 * max(fwidth(g).x, fwidth(g).y), 0.0, 1.0);
-        albedo = mix(albedo, to_linear(line_colour), on_line);
-    } else if (!gl_FrontFacing) {
-        n = -n;
-    }
-    vec3 l = normalize(towards_light);
-    vec3 v = normalize(eye - world_position);
-    float diffuse = light.x * max(dot(n, l), 0.0);
+    if (!gl_FrontFacing) n = -n;
+    float diffuse = light.x * max(dot(n, towards_light), 0.0);
     float ambient = mix(light.z, light.y, 0.5 + 0.5 * n.y);
-    float spec = mode == 2 ? 0.0 : light.w * pow(max(dot(n, normalize(l + v)), 0.0), 40.0);
-    fragment = vec4(to_srgb(albedo * (diffuse + ambient) + vec3(spec)), 1.0);
+    vec3 lit = albedo * (diffuse + ambient);
+    if (light.w > 0.0) {
+        vec3 v = normalize(eye - world_position);
+        lit += vec3(light.w * pow(max(dot(n, normalize(towards_light + v)), 0.0), 40.0));
+    }
+    fragment = vec4(to_srgb(lit), 1.0);
 }
 )";
 
-GLuint compile(GLenum type, const char* source) {
+// The ground: a flat plane under constant light, so only the anti-aliased grid varies; its
+// two lit colours (linear) come in as uniforms.
+const char* const kGroundFragment = R"(
+in vec3 world_position;
+uniform vec3 ground_lit;
+uniform vec3 line_lit;
+uniform float grid_spacing;
+out vec4 fragment;
+void main() {
+    vec2 g = world_position.xz / grid_spacing;
+    vec2 w = fwidth(g);
+    vec2 d = abs(fract(g - 0.5) - 0.5) / max(w, vec2(1e-6));
+    float on_line = 1.0 - min(min(d.x, d.y), 1.0);
+    // Lines closer than about two pixels would alias into moire: fade them out.
+    on_line *= clamp(1.6 - 2.0 * max(w.x, w.y), 0.0, 1.0);
+    fragment = vec4(to_srgb(mix(ground_lit, line_lit, on_line)), 1.0);
+}
+)";
+
+const char* const kDepthFragment = R"(
+void main() {}
+)";
+
+float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+
+Colour to_linear(const Colour& c) { return {srgb_to_linear(c.x()), srgb_to_linear(c.y()), srgb_to_linear(c.z())}; }
+
+GLuint compile(GLenum type, const std::string& source) {
     GLuint s = glCreateShader(type);
-    glShaderSource(s, 1, &source, nullptr);
+    const char* text = source.c_str();
+    glShaderSource(s, 1, &text, nullptr);
     glCompileShader(s);
     GLint ok = 0;
     glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
@@ -88,127 +125,129 @@ GLuint compile(GLenum type, const char* source) {
     return s;
 }
 
-struct Mesh {
+GLuint link(const std::string& fragment_body) {
+    const GLuint vs = compile(GL_VERTEX_SHADER, kVertex);
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, std::string("#version 330 core\n") + kSrgb + fragment_body);
+    const GLuint program = glCreateProgram();
+    glAttachShader(program, vs);
+    glAttachShader(program, fs);
+    glLinkProgram(program);
+    glDeleteShader(vs);
+    glDeleteShader(fs);
+    GLint ok = 0;
+    glGetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok) throw Error("renderer: shader program does not link");
+    return program;
+}
+
+// Per instance: model matrix columns, capsule axis (b - a), linear colour.
+struct Instance {
+    float model[16];
+    float axis[4];
+    float colour[4];
+};
+constexpr GLuint kFirstInstanceAttribute = 3;
+constexpr GLuint kInstanceAttributes = 6;
+
+// A unit shape uploaded once: its vertices, indices and a vertex array whose instance
+// attributes read the shared instance buffer.
+struct GpuShape {
     GLuint vao = 0, vbo = 0, ibo = 0;
     GLsizei index_count = 0;
 };
 
-struct Vertex {
-    float p[3];
-    float n[3];
-};
-
-Mesh upload(const std::vector<Vertex>& vertices, const std::vector<unsigned>& indices) {
-    Mesh m;
+GpuShape upload(const ShapeMesh& mesh, GLuint instance_buffer) {
+    GpuShape m;
     glGenVertexArrays(1, &m.vao);
     glBindVertexArray(m.vao);
     glGenBuffers(1, &m.vbo);
     glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
-                 vertices.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.vertices.size() * sizeof(ShapeVertex)),
+                 mesh.vertices.data(), GL_STATIC_DRAW);
     glGenBuffers(1, &m.ibo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ibo);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(unsigned)),
-                 indices.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(unsigned)),
+                 mesh.indices.data(), GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex), nullptr);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(ShapeVertex), nullptr);
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Vertex),
-                          reinterpret_cast<const void*>(offsetof(Vertex, n)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(ShapeVertex),
+                          reinterpret_cast<const void*>(offsetof(ShapeVertex, normal)));
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 1, GL_FLOAT, GL_FALSE, sizeof(ShapeVertex),
+                          reinterpret_cast<const void*>(offsetof(ShapeVertex, end)));
+    glBindBuffer(GL_ARRAY_BUFFER, instance_buffer);
+    for (GLuint a = kFirstInstanceAttribute; a < kFirstInstanceAttribute + kInstanceAttributes; ++a) {
+        glEnableVertexAttribArray(a);
+        glVertexAttribDivisor(a, 1);
+    }
     glBindVertexArray(0);
-    m.index_count = static_cast<GLsizei>(indices.size());
+    m.index_count = static_cast<GLsizei>(mesh.indices.size());
     return m;
 }
 
-// Re-fills a mesh's buffers in place (meshes that change every frame).
-void refill(Mesh& m, const std::vector<Vertex>& vertices, const std::vector<unsigned>& indices) {
-    if (!m.vao) {
-        m = upload(vertices, indices);
-        return;
-    }
-    glBindVertexArray(m.vao);
-    glBindBuffer(GL_ARRAY_BUFFER, m.vbo);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(vertices.size() * sizeof(Vertex)),
-                 vertices.data(), GL_STREAM_DRAW);
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(indices.size() * sizeof(unsigned)),
-                 indices.data(), GL_STREAM_DRAW);
-    glBindVertexArray(0);
-    m.index_count = static_cast<GLsizei>(indices.size());
+// Points a shape's instance attributes at instance `first` of the bound instance buffer.
+void point_instances(const GpuShape& shape, GLuint instance_buffer, int first) {
+    glBindVertexArray(shape.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, instance_buffer);
+    const std::size_t base = static_cast<std::size_t>(first) * sizeof(Instance);
+    for (GLuint k = 0; k < 4; ++k)
+        glVertexAttribPointer(kFirstInstanceAttribute + k, 4, GL_FLOAT, GL_FALSE, sizeof(Instance),
+                              reinterpret_cast<const void*>(base + offsetof(Instance, model) + 4 * k * sizeof(float)));
+    glVertexAttribPointer(kFirstInstanceAttribute + 4, 3, GL_FLOAT, GL_FALSE, sizeof(Instance),
+                          reinterpret_cast<const void*>(base + offsetof(Instance, axis)));
+    glVertexAttribPointer(kFirstInstanceAttribute + 5, 3, GL_FLOAT, GL_FALSE, sizeof(Instance),
+                          reinterpret_cast<const void*>(base + offsetof(Instance, colour)));
 }
 
-// Unit sphere, `segments` around and segments / 2 from pole to pole.
-Mesh make_sphere(int segments) {
-    const int rings = std::max(segments / 2, 4);
-    std::vector<Vertex> v;
-    std::vector<unsigned> idx;
-    for (int r = 0; r <= rings; ++r) {
-        const double theta = M_PI * r / rings;
-        for (int s = 0; s <= segments; ++s) {
-            const double phi = 2 * M_PI * s / segments;
-            const float x = static_cast<float>(std::sin(theta) * std::cos(phi));
-            const float y = static_cast<float>(std::cos(theta));
-            const float z = static_cast<float>(std::sin(theta) * std::sin(phi));
-            v.push_back({{x, y, z}, {x, y, z}});
+void draw_instances(const GpuShape& shape, GLuint instance_buffer, int first, int count) {
+    point_instances(shape, instance_buffer, first);
+    glDrawElementsInstanced(GL_TRIANGLES, shape.index_count, GL_UNSIGNED_INT, nullptr, count);
+}
+
+// Constant instance attributes, for shapes drawn once without the instance buffer.
+void set_constant_instance(const Eigen::Matrix4f& model, const Colour& linear) {
+    for (GLuint k = 0; k < 4; ++k) glVertexAttrib4fv(kFirstInstanceAttribute + k, model.col(k).data());
+    glVertexAttrib3f(kFirstInstanceAttribute + 4, 0.f, 0.f, 0.f);
+    glVertexAttrib3fv(kFirstInstanceAttribute + 5, linear.data());
+}
+
+// A Scene::meshes entry's buffers, kept from frame to frame: positions and normals are
+// re-sent every frame (a skinned mesh moves), indices only when they change.
+struct StreamedMesh {
+    GLuint vao = 0, vbo = 0, ibo = 0;
+    std::vector<std::uint32_t> indices;
+
+    void fill(const TriangleMesh& mesh) {
+        if (!vao) {
+            glGenVertexArrays(1, &vao);
+            glGenBuffers(1, &vbo);
+            glGenBuffers(1, &ibo);
+        }
+        glBindVertexArray(vao);
+        const auto bytes = static_cast<GLsizeiptr>(mesh.positions.size() * sizeof(Eigen::Vector3f));
+        glBindBuffer(GL_ARRAY_BUFFER, vbo);
+        glBufferData(GL_ARRAY_BUFFER, 2 * bytes, nullptr, GL_STREAM_DRAW);
+        glBufferSubData(GL_ARRAY_BUFFER, 0, bytes, mesh.positions.data());
+        glBufferSubData(GL_ARRAY_BUFFER, bytes, bytes, mesh.normals.data());
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector3f), nullptr);
+        glEnableVertexAttribArray(1);
+        glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(Eigen::Vector3f), reinterpret_cast<const void*>(bytes));
+        glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
+        if (indices != mesh.indices) {
+            glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.indices.size() * sizeof(std::uint32_t)),
+                         mesh.indices.data(), GL_STATIC_DRAW);
+            indices = mesh.indices;
         }
     }
-    for (int r = 0; r < rings; ++r)
-        for (int s = 0; s < segments; ++s) {
-            const unsigned a = r * (segments + 1) + s, b = a + segments + 1;
-            idx.insert(idx.end(), {a, b, a + 1, a + 1, b, b + 1});
-        }
-    return upload(v, idx);
-}
-
-// Open cylinder of radius 1 from y = 0 to y = 1.
-Mesh make_cylinder(int segments) {
-    std::vector<Vertex> v;
-    std::vector<unsigned> idx;
-    for (int s = 0; s <= segments; ++s) {
-        const double phi = 2 * M_PI * s / segments;
-        const float x = static_cast<float>(std::cos(phi)), z = static_cast<float>(std::sin(phi));
-        v.push_back({{x, 0, z}, {x, 0, z}});
-        v.push_back({{x, 1, z}, {x, 0, z}});
-    }
-    for (int s = 0; s < segments; ++s) {
-        const unsigned a = 2 * s;
-        idx.insert(idx.end(), {a, a + 1, a + 2, a + 2, a + 1, a + 3});
-    }
-    return upload(v, idx);
-}
-
-// Cube from -1 to 1 with face normals.
-Mesh make_cube() {
-    std::vector<Vertex> v;
-    std::vector<unsigned> idx;
-    for (int axis = 0; axis < 3; ++axis)
-        for (int sign = -1; sign <= 1; sign += 2) {
-            const int u = (axis + 1) % 3, w = (axis + 2) % 3;
-            const unsigned base = static_cast<unsigned>(v.size());
-            for (int k = 0; k < 4; ++k) {
-                Vertex vert{};
-                vert.p[axis] = static_cast<float>(sign);
-                vert.p[u] = (k & 1) ? 1.f : -1.f;
-                vert.p[w] = (k & 2) ? 1.f : -1.f;
-                vert.n[axis] = static_cast<float>(sign);
-                v.push_back(vert);
-            }
-            idx.insert(idx.end(), {base, base + 1, base + 2, base + 2, base + 1, base + 3});
-        }
-    return upload(v, idx);
-}
-
-// Square in the y = 0 plane from -1 to 1.
-Mesh make_quad() {
-    std::vector<Vertex> v{{{-1, 0, -1}, {0, 1, 0}}, {{1, 0, -1}, {0, 1, 0}},
-                          {{-1, 0, 1}, {0, 1, 0}}, {{1, 0, 1}, {0, 1, 0}}};
-    return upload(v, {0, 1, 2, 2, 1, 3});
-}
+};
 
 struct Target {
     GLuint fbo = 0, colour = 0, depth = 0;
     int width = 0, height = 0, samples = 0;
 
-    void ensure(int w, int h, int s) {
+    void ensure(int w, int h, int s, bool with_colour) {
         if (fbo && w == width && h == height && s == samples) return;
         release();
         width = w;
@@ -216,16 +255,19 @@ struct Target {
         samples = s;
         glGenFramebuffers(1, &fbo);
         glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-        glGenRenderbuffers(1, &colour);
-        glBindRenderbuffer(GL_RENDERBUFFER, colour);
-        if (s > 1) glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_RGBA8, w, h);
-        else glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour);
-        glGenRenderbuffers(1, &depth);
-        glBindRenderbuffer(GL_RENDERBUFFER, depth);
-        if (s > 1) glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_DEPTH_COMPONENT24, w, h);
-        else glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
-        glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+        auto attach = [&](GLuint& buffer, GLenum format, GLenum point) {
+            glGenRenderbuffers(1, &buffer);
+            glBindRenderbuffer(GL_RENDERBUFFER, buffer);
+            if (s > 1) glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, format, w, h);
+            else glRenderbufferStorage(GL_RENDERBUFFER, format, w, h);
+            glFramebufferRenderbuffer(GL_FRAMEBUFFER, point, GL_RENDERBUFFER, buffer);
+        };
+        if (with_colour) attach(colour, GL_RGBA8, GL_COLOR_ATTACHMENT0);
+        attach(depth, GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT);
+        if (!with_colour) {
+            glDrawBuffer(GL_NONE);
+            glReadBuffer(GL_NONE);
+        }
         if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
             throw Error("renderer: cannot create a " + std::to_string(w) + "x" + std::to_string(h) +
                         " framebuffer with " + std::to_string(s) + " samples");
@@ -238,20 +280,35 @@ struct Target {
     }
 };
 
-Eigen::Matrix4f sphere_model(const Eigen::Vector3d& centre, double radius) {
-    Eigen::Affine3d m = Eigen::Translation3d(centre) * Eigen::Scaling(radius);
-    return m.matrix().cast<float>();
+Instance make_instance(const Eigen::Affine3d& model, const Eigen::Vector3d& axis, const Colour& srgb) {
+    Instance in{};
+    const Eigen::Matrix4f m = model.matrix().cast<float>();
+    std::memcpy(in.model, m.data(), sizeof in.model);
+    for (int k = 0; k < 3; ++k) in.axis[k] = static_cast<float>(axis[k]);
+    const Colour linear = to_linear(srgb);
+    for (int k = 0; k < 3; ++k) in.colour[k] = linear[k];
+    return in;
 }
 
-Eigen::Matrix4f cylinder_model(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) {
+// A capsule's frame: +y along a -> b, scaled by its radius, at a.
+Eigen::Affine3d capsule_model(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius) {
     const Eigen::Vector3d d = b - a;
-    const double length = d.norm();
-    const Eigen::Quaterniond q = length > 1e-12
-                                     ? Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitY(), d)
-                                     : Eigen::Quaterniond::Identity();
-    Eigen::Affine3d m = Eigen::Translation3d(a) * q * Eigen::Scaling(radius, length, radius);
-    return m.matrix().cast<float>();
+    const Eigen::Quaterniond q = d.norm() > 1e-12 ? Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitY(), d)
+                                                  : Eigen::Quaterniond::Identity();
+    return Eigen::Translation3d(a) * q * Eigen::Scaling(radius);
 }
+
+// What one view draws: every shape as an instance, grouped into draws by mesh.
+struct Batch {
+    const GpuShape* shape;
+    int first, count;
+};
+
+struct Frame {
+    std::vector<Instance> instances;
+    std::vector<Batch> batches;
+    std::vector<Batch> markers;  // per marker sphere (Scene::spheres order): its one instance
+};
 
 }  // namespace
 
@@ -259,84 +316,201 @@ struct Renderer::Impl {
     RenderQuality quality;
     OSMesaContext context = nullptr;
     std::array<unsigned char, 4> dummy{};  // OSMesa wants a buffer; drawing goes to FBOs
-    GLuint program = 0;
-    GLint u_model = -1, u_normal = -1, u_vp = -1, u_colour = -1, u_line = -1, u_spacing = -1,
-          u_mode = -1, u_light_dir = -1, u_light = -1, u_eye = -1;
-    Mesh sphere, cap, cylinder, cube, quad;  // cap: a coarse sphere for capsule ends and trails
-    Mesh streamed;                           // Scene::meshes, re-filled per mesh
+    GLint max_size = 0;
+    GLuint lit = 0, ground = 0, depth_only = 0;
+    GLint lit_vp = -1, lit_light_dir = -1, lit_light = -1, lit_eye = -1;
+    GLint ground_vp = -1, ground_colour = -1, ground_line = -1, ground_spacing = -1;
+    GLint depth_vp = -1;
+    GLuint instance_buffer = 0;
+    std::vector<GpuShape> spheres, capsules;  // per tessellation level
+    GpuShape cube, quad;
+    std::vector<StreamedMesh> streamed;  // per Scene::meshes entry
     Target multisampled, resolved, counting;
-    GLuint query = 0;
+    std::vector<GLuint> queries;
+    Frame frame;
 
     void make_current() {
+        if (OSMesaGetCurrentContext() == context) return;
         if (!OSMesaMakeCurrent(context, dummy.data(), GL_UNSIGNED_BYTE, 1, 1))
             throw Error("renderer: OSMesaMakeCurrent failed");
     }
 
-    void draw(const Mesh& mesh, const Eigen::Matrix4f& model, const Colour& colour) {
-        const Eigen::Matrix3f normal = model.topLeftCorner<3, 3>().inverse().transpose();
-        glUniformMatrix4fv(u_model, 1, GL_FALSE, model.data());
-        glUniformMatrix3fv(u_normal, 1, GL_FALSE, normal.data());
-        glUniform3fv(u_colour, 1, colour.data());
-        glBindVertexArray(mesh.vao);
-        glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
-    }
-
-    void draw_capsule(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, const Colour& c) {
-        draw(cylinder, cylinder_model(a, b, r), c);
-        draw(cap, sphere_model(a, r), c);
-        draw(cap, sphere_model(b, r), c);
-    }
-
-    void set_camera(const Scene& scene, const Camera& camera) {
-        glUseProgram(program);
-        const Eigen::Matrix4f vp = camera.gl_projection() * camera.gl_view();
-        glUniformMatrix4fv(u_vp, 1, GL_FALSE, vp.data());
-        const Eigen::Vector3f eye = camera.position().cast<float>();
-        glUniform3fv(u_eye, 1, eye.data());
-        const Eigen::Vector3f l = scene.lighting.towards_light.normalized().cast<float>();
-        glUniform3fv(u_light_dir, 1, l.data());
-        glUniform4f(u_light, scene.lighting.directional, scene.lighting.sky_ambient,
-                    scene.lighting.ground_ambient, scene.lighting.specular);
-    }
-
-    // Everything but the ground. flat: plain colours (visibility passes).
-    void draw_objects(const Scene& scene, bool flat) {
-        glUniform1i(u_mode, flat ? 1 : 0);
-        for (const auto& c : scene.capsules) draw_capsule(c.a, c.b, c.radius, c.colour);
-        for (const auto& b : scene.boxes) {
-            Eigen::Affine3d m = b.pose * Eigen::Scaling(b.half_size);
-            draw(cube, m.matrix().cast<float>(), b.colour);
+    // Lays out the scene's shapes as instances for a camera `scale` times the camera's size,
+    // each round one at the tessellation its on-screen size needs, and uploads them.
+    void build_frame(const Scene& scene, const Camera& camera, int scale) {
+        Frame& f = frame;
+        f.instances.clear();
+        f.batches.clear();
+        f.markers.clear();
+        const double focal = std::max(camera.fx, camera.fy) * scale;
+        const int levels = static_cast<int>(spheres.size());
+        // Radius in pixels of a ball of radius r whose nearest point is at camera depth z; the
+        // finest level when it reaches the near plane.
+        auto level_for = [&](double r, double z, bool marker) {
+            if (!(z - r > camera.near_plane)) return levels - 1;
+            const double tolerance = (marker ? quality.marker_outline_px : quality.shape_outline_px) * scale;
+            return std::min(levels - 1, detail::tessellation_level(focal * r / (z - r), tolerance, quality.sphere_segments));
+        };
+        std::vector<std::vector<Instance>> by_level(levels);
+        std::vector<std::vector<int>> markers_by_level(levels);  // marker numbers
+        int marker_count = 0;
+        for (const auto& s : scene.spheres) {
+            const int l = level_for(s.radius, camera.depth(s.centre), s.is_marker);
+            if (s.is_marker) markers_by_level[l].push_back(marker_count++);
+            else markers_by_level[l].push_back(-1);
+            by_level[l].push_back(make_instance(Eigen::Translation3d(s.centre) * Eigen::Scaling(s.radius),
+                                                Eigen::Vector3d::Zero(), s.colour));
         }
-        for (const auto& s : scene.spheres) draw(sphere, sphere_model(s.centre, s.radius), s.colour);
+        f.markers.resize(marker_count);
+        for (int l = 0; l < levels; ++l) {
+            if (by_level[l].empty()) continue;
+            const int first = static_cast<int>(f.instances.size());
+            for (std::size_t i = 0; i < by_level[l].size(); ++i)
+                if (markers_by_level[l][i] >= 0) f.markers[markers_by_level[l][i]] = {&spheres[l], first + static_cast<int>(i), 1};
+            f.instances.insert(f.instances.end(), by_level[l].begin(), by_level[l].end());
+            f.batches.push_back({&spheres[l], first, static_cast<int>(by_level[l].size())});
+            by_level[l].clear();
+        }
+        auto add_capsule = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, const Colour& c) {
+            const int l = level_for(r, std::min(camera.depth(a), camera.depth(b)), false);
+            by_level[l].push_back(make_instance(capsule_model(a, b, r), b - a, c));
+        };
+        for (const auto& c : scene.capsules) add_capsule(c.a, c.b, c.radius, c.colour);
         for (const auto& t : scene.trails)
             for (std::size_t i = 0; i + 1 < t.points.size(); ++i)
-                if (t.points[i].allFinite() && t.points[i + 1].allFinite()) {
-                    draw(cylinder, cylinder_model(t.points[i], t.points[i + 1], t.radius), t.colour);
-                    draw(cap, sphere_model(t.points[i + 1], t.radius), t.colour);
-                }
-        for (const auto& mesh : scene.meshes) draw_triangles(mesh);
+                if (t.points[i].allFinite() && t.points[i + 1].allFinite())
+                    add_capsule(t.points[i], t.points[i + 1], t.radius, t.colour);
+        for (int l = 0; l < levels; ++l) {
+            if (by_level[l].empty()) continue;
+            f.batches.push_back({&capsules[l], static_cast<int>(f.instances.size()), static_cast<int>(by_level[l].size())});
+            f.instances.insert(f.instances.end(), by_level[l].begin(), by_level[l].end());
+        }
+        if (!scene.boxes.empty()) {
+            f.batches.push_back({&cube, static_cast<int>(f.instances.size()), static_cast<int>(scene.boxes.size())});
+            for (const auto& b : scene.boxes)
+                f.instances.push_back(make_instance(b.pose * Eigen::Scaling(b.half_size), Eigen::Vector3d::Zero(), b.colour));
+        }
+        glBindBuffer(GL_ARRAY_BUFFER, instance_buffer);
+        glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(f.instances.size() * sizeof(Instance)),
+                     f.instances.data(), GL_STREAM_DRAW);
     }
 
-    void draw_triangles(const TriangleMesh& mesh) {
-        if (mesh.indices.empty() || mesh.normals.size() != mesh.positions.size()) return;
-        std::vector<Vertex> vertices(mesh.positions.size());
-        for (std::size_t i = 0; i < vertices.size(); ++i)
-            for (int k = 0; k < 3; ++k) {
-                vertices[i].p[k] = mesh.positions[i][k];
-                vertices[i].n[k] = mesh.normals[i][k];
-            }
-        refill(streamed, vertices, mesh.indices);
-        draw(streamed, Eigen::Matrix4f::Identity(), mesh.colour);
+    // OpenGL's first row is the bottom one: the projection draws upside down instead, so the
+    // image reads back top row first (and front faces turn clockwise on screen).
+    static Eigen::Matrix4f view_projection(const Camera& camera) {
+        const Eigen::Matrix4f flip = Eigen::Vector4f(1, -1, 1, 1).asDiagonal();
+        return flip * camera.gl_projection() * camera.gl_view();
     }
 
-    void draw_ground(const Scene& scene) {
+    void draw_shapes() {
+        glEnable(GL_CULL_FACE);
+        for (const auto& b : frame.batches) draw_instances(*b.shape, instance_buffer, b.first, b.count);
+    }
+
+    // Scene::meshes may be open or wound either way: drawn without culling, lit on both sides.
+    void draw_meshes(const Scene& scene) {
+        glDisable(GL_CULL_FACE);
+        if (streamed.size() < scene.meshes.size()) streamed.resize(scene.meshes.size());
+        for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+            const TriangleMesh& mesh = scene.meshes[i];
+            if (mesh.indices.empty() || mesh.normals.size() != mesh.positions.size()) continue;
+            streamed[i].fill(mesh);
+            glVertexAttrib1f(2, 0.f);
+            set_constant_instance(Eigen::Matrix4f::Identity(), to_linear(mesh.colour));
+            glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indices.size()), GL_UNSIGNED_INT, nullptr);
+        }
+    }
+
+    static Eigen::Matrix4f ground_model(const Ground& g) {
+        const Eigen::Affine3d m = Eigen::Translation3d(g.centre.x(), 0.0, g.centre.z()) *
+                                  Eigen::Scaling(g.half_extent, 1.0, g.half_extent);
+        return m.matrix().cast<float>();
+    }
+
+    void draw_ground_quad(const Ground& g) {
+        glDisable(GL_CULL_FACE);
+        glBindVertexArray(quad.vao);
+        set_constant_instance(ground_model(g), Colour::Zero());
+        glDrawElements(GL_TRIANGLES, quad.index_count, GL_UNSIGNED_INT, nullptr);
+    }
+
+    void draw_ground(const Scene& scene, const Eigen::Matrix4f& vp) {
         if (!scene.ground.visible) return;
-        glUniform1i(u_mode, 2);
-        glUniform3fv(u_line, 1, scene.ground.line_colour.data());
-        glUniform1f(u_spacing, static_cast<float>(scene.ground.spacing));
-        Eigen::Affine3d m = Eigen::Translation3d(scene.ground.centre.x(), 0.0, scene.ground.centre.z()) *
-                            Eigen::Scaling(scene.ground.half_extent, 1.0, scene.ground.half_extent);
-        draw(quad, m.matrix().cast<float>(), scene.ground.colour);
+        glUseProgram(ground);
+        glUniformMatrix4fv(ground_vp, 1, GL_FALSE, vp.data());
+        // Lit by the sky ambient and the sun, straight up.
+        const Lighting& l = scene.lighting;
+        const float k = l.directional * std::max(0.f, static_cast<float>(l.towards_light.normalized().y())) + l.sky_ambient;
+        const Colour base = to_linear(scene.ground.colour) * k, line = to_linear(scene.ground.line_colour) * k;
+        glUniform3fv(ground_colour, 1, base.data());
+        glUniform3fv(ground_line, 1, line.data());
+        glUniform1f(ground_spacing, static_cast<float>(scene.ground.spacing));
+        draw_ground_quad(scene.ground);
+    }
+
+    void draw_lit(const Scene& scene, const Camera& camera, const Eigen::Matrix4f& vp) {
+        glUseProgram(lit);
+        glUniformMatrix4fv(lit_vp, 1, GL_FALSE, vp.data());
+        const Eigen::Vector3f eye = camera.position().cast<float>();
+        glUniform3fv(lit_eye, 1, eye.data());
+        const Eigen::Vector3f l = scene.lighting.towards_light.normalized().cast<float>();
+        glUniform3fv(lit_light_dir, 1, l.data());
+        glUniform4f(lit_light, scene.lighting.directional, scene.lighting.sky_ambient, scene.lighting.ground_ambient,
+                    scene.lighting.specular);
+        draw_shapes();
+        draw_meshes(scene);
+    }
+
+    // Issues two occlusion queries per marker against the depth already in the bound
+    // framebuffer: its samples that are in front (its own depth passes LEQUAL where nothing
+    // hides it), and its whole silhouette (depth test off; with back faces culled a convex
+    // shape covers each sample once). Leaves colour and depth writes off.
+    void query_markers(const Eigen::Matrix4f& vp) {
+        const std::size_t n = frame.markers.size();
+        if (queries.size() < 2 * n) {
+            const std::size_t old = queries.size();
+            queries.resize(2 * n);
+            glGenQueries(static_cast<GLsizei>(2 * n - old), queries.data() + old);
+        }
+        glUseProgram(depth_only);
+        glUniformMatrix4fv(depth_vp, 1, GL_FALSE, vp.data());
+        glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        glDepthMask(GL_FALSE);
+        glEnable(GL_CULL_FACE);
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LEQUAL);
+        for (std::size_t k = 0; k < n; ++k) {
+            glBeginQuery(GL_SAMPLES_PASSED, queries[2 * k]);
+            draw_instances(*frame.markers[k].shape, instance_buffer, frame.markers[k].first, 1);
+            glEndQuery(GL_SAMPLES_PASSED);
+        }
+        glDisable(GL_DEPTH_TEST);
+        for (std::size_t k = 0; k < n; ++k) {
+            glBeginQuery(GL_SAMPLES_PASSED, queries[2 * k + 1]);
+            draw_instances(*frame.markers[k].shape, instance_buffer, frame.markers[k].first, 1);
+            glEndQuery(GL_SAMPLES_PASSED);
+        }
+    }
+
+    // The queries' counts, `per_pixel` samples making one pixel.
+    std::vector<MarkerVisibility> query_results(double per_pixel) {
+        std::vector<MarkerVisibility> out(frame.markers.size());
+        for (std::size_t k = 0; k < out.size(); ++k) {
+            GLuint visible = 0, total = 0;
+            glGetQueryObjectuiv(queries[2 * k], GL_QUERY_RESULT, &visible);
+            glGetQueryObjectuiv(queries[2 * k + 1], GL_QUERY_RESULT, &total);
+            out[k] = {visible / per_pixel, total / per_pixel};
+        }
+        return out;
+    }
+
+    static void default_state() {
+        glEnable(GL_DEPTH_TEST);
+        glDepthFunc(GL_LESS);
+        glDepthMask(GL_TRUE);
+        glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        glFrontFace(GL_CW);  // see view_projection()
+        glCullFace(GL_BACK);
     }
 };
 
@@ -345,6 +519,8 @@ Renderer::Renderer(const RenderQuality& quality) : impl_(std::make_unique<Impl>(
     m.quality = quality;
     if (m.quality.msaa_samples < 1) m.quality.msaa_samples = 1;
     if (m.quality.supersample < 1) m.quality.supersample = 1;
+    if (!(m.quality.marker_outline_px > 0)) m.quality.marker_outline_px = RenderQuality{}.marker_outline_px;
+    if (!(m.quality.shape_outline_px > 0)) m.quality.shape_outline_px = RenderQuality{}.shape_outline_px;
     const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24,
                               OSMESA_PROFILE, OSMESA_CORE_PROFILE,
                               OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
@@ -354,35 +530,34 @@ Renderer::Renderer(const RenderQuality& quality) : impl_(std::make_unique<Impl>(
     GLint max_samples = 1;
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
     m.quality.msaa_samples = std::min(m.quality.msaa_samples, std::max(1, static_cast<int>(max_samples)));
+    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &m.max_size);
 
-    const GLuint vs = compile(GL_VERTEX_SHADER, kMeshVertex);
-    const GLuint fs = compile(GL_FRAGMENT_SHADER, kMeshFragment);
-    m.program = glCreateProgram();
-    glAttachShader(m.program, vs);
-    glAttachShader(m.program, fs);
-    glLinkProgram(m.program);
-    glDeleteShader(vs);
-    glDeleteShader(fs);
-    GLint ok = 0;
-    glGetProgramiv(m.program, GL_LINK_STATUS, &ok);
-    if (!ok) throw Error("renderer: shader program does not link");
-    m.u_model = glGetUniformLocation(m.program, "model");
-    m.u_normal = glGetUniformLocation(m.program, "normal_matrix");
-    m.u_vp = glGetUniformLocation(m.program, "view_projection");
-    m.u_colour = glGetUniformLocation(m.program, "colour");
-    m.u_line = glGetUniformLocation(m.program, "line_colour");
-    m.u_spacing = glGetUniformLocation(m.program, "grid_spacing");
-    m.u_mode = glGetUniformLocation(m.program, "mode");
-    m.u_light_dir = glGetUniformLocation(m.program, "towards_light");
-    m.u_light = glGetUniformLocation(m.program, "light");
-    m.u_eye = glGetUniformLocation(m.program, "eye");
+    m.lit = link(kLitFragment);
+    m.lit_vp = glGetUniformLocation(m.lit, "view_projection");
+    m.lit_light_dir = glGetUniformLocation(m.lit, "towards_light");
+    m.lit_light = glGetUniformLocation(m.lit, "light");
+    m.lit_eye = glGetUniformLocation(m.lit, "eye");
+    m.ground = link(kGroundFragment);
+    m.ground_vp = glGetUniformLocation(m.ground, "view_projection");
+    m.ground_colour = glGetUniformLocation(m.ground, "ground_lit");
+    m.ground_line = glGetUniformLocation(m.ground, "line_lit");
+    m.ground_spacing = glGetUniformLocation(m.ground, "grid_spacing");
+    m.depth_only = link(kDepthFragment);
+    m.depth_vp = glGetUniformLocation(m.depth_only, "view_projection");
 
-    m.sphere = make_sphere(std::max(8, m.quality.sphere_segments));
-    m.cap = make_sphere(16);
-    m.cylinder = make_cylinder(16);
-    m.cube = make_cube();
-    m.quad = make_quad();
-    glGenQueries(1, &m.query);
+    glGenBuffers(1, &m.instance_buffer);
+    for (int segments : detail::kTessellationLevels) {
+        if (!m.spheres.empty() && segments > m.quality.sphere_segments) break;
+        m.spheres.push_back(upload(detail::unit_sphere(segments), m.instance_buffer));
+        m.capsules.push_back(upload(detail::unit_capsule(segments), m.instance_buffer));
+    }
+    m.cube = upload(detail::unit_cube(), m.instance_buffer);
+    m.quad = upload(detail::unit_quad(), m.instance_buffer);
+    // The quad is drawn alone, with constant instance attributes.
+    glBindVertexArray(m.quad.vao);
+    for (GLuint a = kFirstInstanceAttribute; a < kFirstInstanceAttribute + kInstanceAttributes; ++a)
+        glDisableVertexAttribArray(a);
+    glBindVertexArray(0);
 }
 
 Renderer::~Renderer() {
@@ -391,95 +566,67 @@ Renderer::~Renderer() {
 
 const RenderQuality& Renderer::quality() const { return impl_->quality; }
 
-cv::Mat Renderer::render(const Scene& scene, const Camera& camera) {
+cv::Mat Renderer::render(const Scene& scene, const Camera& camera) { return render(scene, camera, nullptr); }
+
+cv::Mat Renderer::render(const Scene& scene, const Camera& camera, std::vector<MarkerVisibility>* visibility) {
     if (camera.width <= 0 || camera.height <= 0) throw Error("renderer: image size must be positive");
     Impl& m = *impl_;
     m.make_current();
     const int s = m.quality.supersample;
     const int w = camera.width * s, h = camera.height * s;
-    GLint max_size = 0;
-    glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
-    if (w > max_size || h > max_size)
+    if (w > m.max_size || h > m.max_size)
         throw Error("renderer: " + std::to_string(w) + "x" + std::to_string(h) +
-                    " is larger than OpenGL allows (" + std::to_string(max_size) + ")");
+                    " is larger than OpenGL allows (" + std::to_string(m.max_size) + ")");
     const bool msaa = m.quality.msaa_samples > 1;
-    m.resolved.ensure(w, h, 1);
-    if (msaa) m.multisampled.ensure(w, h, m.quality.msaa_samples);
+    m.resolved.ensure(w, h, 1, true);
+    if (msaa) m.multisampled.ensure(w, h, m.quality.msaa_samples, true);
     glBindFramebuffer(GL_FRAMEBUFFER, msaa ? m.multisampled.fbo : m.resolved.fbo);
     glViewport(0, 0, w, h);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LESS);
-    glDepthMask(GL_TRUE);
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    glDisable(GL_CULL_FACE);
-    if (msaa) glEnable(GL_MULTISAMPLE);
+    Impl::default_state();
     glClearColor(scene.background.x(), scene.background.y(), scene.background.z(), 1.f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-    m.set_camera(scene, camera);
-    m.draw_ground(scene);
-    m.draw_objects(scene, false);
+    m.build_frame(scene, camera, s);
+    const Eigen::Matrix4f vp = Impl::view_projection(camera);
+    m.draw_lit(scene, camera, vp);
+    m.draw_ground(scene, vp);  // last: the depth test skips shading it behind everything else
+    if (visibility) m.query_markers(vp);
     if (msaa) {
         glBindFramebuffer(GL_READ_FRAMEBUFFER, m.multisampled.fbo);
         glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.resolved.fbo);
         glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.resolved.fbo);
-    cv::Mat rgba(h, w, CV_8UC4);
+    cv::Mat bgr(h, w, CV_8UC3);
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data);
+    glReadPixels(0, 0, w, h, GL_BGR, GL_UNSIGNED_BYTE, bgr.data);
+    if (visibility) *visibility = m.query_results(static_cast<double>(m.quality.msaa_samples) * s * s);
+    Impl::default_state();
     if (glGetError() != GL_NO_ERROR) throw Error("renderer: OpenGL error while drawing");
-    cv::Mat bgr;
-    cv::flip(rgba, rgba, 0);  // OpenGL's first row is the bottom one
-    cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
     if (s > 1) cv::resize(bgr, bgr, cv::Size(camera.width, camera.height), 0, 0, cv::INTER_AREA);
     return bgr;
 }
 
 std::vector<MarkerVisibility> Renderer::marker_visibility(const Scene& scene, const Camera& camera) {
+    if (camera.width <= 0 || camera.height <= 0) throw Error("renderer: image size must be positive");
     Impl& m = *impl_;
     m.make_current();
-    m.counting.ensure(camera.width, camera.height, 1);
+    m.counting.ensure(camera.width, camera.height, 1, false);
     glBindFramebuffer(GL_FRAMEBUFFER, m.counting.fbo);
     glViewport(0, 0, camera.width, camera.height);
-    glDisable(GL_MULTISAMPLE);
-    glEnable(GL_DEPTH_TEST);
-    glDepthMask(GL_TRUE);
-    glDepthFunc(GL_LESS);
+    Impl::default_state();
     glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
     glClear(GL_DEPTH_BUFFER_BIT);
-    m.set_camera(scene, camera);
-    m.draw_ground(scene);
-    m.draw_objects(scene, true);
-
-    std::vector<MarkerVisibility> out;
-    auto count = [&](const Sphere& s) {
-        glBeginQuery(GL_SAMPLES_PASSED, m.query);
-        m.draw(m.sphere, sphere_model(s.centre, s.radius), s.colour);
-        glEndQuery(GL_SAMPLES_PASSED);
-        GLuint n = 0;
-        glGetQueryObjectuiv(m.query, GL_QUERY_RESULT, &n);
-        return static_cast<double>(n);
-    };
-    // Same geometry and program as the depth pass, so a sphere's own front fragments pass
-    // LEQUAL exactly where nothing else is in front of it.
-    glDepthMask(GL_FALSE);
-    glDepthFunc(GL_LEQUAL);
-    for (const auto& s : scene.spheres)
-        if (s.is_marker) out.push_back({count(s), 0.0});
-    // Whole silhouettes: each sphere alone against a cleared depth buffer.
-    std::size_t k = 0;
-    for (const auto& s : scene.spheres) {
-        if (!s.is_marker) continue;
-        glDepthMask(GL_TRUE);
-        glClear(GL_DEPTH_BUFFER_BIT);
-        glDepthFunc(GL_LESS);
-        m.draw(m.sphere, sphere_model(s.centre, s.radius), s.colour);
-        glDepthMask(GL_FALSE);
-        glDepthFunc(GL_LEQUAL);
-        out[k++].total_pixels = count(s);
-    }
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    glDepthMask(GL_TRUE);
+    m.build_frame(scene, camera, 1);
+    const Eigen::Matrix4f vp = Impl::view_projection(camera);
+    glUseProgram(m.depth_only);
+    glUniformMatrix4fv(m.depth_vp, 1, GL_FALSE, vp.data());
+    if (scene.ground.visible) m.draw_ground_quad(scene.ground);
+    m.draw_shapes();
+    m.draw_meshes(scene);
+    m.query_markers(vp);
+    std::vector<MarkerVisibility> out = m.query_results(1.0);
+    Impl::default_state();
+    if (glGetError() != GL_NO_ERROR) throw Error("renderer: OpenGL error while counting marker pixels");
     return out;
 }
 

@@ -14,6 +14,7 @@
 #include "huecap/render/frame_output.hpp"
 #include "huecap/solve/marker_set.hpp"
 #include "huecap/solve/skeleton_template.hpp"
+#include "sensor_noise.hpp"
 
 namespace huecap::render {
 
@@ -152,14 +153,16 @@ SynthPlan plan_synth(const Clip& source, const SynthOptions& options) {
 }
 
 struct SynthRenderer::Extras {
+    explicit Extras(double noise_sigma) : noise(noise_sigma) {}
     Camera left, right;
+    detail::SensorNoise noise;
     std::vector<Colour> colours;
     std::vector<double> clearance;
     std::vector<Box> clutter;
 };
 
 SynthRenderer::SynthRenderer(const SynthPlan& plan, const SynthOptions& options)
-    : plan_(plan), options_(options), renderer_(options.quality), extras_(std::make_unique<Extras>()) {
+    : plan_(plan), options_(options), renderer_(options.quality), extras_(std::make_unique<Extras>(options.noise_sigma)) {
     Extras& x = *extras_;
     x.left = camera_of(plan.rig, StereoSide::left);
     x.right = camera_of(plan.rig, StereoSide::right);
@@ -214,20 +217,12 @@ SynthFrame SynthRenderer::render(int i, std::vector<MarkerVisibility>* left_visi
     scene.boxes.insert(scene.boxes.end(), x.clutter.begin(), x.clutter.end());
 
     SynthFrame out;
-    out.left = renderer_.render(scene, x.left);
-    out.right = renderer_.render(scene, x.right);
-    if (left_visibility) *left_visibility = renderer_.marker_visibility(scene, x.left);
-    if (right_visibility) *right_visibility = renderer_.marker_visibility(scene, x.right);
+    out.left = renderer_.render(scene, x.left, left_visibility);
+    out.right = renderer_.render(scene, x.right, right_visibility);
     cv::RNG rng(options_.seed * 7919u + static_cast<unsigned>(i));
     for (cv::Mat* image : {&out.left, &out.right}) {
         if (options_.blur_sigma_px > 0) cv::GaussianBlur(*image, *image, cv::Size(), options_.blur_sigma_px);
-        if (options_.noise_sigma > 0) {
-            cv::Mat f, noise(image->size(), CV_32FC3);
-            rng.fill(noise, cv::RNG::NORMAL, 0.0, options_.noise_sigma);
-            image->convertTo(f, CV_32FC3);
-            f += noise;
-            f.convertTo(*image, CV_8UC3);
-        }
+        if (options_.noise_sigma > 0) x.noise.add(*image, rng);
     }
     return out;
 }

@@ -14,7 +14,14 @@ namespace huecap::render {
 struct RenderQuality {
     int msaa_samples = 4;  // 1 (off), 2 or 4 on llvmpipe
     int supersample = 1;   // render s times larger and average s x s blocks (area filter)
+    // The finest tessellation of spheres and capsules (segments around). Each round shape is
+    // drawn at the coarsest level whose polygonal outline stays within a tolerance of the true
+    // circle at the size it appears (pixels of the output image), and never finer than this:
+    // tight for markers (a detector takes their sub-pixel centres), looser for the rest, below
+    // what 4x anti-aliasing resolves.
     int sphere_segments = 32;
+    double marker_outline_px = 0.1;
+    double shape_outline_px = 0.25;
 };
 
 // Per marker sphere (in Scene::spheres order, markers only): how much of it the camera sees.
@@ -34,6 +41,10 @@ public:
 
     // Draws the scene through the camera: a camera.height x camera.width CV_8UC3 BGR image.
     cv::Mat render(const Scene& scene, const Camera& camera);
+    // The same, and in the same pass how much of each marker sphere the picture shows: counted
+    // on the anti-aliasing samples and given in output pixels (a sample counts 1 / samples), so
+    // the fractions match marker_visibility's to sampling noise at a fraction of its cost.
+    cv::Mat render(const Scene& scene, const Camera& camera, std::vector<MarkerVisibility>* visibility);
     // Counts each marker sphere's visible and whole silhouette pixels (at the camera's size,
     // without anti-aliasing), with occlusion queries.
     std::vector<MarkerVisibility> marker_visibility(const Scene& scene, const Camera& camera);
