@@ -37,6 +37,7 @@ struct DemoArgs {
     std::string motion = "builtin:walk";
     double seconds = 3.0;
     double noise = 1.5;
+    double lowpass_hz = 6.0;  // what gait labs use on marker trajectories
 };
 
 using Clock = std::chrono::steady_clock;
@@ -92,8 +93,10 @@ void run(const DemoArgs& a) {
 
     // 3. Solve and export.
     t = Clock::now();
-    const SolveResult solved = solve_markers(captured, set, find_skeleton_template("paper15"));
-    times.emplace_back("solve (joint targets, bone lengths, IK)", since(t));
+    SolveOptions solve_options;
+    solve_options.lowpass_hz = a.lowpass_hz;
+    const SolveResult solved = solve_markers(captured, set, find_skeleton_template("paper15"), solve_options);
+    times.emplace_back(a.lowpass_hz > 0 ? "solve (low pass, joint targets, bone lengths, IK)" : "solve (joint targets, bone lengths, IK)", since(t));
     t = Clock::now();
     // Named after the motion: walk.bvh for builtin:walk, 131_01.bvh for 131_01.bvh.
     const std::string name = a.motion.rfind("builtin:", 0) == 0 ? a.motion.substr(8) : fs::path(a.motion).stem().string();
@@ -184,6 +187,9 @@ void add_demo_command(CLI::App& app) {
     cmd->add_option("--motion", a->motion, "motion to film (builtin:walk, builtin:squat or a .bvh)")->capture_default_str();
     cmd->add_option("--seconds", a->seconds, "length of the take")->capture_default_str();
     cmd->add_option("--noise", a->noise, "sensor noise, 8-bit levels")->capture_default_str();
+    cmd->add_option("--lowpass", a->lowpass_hz, "zero-phase Butterworth low pass on the captured markers before the solve, Hz (0: off)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     cmd->callback([a] { run(*a); });
 }
 

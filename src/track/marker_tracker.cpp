@@ -70,6 +70,39 @@ MarkerTracker::MarkerTracker(TrackerModel model, TrackerOptions options)
     model_.validate();
     if (!(options_.rate > 0)) throw Error("tracker: the frame rate must be positive");
     tracks_.resize(model_.markers.size());
+    pairs_.resize(model_.markers.size() * model_.markers.size());
+}
+
+void MarkerTracker::check_rigid_pairs(TrackedFrame& frame, const std::vector<char>& found_again) {
+    const std::size_t n = model_.markers.size();
+    const auto labelled = [&](std::size_t m) { return frame.point_of_marker[m] >= 0; };
+    const auto distance = [&](std::size_t a, std::size_t b) {
+        return static_cast<double>((frame.positions[a] - frame.positions[b]).norm());
+    };
+    if (options_.rigid_min_frames > 0)
+        for (std::size_t m = 0; m < n; ++m) {
+            if (!labelled(m) || !found_again[m]) continue;
+            for (std::size_t k = 0; k < n; ++k) {
+                if (k == m || !labelled(k)) continue;
+                const PairDistance& p = pairs_[std::min(m, k) * n + std::max(m, k)];
+                if (p.frames < options_.rigid_min_frames || p.std_dev() > options_.rigid_max_std_m) continue;
+                if (std::abs(distance(m, k) - p.mean) <= std::max(options_.rigid_tolerance_m, 4.0 * p.std_dev())) continue;
+                frame.positions[m] = missing_position();
+                frame.confidence[m] = kMissing;
+                frame.point_of_marker[m] = -1;
+                break;
+            }
+        }
+    for (std::size_t a = 0; a < n; ++a)
+        for (std::size_t b = a + 1; b < n; ++b) {
+            if (!labelled(a) || !labelled(b)) continue;
+            PairDistance& p = pairs_[a * n + b];
+            const double d = distance(a, b);
+            ++p.frames;
+            const double delta = d - p.mean;
+            p.mean += delta / p.frames;
+            p.m2 += delta * (d - p.mean);
+        }
 }
 
 TrackedFrame MarkerTracker::start(const std::vector<FramePoint>& points) {
@@ -195,6 +228,8 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
         c.gate_base.push_back(options_.gate_m + options_.growth_m_per_frame * t.missing + options_.speed_gate * t.velocity.norm());
     }
     run_stage(active, 1.0);
+    std::vector<char> found_again(n, 0);  // labelled by stage 2 below
+    for (std::size_t m = 0; m < n; ++m) found_again[m] = frame.point_of_marker[m] < 0;
 
     // The body's motion this frame, from markers seen in both frames.
     Eigen::Vector3d delta = Eigen::Vector3d::Zero();
@@ -238,6 +273,7 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
         c.gate_base.push_back(coasting ? options_.gate_m + options_.growth_m_per_frame * t.missing : options_.reacquire_gate_m);
     }
     run_stage(lost, 0.5);
+    check_rigid_pairs(frame, found_again);
 
     // Update the tracks.
     for (std::size_t m = 0; m < n; ++m) {

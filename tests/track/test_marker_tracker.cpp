@@ -214,3 +214,35 @@ TEST(MarkerTracker, FindsAnAnkleAgainAfterTwelveHiddenFramesWhileTheBodyWalksOn)
     }
     EXPECT_GE(on_time, 3);
 }
+
+// While the head is hidden, a magenta point (a hand waving above it) sits 25 cm above
+// where the head is: inside the gate the head is looked for in, but at the wrong distance from
+// the neck, whose distance to the head the tracker has learnt is fixed.
+TEST(MarkerTracker, AMarkerFoundAgainMustKeepItsDistanceToItsBone) {
+    WalkSettings s;
+    const int head = index_of("head");
+    Scenario sc = make_scenario(s, 120, {{"head", 60, 90}}, 21);
+    for (int f = 62; f <= 90; ++f) {
+        FramePoint hand;
+        hand.position = sc.truth[static_cast<std::size_t>(f)][static_cast<std::size_t>(head)] + Eigen::Vector3d(0.05, 0.25, 0.0);
+        hand.colour_class = walk_markers()[static_cast<std::size_t>(head)].colour;
+        hand.depth_resolution_m = 0.10;
+        hand.confidence = 0.9;
+        sc.points[static_cast<std::size_t>(f)].push_back(hand);
+    }
+    const MarkerSequence seq = track_take(walk_tracker_model(), sc.points, TrackerOptions{});
+    const Score r = score(sc, seq);  // fails the test on any wrong label
+    EXPECT_EQ(r.wrong, 0);
+    EXPECT_EQ(r.hidden_labelled, 0);  // the hand was never taken for the head
+    int head_after = 0;               // found again once it shows
+    for (int f = 95; f < 120; ++f) head_after += !seq.is_missing(f, head);
+    EXPECT_GE(head_after, 20);
+
+    // Without the learnt distances the hand is taken for the head.
+    TrackerOptions no_rigid;
+    no_rigid.rigid_min_frames = 0;
+    const MarkerSequence loose = track_take(walk_tracker_model(), sc.points, no_rigid);
+    int hand_as_head = 0;
+    for (int f = 62; f <= 90; ++f) hand_as_head += !loose.is_missing(f, head);
+    EXPECT_GT(hand_as_head, 5);
+}

@@ -11,9 +11,11 @@
 //    is aligned to the cloud (align_template).
 // A marker with no point inside its gate is a gap (NaN) for that frame: occlusions become gaps,
 // never another marker's point; a point two same-colour markers could claim about equally well
-// is given to neither. Each sample gets a confidence in (0, 1]: the point's detector
+// is given to neither; a marker found again at the wrong distance from a marker on the same
+// bone (learnt as the take goes) is left a gap. Each sample gets a confidence in (0, 1]: the point's detector
 // confidence times how well it agrees with the prediction; re-acquired and first-frame samples
 // get at most half.
+#include <cmath>
 #include <vector>
 
 #include "huecap/marker_sequence.hpp"
@@ -38,6 +40,14 @@ struct TrackerOptions {
     // the same colour has it within twice its gate and the matched marker's prediction is not at
     // least this much closer (distance ratio).
     double ambiguity_ratio = 0.6;
+    // Markers on one bone keep their distance. A pair whose distance has varied by less than
+    // rigid_max_std_m over rigid_min_frames frames is rigid; a marker found again after a gap
+    // whose point is further than max(rigid_tolerance_m, 4 standard deviations) from a rigid
+    // partner's distance is not taken (a same-coloured marker elsewhere on the body, such as
+    // a hand passing the head). rigid_min_frames 0 turns this off.
+    double rigid_max_std_m = 0.03;
+    int rigid_min_frames = 15;
+    double rigid_tolerance_m = 0.12;
     AlignmentOptions alignment;
     // Start (or restart) needs this fraction of the model's markers labelled by the alignment.
     double min_start_fraction = 0.6;
@@ -69,11 +79,22 @@ private:
         Eigen::Vector3d body_at_last_seen = Eigen::Vector3d::Zero();
     };
 
+    // How the distance between two markers has varied (Welford's running mean and variance).
+    struct PairDistance {
+        int frames = 0;
+        double mean = 0.0, m2 = 0.0;
+        double std_dev() const { return frames > 1 ? std::sqrt(m2 / (frames - 1)) : 0.0; }
+    };
+
     TrackedFrame start(const std::vector<FramePoint>& points);
+    // Drops the labels of markers found again (`found_again`) that break a rigid pair's
+    // distance, then learns the pair distances from the labels kept.
+    void check_rigid_pairs(TrackedFrame& frame, const std::vector<char>& found_again);
 
     TrackerModel model_;
     TrackerOptions options_;
     std::vector<Track> tracks_;
+    std::vector<PairDistance> pairs_;  // n x n, [a * n + b] with a < b
     Eigen::Vector3d body_ = Eigen::Vector3d::Zero();  // accumulated body translation
     Eigen::Vector3d body_velocity_ = Eigen::Vector3d::Zero();  // per frame
     int frame_ = 0;
