@@ -96,7 +96,7 @@ void run(const DemoArgs& a) {
     SolveOptions solve_options;
     solve_options.lowpass_hz = a.lowpass_hz;
     const SolveResult solved = solve_markers(captured, set, find_skeleton_template("paper15"), solve_options);
-    times.emplace_back(a.lowpass_hz > 0 ? "solve (low pass, joint targets, bone lengths, IK)" : "solve (joint targets, bone lengths, IK)", since(t));
+    times.emplace_back(a.lowpass_hz > 0 ? "solve (low pass, bone lengths, IK)" : "solve (joint targets, bone lengths, IK)", since(t));
     t = Clock::now();
     // Named after the motion: walk.bvh for builtin:walk, 131_01.bvh for 131_01.bvh.
     const std::string name = a.motion.rfind("builtin:", 0) == 0 ? a.motion.substr(8) : fs::path(a.motion).stem().string();
