@@ -14,6 +14,7 @@
 #include "huecap/exporters/gltf_writer.hpp"
 #include "huecap/io/bvh.hpp"
 #include "huecap/io/units.hpp"
+#include "support/blender_joints.hpp"
 #include "support/test_support.hpp"
 
 namespace huecap {
@@ -21,78 +22,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kToleranceM = 1e-3;
-
-bool have_blender() { return test::run_command("command -v blender").exit_code == 0; }
-
 #define HUECAP_REQUIRE_BLENDER()                                                            \
-    if (!have_blender())                                                                    \
+    if (!test::have_blender())                                                              \
     GTEST_SKIP() << "blender is not installed (Debian package 'blender', see scripts/setup.sh): " \
                     "Blender import checks skipped"
 
-std::string frame_list(const std::vector<int>& frames) {
-    std::string s;
-    for (int f : frames) s += (s.empty() ? "" : ",") + std::to_string(f);
-    return s;
-}
-
-// Runs scripts/blender_joints.py on `file` and returns its JSON report.
-nlohmann::json blender_heads(const fs::path& file, const std::vector<int>& frames) {
-    const fs::path out = fs::path(file).replace_extension(file.extension().string() + ".blender.json");
-    const std::string cmd = "blender -b --factory-startup --python " +
-                            test::shell_quote((test::scripts_dir() / "blender_joints.py").string()) + " -- " +
-                            test::shell_quote(file.string()) + " " + test::shell_quote(out.string()) +
-                            " --frames " + frame_list(frames);
-    const auto result = test::run_command(cmd);
-    EXPECT_EQ(result.exit_code, 0) << cmd << "\n" << result.output;
-    if (result.exit_code != 0 || !fs::exists(out)) return {};
-    return nlohmann::json::parse(read_file(out));
-}
-
-struct Match {
-    double max_error_m = 0;
-    int compared = 0;  // joint positions compared
-};
-
-// Compares Blender's heads with forward kinematics: every joint (and, for glTF, every End Site
-// bone "<joint>_End") must be there. metres_per_blender_unit: 1 for metre files, 0.01 for cm.
-Match compare(const nlohmann::json& report, const Clip& clip, const std::vector<int>& frames,
-              double metres_per_blender_unit, bool end_site_bones) {
-    Match m;
-    if (report.is_null()) {
-        ADD_FAILURE() << "no Blender report";
-        return m;
-    }
-    EXPECT_EQ(report["frames"].size(), frames.size());
-    for (const auto& fr : report["frames"]) {
-        const int f = fr["frame"];
-        const auto& heads = fr["heads"];
-        std::vector<Eigen::Isometry3d> world;
-        world_transforms(clip, f, world);
-        auto check = [&](const std::string& name, const Eigen::Vector3d& expected) {
-            if (!heads.contains(name)) {
-                ADD_FAILURE() << "Blender has no bone " << name;
-                return;
-            }
-            const auto& h = heads[name];
-            // Blender Z-up (x, y, z) is huecap Y-up (x, z, -y).
-            const Eigen::Vector3d got = metres_per_blender_unit * Eigen::Vector3d(h[0], h[2], -h[1].get<double>());
-            const double e = (got - expected).norm();
-            m.max_error_m = std::max(m.max_error_m, e);
-            ++m.compared;
-            EXPECT_LT(e, kToleranceM) << name << " at frame " << f << ": Blender " << got.transpose()
-                                      << ", huecap " << expected.transpose();
-        };
-        for (int j = 0; j < clip.joint_count(); ++j) {
-            const Joint& joint = clip.skeleton.joints[j];
-            check(joint.name, world[j].translation());
-            if (end_site_bones && joint.end_site) check(joint.name + "_End", world[j] * *joint.end_site);
-        }
-    }
-    return m;
-}
-
-void report_match(const std::string& what, const Match& m) {
+void report_match(const std::string& what, const test::BlenderMatch& m) {
     std::printf("[ blender  ] %s: %d joint positions, max error %.4f mm\n", what.c_str(), m.compared,
                 1000 * m.max_error_m);
 }
@@ -120,12 +55,12 @@ TEST(Blender, ImportsTheCmuWalkAsBvhAndGlb) {
     std::vector<int> frames{0, 1, clip.frame_count() / 4, clip.frame_count() / 2, clip.frame_count() - 1};
 
     write_bvh(clip, dir / (name + ".bvh"));
-    const Match bvh = compare(blender_heads(dir / (name + ".bvh"), frames), clip, frames, 1.0, false);
+    const test::BlenderMatch bvh = test::compare_with_blender(test::blender_heads(dir / (name + ".bvh"), frames), clip, frames, 1.0, false);
     report_match(name + ".bvh (m)", bvh);
     EXPECT_EQ(bvh.compared, clip.joint_count() * static_cast<int>(frames.size()));
 
     write_gltf(clip, dir / (name + ".glb"));
-    const Match glb = compare(blender_heads(dir / (name + ".glb"), frames), clip, frames, 1.0, true);
+    const test::BlenderMatch glb = test::compare_with_blender(test::blender_heads(dir / (name + ".glb"), frames), clip, frames, 1.0, true);
     report_match(name + ".glb (body)", glb);
     int ends = 0;
     for (const Joint& j : clip.skeleton.joints) ends += j.end_site ? 1 : 0;
@@ -144,13 +79,13 @@ TEST(Blender, ImportsMixedOrdersCentimetreBvhAndGltfWithoutBody) {
     BvhWriteOptions cm;
     cm.units = LengthUnit::Centimetre;
     write_bvh(clip, dir / "mixed_cm.bvh", cm);
-    const Match bvh = compare(blender_heads(dir / "mixed_cm.bvh", frames), clip, frames, 0.01, false);
+    const test::BlenderMatch bvh = test::compare_with_blender(test::blender_heads(dir / "mixed_cm.bvh", frames), clip, frames, 0.01, false);
     report_match("mixed_cm.bvh (cm)", bvh);
 
     GltfWriteOptions none;
     none.mesh = false;
     write_gltf(clip, dir / "mixed_none.gltf", none);
-    const Match gltf = compare(blender_heads(dir / "mixed_none.gltf", frames), clip, frames, 1.0, true);
+    const test::BlenderMatch gltf = test::compare_with_blender(test::blender_heads(dir / "mixed_none.gltf", frames), clip, frames, 1.0, true);
     report_match("mixed_none.gltf (no body)", gltf);
 }
 

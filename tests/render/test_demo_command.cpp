@@ -5,12 +5,11 @@
 
 #include <cmath>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <regex>
 
-#include "huecap/atomic_file.hpp"
 #include "huecap/clip.hpp"
 #include "huecap/io/read.hpp"
+#include "support/blender_joints.hpp"
 #include "support/test_support.hpp"
 
 namespace {
@@ -57,37 +56,15 @@ TEST(DemoCommand, WritesFilesThatBlenderAndTheValidatorAcceptAndPrintsTheAccurac
                                shell_quote((dir / "walk.glb").string()));
     EXPECT_EQ(v.exit_code, 0) << v.output;
 
-    if (run_command("command -v blender").exit_code != 0) {
+    if (!huecap::test::have_blender()) {
         std::printf("blender not installed: import check skipped\n");
         return;
     }
-    const int mid = clip.frame_count() / 2;
+    const std::vector<int> frames{0, clip.frame_count() / 2};
     for (const fs::path& file : {dir / "walk.bvh", dir / "walk.glb"}) {
-        const fs::path report_file = fs::path(file.string() + ".blender.json");
-        const auto b = run_command("blender -b --factory-startup --python " +
-                                   shell_quote((huecap::test::scripts_dir() / "blender_joints.py").string()) + " -- " +
-                                   shell_quote(file.string()) + " " + shell_quote(report_file.string()) + " --frames 0," +
-                                   std::to_string(mid));
-        ASSERT_EQ(b.exit_code, 0) << b.output;
-        const auto report = nlohmann::json::parse(huecap::read_file(report_file));
-        double worst = 0;
-        int compared = 0;
-        for (const auto& frame : report["frames"]) {
-            const auto p = huecap::world_positions(clip, frame["frame"].get<int>());
-            for (int j = 0; j < clip.joint_count(); ++j) {
-                const std::string& name = clip.skeleton.joints[j].name;
-                if (!frame["heads"].contains(name)) {
-                    ADD_FAILURE() << file << ": Blender has no bone " << name;
-                    continue;
-                }
-                const auto& h = frame["heads"][name];  // Blender is Z up
-                const Eigen::Vector3d got(h[0].get<double>(), h[2].get<double>(), -h[1].get<double>());
-                worst = std::max(worst, (got - p[j]).norm());
-                ++compared;
-            }
-        }
-        EXPECT_EQ(compared, 2 * clip.joint_count()) << file;
-        EXPECT_LT(worst, 1e-3) << file;
+        const auto m = huecap::test::compare_with_blender(huecap::test::blender_heads(file, frames), clip, frames);
+        EXPECT_EQ(m.compared, 2 * clip.joint_count()) << file;
+        EXPECT_LT(m.max_error_m, 1e-3) << file;
     }
 }
 

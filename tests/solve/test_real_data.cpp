@@ -11,6 +11,7 @@
 
 #include "huecap/atomic_file.hpp"
 #include "huecap/io/read.hpp"
+#include "support/blender_joints.hpp"
 #include "support/test_support.hpp"
 
 using namespace huecap;
@@ -132,39 +133,15 @@ void check(const Case& c, const std::string& name) {
     EXPECT_EQ(v.exit_code, 0) << v.output;
 
     // Blender imports both where the solve put the joints.
-    if (test::run_command("command -v blender").exit_code != 0) {
+    if (!test::have_blender()) {
         std::printf("blender not installed: import check skipped\n");
         return;
     }
-    const int mid = clip.frame_count() / 2;
+    const std::vector<int> frames{0, clip.frame_count() / 2};
     for (const fs::path& file : {o.bvh, o.glb}) {
-        const fs::path out = fs::path(file.string() + ".blender.json");
-        const std::string cmd = "blender -b --factory-startup --python " +
-                                test::shell_quote((test::scripts_dir() / "blender_joints.py").string()) + " -- " +
-                                test::shell_quote(file.string()) + " " + test::shell_quote(out.string()) +
-                                " --frames 0," + std::to_string(mid);
-        const auto r = test::run_command(cmd);
-        ASSERT_EQ(r.exit_code, 0) << cmd << "\n" << r.output;
-        const auto report = nlohmann::json::parse(read_file(out));
-        double worst = 0;
-        int compared = 0;
-        for (const auto& fr : report["frames"]) {
-            const auto p = world_positions(clip, fr["frame"].get<int>());
-            for (int j = 0; j < clip.joint_count(); ++j) {
-                const auto& heads = fr["heads"];
-                const std::string& n = clip.skeleton.joints[j].name;
-                if (!heads.contains(n)) {
-                    ADD_FAILURE() << file << ": Blender has no bone " << n;
-                    continue;
-                }
-                const auto& h = heads[n];
-                const Eigen::Vector3d got(h[0].get<double>(), h[2].get<double>(), -h[1].get<double>());
-                worst = std::max(worst, (got - p[j]).norm());
-                ++compared;
-            }
-        }
-        EXPECT_EQ(compared, 2 * clip.joint_count()) << file;
-        EXPECT_LT(worst, 1e-3) << file;
+        const test::BlenderMatch m = test::compare_with_blender(test::blender_heads(file, frames), clip, frames);
+        EXPECT_EQ(m.compared, 2 * clip.joint_count()) << file;
+        EXPECT_LT(m.max_error_m, 1e-3) << file;
     }
 }
 
