@@ -229,6 +229,15 @@ SynthFrame SynthRenderer::render(int i, std::vector<MarkerVisibility>* left_visi
 
 Clip truth_clip(const SynthPlan& plan) { return pick_frames(plan.motion, plan.source_frames, plan.truth.rate); }
 
+double mean_marker_depth_m(const SynthPlan& plan) {
+    double sum = 0;
+    long samples = 0;
+    for (int f = 0; f < plan.truth.frame_count(); ++f)
+        for (int m = 0; m < plan.truth.marker_count(); ++m, ++samples)
+            sum += plan.rig.world_to_rig(plan.truth.at(f, m).cast<double>()).z();
+    return samples ? sum / samples : 0.0;
+}
+
 SynthSummary write_synth_take(const SynthPlan& plan, const SynthOptions& options, const SynthOutput& output,
                               const fs::path& folder) {
     const auto start = std::chrono::steady_clock::now();
@@ -249,7 +258,6 @@ SynthSummary write_synth_take(const SynthPlan& plan, const SynthOptions& options
     SynthSummary summary;
     summary.frames = renderer.frame_count();
     long seen = 0, samples = 0;
-    double depth_sum = 0;
     std::vector<MarkerVisibility> lv, rv;
     for (int i = 0; i < renderer.frame_count(); ++i) {
         const SynthFrame frame = renderer.render(i, &lv, &rv);
@@ -269,7 +277,6 @@ SynthSummary write_synth_take(const SynthPlan& plan, const SynthOptions& options
             summary.left_visible.push_back(lv[m].fraction());
             summary.right_visible.push_back(rv[m].fraction());
             if (lv[m].fraction() >= 0.9 && rv[m].fraction() >= 0.9) ++seen;
-            depth_sum += plan.rig.world_to_rig(plan.truth.at(i, m).cast<double>()).z();
         }
         if (output.progress) output.progress(i + 1, renderer.frame_count());
     }
@@ -282,7 +289,7 @@ SynthSummary write_synth_take(const SynthPlan& plan, const SynthOptions& options
     write_bvh(truth_clip(plan), folder / "truth.bvh");
     write_file_atomically(folder / "truth_visibility.csv", csv.str());
     summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    summary.mean_depth_m = samples ? depth_sum / samples : 0.0;
+    summary.mean_depth_m = mean_marker_depth_m(plan);
     summary.visible_fraction = samples ? static_cast<double>(seen) / samples : 0.0;
     return summary;
 }

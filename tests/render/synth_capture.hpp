@@ -21,6 +21,23 @@ struct SynthCapture {
     bool seen_by_both(int frame, int marker, double fraction) const {
         return left_seen[frame][marker] >= fraction && right_seen[frame][marker] >= fraction;
     }
+
+    struct Visible {
+        long visible = 0, found = 0;  // truth samples both cameras saw, and those captured
+    };
+    // Over the truth samples both cameras saw at least `fraction` of: how many were captured
+    // under their own name.
+    Visible count_visible(const MarkerSequence& truth, double fraction) const {
+        Visible v;
+        for (int f = 0; f < truth.frame_count(); ++f)
+            for (int m = 0; m < truth.marker_count(); ++m) {
+                if (!seen_by_both(f, m, fraction)) continue;
+                ++v.visible;
+                const int c = captured.find(truth.names[m]);
+                if (c >= 0 && !captured.is_missing(f, c)) ++v.found;
+            }
+        return v;
+    }
 };
 
 inline SynthCapture capture_synth_take(const render::SynthPlan& plan, const render::SynthOptions& options,

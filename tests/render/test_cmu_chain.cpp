@@ -43,16 +43,10 @@ const Outcome& outcome(const std::filesystem::path& bvh) {
         const MarkerSet set = find_marker_set("paper15");
         const test::SynthCapture capture = test::capture_synth_take(plan, options, set);
         const MarkerSequence& captured = capture.captured;
-        double depth = 0;
-        for (int f = 0; f < plan.truth.frame_count(); ++f)
-            for (int m = 0; m < plan.truth.marker_count(); ++m) {
-                depth += plan.rig.world_to_rig(plan.truth.at(f, m).cast<double>()).z();
-                if (!capture.seen_by_both(f, m, 0.95)) continue;
-                ++out.visible;
-                const int c = captured.find(plan.truth.names[m]);
-                if (c >= 0 && !captured.is_missing(f, c)) ++out.found;
-            }
-        depth /= plan.truth.frame_count() * plan.truth.marker_count();
+        const test::SynthCapture::Visible seen = capture.count_visible(plan.truth, 0.95);
+        out.visible = seen.visible;
+        out.found = seen.found;
+        const double depth = render::mean_marker_depth_m(plan);
         out.depth_resolution_mm = 1000 * render::depth_resolution_m(plan.rig.disparity_constant(), depth);
         out.markers = render::compare_markers(captured, plan.truth);
 

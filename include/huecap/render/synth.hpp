@@ -64,6 +64,10 @@ SynthPlan plan_synth(const Clip& motion, const SynthOptions& options);
 // The placed motion at the output frames and rate (what truth.bvh holds).
 Clip truth_clip(const SynthPlan& plan);
 
+// Mean depth of the truth markers along the rig's axis (metres): where the eq. 11 depth
+// resolution of the take is read.
+double mean_marker_depth_m(const SynthPlan& plan);
+
 class SynthRenderer {
 public:
     SynthRenderer(const SynthPlan& plan, const SynthOptions& options);
