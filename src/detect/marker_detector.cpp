@@ -383,13 +383,12 @@ bool MarkerDetector::measure(const cv::Mat& bgr, const Component& c, Blob& blob)
     if (clipped || roundness < options_.partial_disc_max_roundness) {
         outline_.clear();
         ray_outline(local_coverage_, w, h, Eigen::Vector2d(wx0, wy0), Eigen::Vector2d(cx, cy), kOutlineRays, outline_);
-    }
-    const DiscFit disc = outline_.empty() ? DiscFit{} : fit_visible_disc(outline_);
-    outline_.clear();
-    if (disc.ok && disc.hidden >= options_.partial_disc_min_hidden_rays) {
-        blob.centre = disc.centre;
-        blob.radius = disc.radius;
-        blob.visible_fraction = std::min(1.0, sw / (kPi * disc.radius * disc.radius));
+        const DiscFit disc = fit_visible_disc(outline_);
+        if (disc.ok && disc.hidden >= options_.partial_disc_min_hidden_rays) {
+            blob.centre = disc.centre;
+            blob.radius = disc.radius;
+            blob.visible_fraction = std::min(1.0, sw / (kPi * disc.radius * disc.radius));
+        }
     }
     blob.colour_class = c.colour_class;
     blob.area = sw;

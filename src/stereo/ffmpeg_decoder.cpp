@@ -61,12 +61,13 @@ FfmpegDecoder::~FfmpegDecoder() {
     }
 }
 
-void FfmpegDecoder::finish() {
-    if (child_ <= 0) return;
+int FfmpegDecoder::finish() {
     int status = 0;
+    if (child_ <= 0) return status;
     while (::waitpid(child_, &status, 0) < 0 && errno == EINTR) {
     }
     child_ = -1;
+    return status;
 }
 
 bool FfmpegDecoder::read(cv::Mat& bgr) {
@@ -77,12 +78,7 @@ bool FfmpegDecoder::read(cv::Mat& bgr) {
     if (got == bytes) return true;
     std::fclose(pipe_);
     pipe_ = nullptr;
-    int status = 0;
-    if (child_ > 0) {
-        while (::waitpid(child_, &status, 0) < 0 && errno == EINTR) {
-        }
-        child_ = -1;
-    }
+    const int status = finish();
     if (got != 0) throw Error(file_.string() + ": ffmpeg stopped in the middle of a frame");
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
         throw Error(file_.string() + ": ffmpeg could not decode the video (see its message above)");

@@ -26,7 +26,7 @@ public:
     bool read(cv::Mat& bgr);
 
 private:
-    void finish();
+    int finish();  // waits for ffmpeg; its wait status (0 when it was not running)
 
     std::filesystem::path file_;
     int width_, height_;
