@@ -1,12 +1,14 @@
 #pragma once
-// The capture half of the chain on a synthetic take, in memory (no video codec in between):
-// each frame drawn, detected in both views, linked, triangulated and tracked with the marker
-// set's tracker model, with how much of each truth marker each camera saw.
+// The chain on a synthetic take, in memory (no video codec in between): each frame drawn,
+// detected in both views, linked, triangulated and tracked with the marker set's tracker model,
+// with how much of each truth marker each camera saw; then solved and judged against the truth.
 #include <vector>
 
 #include "huecap/detect/marker_colours_file.hpp"
 #include "huecap/detect/marker_detector.hpp"
+#include "huecap/render/accuracy.hpp"
 #include "huecap/render/synth.hpp"
+#include "huecap/solve/solve.hpp"
 #include "huecap/track/capture_session.hpp"
 #include "huecap/track/marker_set_tracker_model.hpp"
 
@@ -62,6 +64,31 @@ inline SynthCapture capture_synth_take(const render::SynthPlan& plan, const rend
         for (const auto& v : rv) out.right_seen.back().push_back(v.fraction());
     }
     out.captured = session.result(optional_marker_names(set));
+    return out;
+}
+
+// The whole chain on paper15, judged: what the end-to-end tests assert on.
+struct SynthChain {
+    SynthCapture capture;
+    long visible = 0, found = 0;  // truth samples wholly (95 %) seen by both cameras, and those captured
+    render::MarkerAccuracy markers;
+    render::MotionAccuracy motion;
+    double depth_m = 0.0;              // mean actor depth
+    double depth_resolution_mm = 0.0;  // eq. 11 there
+};
+
+inline SynthChain run_synth_chain(const render::SynthPlan& plan, const render::SynthOptions& options) {
+    SynthChain out;
+    const MarkerSet set = find_marker_set("paper15");
+    out.capture = capture_synth_take(plan, options, set);
+    const SynthCapture::Visible seen = out.capture.count_visible(plan.truth, 0.95);
+    out.visible = seen.visible;
+    out.found = seen.found;
+    out.depth_m = render::mean_marker_depth_m(plan);
+    out.depth_resolution_mm = 1000 * render::depth_resolution_m(plan.rig.disparity_constant(), out.depth_m);
+    out.markers = render::compare_markers(out.capture.captured, plan.truth);
+    const SolveResult solved = solve_markers(out.capture.captured, set, find_skeleton_template("paper15"));
+    out.motion = render::compare_with_synth_truth(solved.clip, plan);
     return out;
 }
 

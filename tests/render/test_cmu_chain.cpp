@@ -22,50 +22,37 @@ using namespace huecap;
 
 struct Outcome {
     render::SynthPlan plan;
-    long visible = 0, found = 0;  // truth samples wholly seen by both cameras, and those captured
-    render::MarkerAccuracy markers;
-    render::MotionAccuracy motion;
+    test::SynthChain chain;
     // The same comparison for a solve that never bends (paper15 in its rest pose): how much knee
     // and elbow flexion the take has to get right.
     render::MotionAccuracy unbent;
-    double depth_resolution_mm = 0.0;
 };
 
 // Runs the chain once for all tests of this file: the first 4 s of the take at 30 frames/s.
 const Outcome& outcome(const std::filesystem::path& bvh) {
     static const Outcome result = [&] {
-        Outcome out;
+        Outcome o;
         render::SynthOptions options;
         options.max_seconds = 4.0;
         options.noise_sigma = 1.5;
-        out.plan = render::plan_synth(read_motion(bvh), options);
-        const render::SynthPlan& plan = out.plan;
-        const MarkerSet set = find_marker_set("paper15");
-        const test::SynthCapture capture = test::capture_synth_take(plan, options, set);
-        const MarkerSequence& captured = capture.captured;
-        const test::SynthCapture::Visible seen = capture.count_visible(plan.truth, 0.95);
-        out.visible = seen.visible;
-        out.found = seen.found;
-        const double depth = render::mean_marker_depth_m(plan);
-        out.depth_resolution_mm = 1000 * render::depth_resolution_m(plan.rig.disparity_constant(), depth);
-        out.markers = render::compare_markers(captured, plan.truth);
-
-        const SolveResult solved = solve_markers(captured, set, find_skeleton_template("paper15"));
-        out.motion = render::compare_with_synth_truth(solved.clip, plan);
+        o.plan = render::plan_synth(read_motion(bvh), options);
+        const render::SynthPlan& plan = o.plan;
+        o.chain = test::run_synth_chain(plan, options);
         Clip rest;
         rest.skeleton = paper15_skeleton();
         rest.resize(plan.truth.frame_count());
-        out.unbent = render::compare_with_synth_truth(rest, plan);
+        o.unbent = render::compare_with_synth_truth(rest, plan);
+        const test::SynthChain& out = o.chain;
 
         std::cout << "cmu_131_01 chain: " << plan.truth.frame_count() << " frames; " << out.found << "/" << out.visible
                   << " visible samples found, " << out.markers.mislabelled << " mislabelled of " << out.markers.samples
                   << "; marker RMS " << out.markers.rms_mm << " mm (depth resolution " << out.depth_resolution_mm
-                  << " mm at " << depth << " m); joint RMS " << out.motion.joint_rms_mm << " mm; knee RMS "
-                  << out.motion.knee_rms_deg << " deg (unbent " << out.unbent.knee_rms_deg << "), elbow RMS "
-                  << out.motion.elbow_rms_deg << " deg (unbent " << out.unbent.elbow_rms_deg << ")\n";
+                  << " mm at " << out.depth_m << " m); joint RMS " << out.motion.joint_rms_mm << " mm; knee RMS "
+                  << out.motion.knee_rms_deg << " deg (unbent " << o.unbent.knee_rms_deg << "), elbow RMS "
+                  << out.motion.elbow_rms_deg << " deg (unbent " << o.unbent.elbow_rms_deg << ")\n";
         for (std::size_t j = 0; j < out.motion.joint_names.size(); ++j)
             std::cout << "  " << out.motion.joint_names[j] << " " << out.motion.rms_mm_per_joint[j] << " mm\n";
-        return out;
+        return o;
     }();
     return result;
 }
@@ -95,7 +82,7 @@ TEST(CmuChain, MarkersSitOnTheCmuJointsOfTheirRoles) {
 // here; the demo's MP4 round trip costs more).
 TEST(CmuChain, MarkersAreFoundAndWithinTheDepthResolution) {
     HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
-    const Outcome& o = outcome(bvh);
+    const test::SynthChain& o = outcome(bvh).chain;
     EXPECT_GT(o.visible, 800);
     EXPECT_GE(o.found, o.visible * 97 / 100);
     EXPECT_LE(o.markers.mislabelled, o.markers.samples / 100);
@@ -108,13 +95,14 @@ TEST(CmuChain, MarkersAreFoundAndWithinTheDepthResolution) {
 TEST(CmuChain, SolvedPaper15FollowsTheCmuJoints) {
     HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
     const Outcome& o = outcome(bvh);
-    EXPECT_EQ(o.motion.joint_names.size(), 16u);
-    EXPECT_EQ(o.motion.frames, 121);
-    EXPECT_LT(o.motion.joint_rms_mm, 50.0);
-    for (std::size_t j = 0; j < o.motion.joint_names.size(); ++j)
-        EXPECT_LT(o.motion.rms_mm_per_joint[j], 100.0) << o.motion.joint_names[j];
-    EXPECT_LT(o.motion.knee_rms_deg, 0.2 * o.unbent.knee_rms_deg);
-    EXPECT_LT(o.motion.elbow_rms_deg, 0.2 * o.unbent.elbow_rms_deg);
+    const render::MotionAccuracy& motion = o.chain.motion;
+    EXPECT_EQ(motion.joint_names.size(), 16u);
+    EXPECT_EQ(motion.frames, 121);
+    EXPECT_LT(motion.joint_rms_mm, 50.0);
+    for (std::size_t j = 0; j < motion.joint_names.size(); ++j)
+        EXPECT_LT(motion.rms_mm_per_joint[j], 100.0) << motion.joint_names[j];
+    EXPECT_LT(motion.knee_rms_deg, 0.2 * o.unbent.knee_rms_deg);
+    EXPECT_LT(motion.elbow_rms_deg, 0.2 * o.unbent.elbow_rms_deg);
 }
 
 }  // namespace
