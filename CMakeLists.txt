@@ -66,9 +66,11 @@ if(HUECAP_BUILD_RENDER)
   list(APPEND HUECAP_CLI_LIBS huecap_render)
 endif()
 
-# Data shipped with the project (skeleton templates, marker sets) is found next to the source
-# tree at run time; HUECAP_SKELETONS overrides it.
-add_compile_definitions(HUECAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Data shipped with the project (skeleton templates, marker sets) is found by one function,
+# huecap::skeletons_dir() (src/core/data_folder.cpp): $HUECAP_SKELETONS, the install prefix's
+# share/huecap, else the source tree, whose path only that file is compiled with.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/data_folder.cpp PROPERTIES
+  COMPILE_DEFINITIONS HUECAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 file(GLOB HUECAP_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(huecap ${HUECAP_CLI_SOURCES})

@@ -1,4 +1,5 @@
 #include "huecap/detect/marker_colours_file.hpp"
+#include "huecap/data_folder.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -101,8 +102,7 @@ MarkerColourSet load_marker_colours(const std::filesystem::path& file) {
 }
 
 std::filesystem::path default_marker_colours_path() {
-    if (const char* dir = std::getenv("HUECAP_SKELETONS"); dir && *dir) return std::filesystem::path(dir) / "marker_colours.json";
-    return std::filesystem::path(HUECAP_SOURCE_DIR) / "skeletons" / "marker_colours.json";
+    return skeletons_dir() / "marker_colours.json";
 }
 
 MarkerColourSet default_marker_colours() { return load_marker_colours(default_marker_colours_path()); }

@@ -1,4 +1,5 @@
 #include "huecap/import/name_map.hpp"
+#include "huecap/data_folder.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -86,12 +87,7 @@ NameMap parse_name_map(const std::string& text, const std::string& origin) {
 NameMap read_name_map(const fs::path& path) { return parse_name_map(read_file(path), path.string()); }
 
 fs::path name_maps_dir() {
-    if (const char* env = std::getenv("HUECAP_SKELETONS"); env && *env) return fs::path(env) / "maps";
-#ifdef HUECAP_SOURCE_DIR
-    return fs::path(HUECAP_SOURCE_DIR) / "skeletons" / "maps";
-#else
-    return fs::path("skeletons") / "maps";
-#endif
+    return skeletons_dir() / "maps";
 }
 
 std::vector<NameMap> builtin_name_maps() {

@@ -160,11 +160,6 @@ MarkerSet load_marker_set(const fs::path& file) {
     return parse_marker_set(read_file(file), file.string());
 }
 
-fs::path skeletons_dir() {
-    if (const char* env = std::getenv("HUECAP_SKELETONS"); env && *env) return fs::path(env);
-    return fs::path(HUECAP_SOURCE_DIR) / "skeletons";
-}
-
 static std::vector<std::string> shipped(const std::string& suffix, bool exclude_skeletons) {
     std::vector<std::string> out;
     std::error_code ec;

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include "huecap/data_folder.hpp"
+
 namespace huecap {
 
 struct MarkerDefinition {
@@ -74,9 +76,6 @@ MarkerSet find_marker_set(const std::string& name_or_path);
 // Names of the marker sets shipped in skeletons_dir().
 std::vector<std::string> shipped_marker_sets();
 
-// Where the shipped templates and marker sets are: $HUECAP_SKELETONS, else the source tree's
-// skeletons/ folder.
-std::filesystem::path skeletons_dir();
 
 // Labels as capture software writes them: "Male:LKNE" -> "LKNE" (subject prefix removed).
 std::string strip_subject_prefix(const std::string& label);
