@@ -54,13 +54,15 @@ huecap_library(huecap_io        src/io      huecap_core)
 huecap_library(huecap_colour    src/colour  huecap_core)
 huecap_library(huecap_detect    src/detect  huecap_colour nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 huecap_library(huecap_stereo    src/stereo  huecap_core nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-huecap_library(huecap_track     src/track   huecap_stereo huecap_detect huecap_solve)
+huecap_library(huecap_track     src/track   huecap_stereo huecap_detect)
 huecap_library(huecap_solve     src/solve   huecap_io nlohmann_json::nlohmann_json)
+# The capture chain (frame sources -> detect -> link -> track) and marker sets as tracker models.
+huecap_library(huecap_capture   src/capture huecap_track huecap_solve)
 # TinyGLTF before assimp: assimp pulls in libdraco, which carries another copy of tinygltf.
 huecap_library(huecap_exporters exporters   huecap_io TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 huecap_library(huecap_import    src/import  huecap_exporters assimp::assimp)
 set(HUECAP_CLI_LIBS huecap_core huecap_io huecap_colour huecap_detect huecap_stereo huecap_track
-    huecap_solve huecap_exporters huecap_import)
+    huecap_solve huecap_capture huecap_exporters huecap_import)
 if(HUECAP_BUILD_RENDER)
   huecap_library(huecap_render  render      huecap_solve huecap_exporters huecap_detect huecap_stereo glm::glm PkgConfig::OSMESA ${OpenCV_LIBS})
   list(APPEND HUECAP_CLI_LIBS huecap_render)

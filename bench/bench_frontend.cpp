@@ -18,6 +18,7 @@
 
 #include <time.h>
 
+#include "huecap/capture/stereo_capture.hpp"
 #include "huecap/detect/class_runs.hpp"
 #include "huecap/detect/marker_detector.hpp"
 #include "huecap/detect/synthetic_markers.hpp"
@@ -313,6 +314,13 @@ void run_resolution(const char* label, const StereoRig& rig, const MarkerColourS
         });
     };
     const Rate whole_1 = rate_threads(1, ours_worker), whole_n = rate_threads(threads, ours_worker);
+    // The capture layer (what huecap capture runs per frame: detect both views, link,
+    // triangulate, size test, track) on frame 1 held still, tracking the markers it links there.
+    TrackerModel still_model;
+    for (const StereoLink& l : link_blobs(rig, left_blobs[0], right_blobs[0]))
+        still_model.markers.push_back({"m" + std::to_string(still_model.markers.size()), l.colour_class, l.point.world});
+    StereoCapture layer(rig, still_model, lut);
+    const Rate layer_1 = rate([&](long) { layer.add_frame(frames[0].left, frames[0].right); });
     const Rate base_1 = rate_threads(1, baseline_worker), base_n = rate_threads(threads, baseline_worker);
 
     std::printf("  per image, one thread (rate per CPU second; wall-clock on this shared machine in brackets):\n");
@@ -334,6 +342,8 @@ void run_resolution(const char* label, const StereoRig& rig, const MarkerColourS
     std::printf("    whole frame (detect left and right, link, triangulate), stereo pairs per second:\n");
     std::printf("      huecap           1 thread %7.0f [%6.0f]   %u threads %7.0f [%6.0f]\n", whole_1.cpu, whole_1.wall,
                 threads, whole_n.cpu, whole_n.wall);
+    std::printf("      capture layer    1 thread %7.0f [%6.0f]   (+ size test and tracking, frame 1 held still: %.1f of %zu markers labelled)\n",
+                layer_1.cpu, layer_1.wall, layer.stats().markers_per_frame(), still_model.markers.size());
     std::printf("      OpenCV baseline  1 thread %7.0f [%6.0f]   %u threads %7.0f [%6.0f]   huecap %.1fx / %.1fx\n",
                 base_1.cpu, base_1.wall, threads, base_n.cpu, base_n.wall, whole_1.cpu / base_1.cpu,
                 whole_n.cpu / base_n.cpu);

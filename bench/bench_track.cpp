@@ -1,12 +1,12 @@
-// Tracking throughput: frames per second of the tracker alone and of the whole blob-level
-// front end (link table, triangulation, size test, tracking) on a synthetic walk of 16 markers
+// Tracking throughput: frames per second of the tracker alone and of the capture layer fed
+// blobs (link table, triangulation, size test, tracking) on a synthetic walk of 16 markers
 // seen through the paper's rig, with one false point a frame. Prints figures; not a test.
 #include <chrono>
 #include <cstdio>
 #include <random>
 
 #include "../tests/track/synthetic_walk.hpp"
-#include "huecap/track/capture_session.hpp"
+#include "huecap/capture/stereo_capture.hpp"
 #include "huecap/track/marker_tracker.hpp"
 
 using namespace huecap;
@@ -63,9 +63,9 @@ int main() {
             for (int q : f.point_of_marker) labelled += q >= 0;
         }
     });
-    CaptureSession session(rig, test::walk_tracker_model(), {});
+    StereoCapture capture(rig, test::walk_tracker_model(), nullptr);  // fed blobs: no class table
     const double session_fps = per_second(frames, [&] {
-        for (int f = 0; f < frames; ++f) session.add_frame(left[static_cast<std::size_t>(f)], right[static_cast<std::size_t>(f)]);
+        for (int f = 0; f < frames; ++f) capture.add_blobs(left[static_cast<std::size_t>(f)], right[static_cast<std::size_t>(f)]);
     });
     std::vector<FramePoint> one = points[0];
     const double start_fps = per_second(200, [&] {
@@ -74,7 +74,7 @@ int main() {
     std::printf("tracker, 16 markers + 1 false point: %.0f frames/s (%.1f markers labelled per frame)\n", track_fps,
                 double(labelled) / frames);
     std::printf("blobs -> link table -> triangulation -> tracking: %.0f stereo frames/s (%.1f markers per frame)\n",
-                session_fps, session.stats().markers_per_frame());
+                session_fps, capture.stats().markers_per_frame());
     std::printf("start-up alignment (24 yaws x 8 rounds): %.0f per second\n", start_fps);
     return 0;
 }

@@ -15,12 +15,13 @@ huecap_tests(exporters huecap_exporters huecap_io TinyGLTF::TinyGLTF assimp::ass
 huecap_tests(colour    huecap_colour)
 huecap_tests(detect    huecap_detect huecap_stereo)
 huecap_tests(stereo    huecap_stereo huecap_detect)
-huecap_tests(track     huecap_track huecap_solve)
+huecap_tests(track     huecap_track)
+huecap_tests(capture   huecap_capture)
 huecap_tests(solve     huecap_solve huecap_exporters)
 huecap_tests(import    huecap_import)
 huecap_tests(cli       huecap_io huecap_exporters)
 if(HUECAP_BUILD_RENDER)
-  huecap_tests(render  huecap_render huecap_track huecap_import)
+  huecap_tests(render  huecap_render huecap_capture huecap_import)
 endif()
 
 # The CLI tests (and the import tests' `huecap convert` checks) run the huecap executable.

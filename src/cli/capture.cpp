@@ -1,29 +1,18 @@
 // huecap capture: two camera views of a colour-marker take -> a labelled marker file.
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "commands.hpp"
-#include "huecap/detect/debug_images.hpp"
+#include "huecap/capture/debug_frames.hpp"
+#include "huecap/capture/stereo_capture.hpp"
 #include "huecap/detect/marker_colours_file.hpp"
-#include "huecap/detect/marker_detector.hpp"
 #include "huecap/error.hpp"
 #include "huecap/exporters/marker_writers.hpp"
 #include "huecap/io/read.hpp"
-#include "huecap/solve/marker_set.hpp"
-#include "huecap/stereo/frame_source.hpp"
-#include "huecap/stereo/rig.hpp"
-#include "huecap/track/capture_session.hpp"
-#include "huecap/track/marker_set_tracker_model.hpp"
 
 namespace huecap::cli {
-
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -68,35 +57,18 @@ private:
     std::chrono::steady_clock::time_point start_, last_{};
 };
 
-// Labelled markers drawn over the left view: what the tracker decided, next to what the
-// detector saw.
-void write_label_image(const fs::path& dir, const std::string& stem, const cv::Mat& left, const StereoRig& rig,
-                       const MarkerSequence& seq, int frame, const MarkerColourSet& colours, const TrackerModel& model) {
-    cv::Mat out = left.clone();
-    for (int m = 0; m < seq.marker_count(); ++m) {
-        if (seq.is_missing(frame, m)) continue;
-        const StereoProjection p = project(rig, seq.at(frame, m).cast<double>());
-        if (!p.in_left_image) continue;
-        const auto& rgb = colours.classes[static_cast<std::size_t>(model.markers[static_cast<std::size_t>(m)].colour_class)].display_srgb;
-        const cv::Scalar colour(rgb[2], rgb[1], rgb[0]);
-        const cv::Point at(static_cast<int>(std::lround(p.left.x())), static_cast<int>(std::lround(p.left.y())));
-        cv::circle(out, at, 6, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-        cv::putText(out, seq.names[static_cast<std::size_t>(m)], at + cv::Point(8, -4), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                    cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
-        cv::putText(out, seq.names[static_cast<std::size_t>(m)], at + cv::Point(8, -4), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                    colour, 1, cv::LINE_AA);
-    }
-    const fs::path file = dir / (stem + "_labels.png");
-    if (!cv::imwrite(file.string(), out)) throw Error("cannot write " + file.string());
-}
-
-int longest_gap(const MarkerSequence& seq, int m) {
-    int longest = 0, run = 0;
-    for (int f = 0; f < seq.frame_count(); ++f) {
-        run = seq.is_missing(f, m) ? run + 1 : 0;
-        longest = std::max(longest, run);
-    }
-    return longest;
+void print_summary(const CaptureResult& r, double rate) {
+    const CaptureStats& st = r.stats;
+    std::printf("frames: %d at %.3g frames/s\n", st.frames, rate);
+    std::printf("blobs per frame: left %.1f, right %.1f; 3-D points per frame %.1f (%.2f per frame dropped as merged or half hidden)\n",
+                double(st.left_blobs) / st.frames, double(st.right_blobs) / st.frames, double(st.points) / st.frames,
+                double(st.rejected_size) / st.frames);
+    std::printf("markers found per frame: %.1f of %d\n", st.markers_per_frame(), r.markers.marker_count());
+    std::printf("mean row mismatch: %.3f px; mean depth resolution (eq. 11): %.0f mm\n", st.mean_row_mismatch_px(),
+                1000 * st.mean_depth_resolution_m());
+    std::printf("%-14s %8s %6s %12s\n", "marker", "found", "gaps", "longest gap");
+    for (const MarkerCaptureReport& m : r.report)
+        std::printf("%-14s %7.1f%% %6d %12d\n", m.name.c_str(), 100.0 * m.found_fraction(), m.gaps, m.longest_gap);
 }
 
 void run(const CaptureArgs& a) {
@@ -107,99 +79,40 @@ void run(const CaptureArgs& a) {
     const StereoRig rig = load_rig(a.rig);
     const MarkerSet set = find_marker_set(a.markerset);
     const MarkerColourSet colours = a.colours.empty() ? default_marker_colours() : load_marker_colours(a.colours);
-    const std::vector<std::string> optional_markers = optional_marker_names(set);
-    const TrackerModel model = tracker_model_from_marker_set(set, colours);
-    CaptureOptions options;
-    if (a.link == "paper") options.link.method = LinkMethod::paper_greedy;
+    StereoCaptureOptions options;
+    if (a.link == "paper") options.session.link.method = LinkMethod::paper_greedy;
     else if (a.link != "optimal") throw Error("--link '" + a.link + "': expected optimal or paper");
-    options.link.row_tolerance_px = a.row_tolerance_px;
-    options.max_size_ratio = a.max_size_ratio;
-    options.min_size_ratio = a.min_size_ratio;
-    DetectorOptions detector_options;
-    detector_options.centres = centre_method_by_name(a.centres);
+    options.session.link.row_tolerance_px = a.row_tolerance_px;
+    options.session.max_size_ratio = a.max_size_ratio;
+    options.session.min_size_ratio = a.min_size_ratio;
+    options.detector.centres = centre_method_by_name(a.centres);
 
     auto left = open_frame_source(a.left);
     auto right = open_frame_source(a.right);
-    double rate = a.rate > 0 ? a.rate : left->fps();
+    double rate = take_frame_rate(a.rate, *left);
     if (!(rate > 0)) {
         rate = 30.0;
         if (!a.quiet) std::fprintf(stderr, "no frame rate in the input: assuming 30 frames/s (set --rate)\n");
     }
-    options.tracker.rate = rate;
-    if (!a.debug_dir.empty()) {
-        std::error_code ec;
-        fs::create_directories(a.debug_dir, ec);
-        if (ec) throw Error("cannot create " + a.debug_dir + ": " + ec.message());
-    }
+    options.session.tracker.rate = rate;
+    std::unique_ptr<DebugFrameWriter> debug;
+    if (!a.debug_dir.empty()) debug = std::make_unique<DebugFrameWriter>(a.debug_dir, a.debug_count);
     if (!a.quiet) std::fprintf(stderr, "building the colour classifier (%zu classes)\n", colours.classes.size());
-    MarkerDetector detector(colours, detector_options);
-    CaptureSession session(rig, model, options);
+    StereoCapture capture(rig, set, colours, options);
 
-    int total = std::min(left->frame_count(), right->frame_count());
-    if (left->frame_count() < 0 || right->frame_count() < 0) total = std::max(left->frame_count(), right->frame_count());
-    if (a.max_frames > 0) total = total > 0 ? std::min(total, a.max_frames) : a.max_frames;
-    ProgressBar progress(total, a.quiet);
-    cv::Mat l, r;
-    std::vector<Blob> left_blobs, right_blobs;
-    int frame = 0, debug_written = 0, trouble_written = 0;
-    bool left_ended = false, right_ended = false;
-    while (a.max_frames <= 0 || frame < a.max_frames) {
-        left_ended = !left->read(l);
-        right_ended = !right->read(r);
-        if (left_ended || right_ended) break;
-        if (l.cols != rig.width() || l.rows != rig.height() || r.size() != l.size())
-            throw Error("frame " + std::to_string(frame + 1) + ": left " + left->last_frame_name() + " is " +
-                        std::to_string(l.cols) + "x" + std::to_string(l.rows) + ", right " + right->last_frame_name() +
-                        " is " + std::to_string(r.cols) + "x" + std::to_string(r.rows) + ", but the rig is " +
-                        std::to_string(rig.width()) + "x" + std::to_string(rig.height()));
-        detector.detect(l, left_blobs);
-        detector.detect(r, right_blobs);
-        const TrackedFrame& tracked = session.add_frame(left_blobs, right_blobs);
-        if (!a.debug_dir.empty()) {
-            // The first few frames, and a few where markers went missing.
-            const long found = std::count_if(tracked.point_of_marker.begin(), tracked.point_of_marker.end(),
-                                             [](int p) { return p >= 0; });
-            const bool trouble = found < static_cast<long>(model.markers.size() - optional_markers.size());
-            if (debug_written < a.debug_count || (trouble && trouble_written < a.debug_count)) {
-                char stem[32];
-                std::snprintf(stem, sizeof stem, "frame%05d", frame + 1);
-                write_detection_debug_images(a.debug_dir, std::string(stem) + "_left", l, left_blobs, detector);
-                write_detection_debug_images(a.debug_dir, std::string(stem) + "_right", r, right_blobs, detector);
-                write_label_image(a.debug_dir, stem, l, rig, session.sequence(), frame, colours, model);
-                if (debug_written < a.debug_count) ++debug_written;
-                else ++trouble_written;
-            }
-        }
-        ++frame;
-        progress.update(frame);
-    }
+    ProgressBar progress(expected_frame_count(*left, *right, a.max_frames), a.quiet);
+    const CaptureResult result = capture_take(*left, *right, capture, [&](const CaptureFrameView& frame) {
+        if (debug) (*debug)(frame);
+        progress.update(frame.index + 1);
+    }, a.max_frames);
     progress.finish();
-    if (frame == 0) throw Error("no frames read from " + a.left + " and " + a.right);
-    if (!a.quiet && (left_ended != right_ended))
-        std::fprintf(stderr, "note: the %s view has more frames; the extra ones were ignored\n", left_ended ? "right" : "left");
+    if (!a.quiet && !result.longer_view.empty())
+        std::fprintf(stderr, "note: the %s view has more frames; the extra ones were ignored\n", result.longer_view.c_str());
 
-    const MarkerSequence seq = session.result(optional_markers);
-    write_markers(seq, a.output);
-
-    const CaptureStats& st = session.stats();
-    std::printf("frames: %d at %.3g frames/s\n", st.frames, rate);
-    std::printf("blobs per frame: left %.1f, right %.1f; 3-D points per frame %.1f (%.2f per frame dropped as merged or half hidden)\n",
-                double(st.left_blobs) / st.frames, double(st.right_blobs) / st.frames, double(st.points) / st.frames,
-                double(st.rejected_size) / st.frames);
-    std::printf("markers found per frame: %.1f of %d\n", st.markers_per_frame(), seq.marker_count());
-    std::printf("mean row mismatch: %.3f px; mean depth resolution (eq. 11): %.0f mm\n", st.mean_row_mismatch_px(),
-                1000 * st.mean_depth_resolution_m());
-    std::printf("%-14s %8s %6s %12s\n", "marker", "found", "gaps", "longest gap");
-    for (int m = 0; m < seq.marker_count(); ++m) {
-        int missing = 0;
-        for (int f = 0; f < seq.frame_count(); ++f) missing += seq.is_missing(f, m) ? 1 : 0;
-        int gaps = 0;
-        for (int f = 0; f < seq.frame_count(); ++f)
-            if (seq.is_missing(f, m) && (f == 0 || !seq.is_missing(f - 1, m))) ++gaps;
-        std::printf("%-14s %7.1f%% %6d %12d\n", seq.names[static_cast<std::size_t>(m)].c_str(),
-                    100.0 * (seq.frame_count() - missing) / seq.frame_count(), gaps, longest_gap(seq, m));
-    }
-    std::printf("wrote %s (%d markers, %d frames)\n", a.output.c_str(), seq.marker_count(), seq.frame_count());
+    write_markers(result.markers, a.output);
+    print_summary(result, rate);
+    std::printf("wrote %s (%d markers, %d frames)\n", a.output.c_str(), result.markers.marker_count(),
+                result.markers.frame_count());
 }
 
 }  // namespace

@@ -9,8 +9,8 @@
 #include <opencv2/core.hpp>
 
 #include "commands.hpp"
+#include "huecap/capture/stereo_capture.hpp"
 #include "huecap/detect/marker_colours_file.hpp"
-#include "huecap/detect/marker_detector.hpp"
 #include "huecap/error.hpp"
 #include "huecap/exporters/bvh_writer.hpp"
 #include "huecap/exporters/gltf_writer.hpp"
@@ -22,9 +22,6 @@
 #include "huecap/render/synth.hpp"
 #include "huecap/render/take_render.hpp"
 #include "huecap/solve/solve.hpp"
-#include "huecap/stereo/frame_source.hpp"
-#include "huecap/track/capture_session.hpp"
-#include "huecap/track/marker_set_tracker_model.hpp"
 
 namespace huecap::cli {
 
@@ -67,27 +64,21 @@ void run(const DemoArgs& a) {
     const StereoRig rig = load_rig(take_dir / "rig.json");
     const MarkerSet set = find_marker_set("paper15");
     const MarkerColourSet colours = default_marker_colours();
-    const std::vector<std::string> optional_markers = optional_marker_names(set);
-    CaptureOptions capture_options;
-    capture_options.tracker.rate = plan.truth.rate;
-    CaptureSession session(rig, tracker_model_from_marker_set(set, colours), capture_options);
-    MarkerDetector detector(colours);
+    StereoCaptureOptions capture_options;
+    capture_options.session.tracker.rate = plan.truth.rate;
+    StereoCapture capture(rig, set, colours, capture_options);
     auto left = open_frame_source((take_dir / "left.mp4").string());
     auto right = open_frame_source((take_dir / "right.mp4").string());
-    cv::Mat l, r;
-    std::vector<Blob> lb, rb;
     std::vector<cv::Mat> sheet_views;
     const int n = plan.truth.frame_count();
     const std::vector<int> sheet_frames{0, n / 4, n / 2, 3 * n / 4};
-    for (int f = 0; left->read(l) && right->read(r); ++f) {
-        detector.detect(l, lb);
-        detector.detect(r, rb);
-        session.add_frame(lb, rb);
-        if (std::find(sheet_frames.begin(), sheet_frames.end(), f) != sheet_frames.end()) sheet_views.push_back(l.clone());
-        std::fprintf(stderr, "\rdemo: capture %d/%d frames", f + 1, n);
-    }
+    const CaptureResult result = capture_take(*left, *right, capture, [&](const CaptureFrameView& frame) {
+        if (std::find(sheet_frames.begin(), sheet_frames.end(), frame.index) != sheet_frames.end())
+            sheet_views.push_back(frame.left.clone());
+        std::fprintf(stderr, "\rdemo: capture %d/%d frames", frame.index + 1, n);
+    });
     std::fprintf(stderr, "\n");
-    const MarkerSequence captured = session.result(optional_markers);
+    const MarkerSequence& captured = result.markers;
     write_markers(captured, take_dir / "markers.trc");
     times.emplace_back("capture (decode, detect, link, track)", since(t));
 

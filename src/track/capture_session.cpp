@@ -16,7 +16,8 @@ CaptureSession::CaptureSession(StereoRig rig, TrackerModel model, CaptureOptions
     sequence_.source_up_axis = "Y";
     stats_.missing.assign(m.markers.size(), 0);
     stats_.gaps.assign(m.markers.size(), 0);
-    was_missing_.assign(m.markers.size(), 0);
+    stats_.longest_gap.assign(m.markers.size(), 0);
+    missing_run_.assign(m.markers.size(), 0);
 }
 
 const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, const std::vector<Blob>& right) {
@@ -84,11 +85,12 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, con
         const bool missing = frame_.point_of_marker[m] < 0;
         if (missing) {
             ++stats_.missing[m];
-            if (!was_missing_[m]) ++stats_.gaps[m];
+            if (missing_run_[m] == 0) ++stats_.gaps[m];
+            stats_.longest_gap[m] = std::max(stats_.longest_gap[m], ++missing_run_[m]);
         } else {
             ++stats_.labelled;
+            missing_run_[m] = 0;
         }
-        was_missing_[m] = missing;
     }
     return frame_;
 }

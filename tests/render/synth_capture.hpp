@@ -4,13 +4,11 @@
 // with how much of each truth marker each camera saw; then solved and judged against the truth.
 #include <vector>
 
+#include "huecap/capture/stereo_capture.hpp"
 #include "huecap/detect/marker_colours_file.hpp"
-#include "huecap/detect/marker_detector.hpp"
 #include "huecap/render/accuracy.hpp"
 #include "huecap/render/synth.hpp"
 #include "huecap/solve/solve.hpp"
-#include "huecap/track/capture_session.hpp"
-#include "huecap/track/marker_set_tracker_model.hpp"
 
 namespace huecap::test {
 
@@ -45,25 +43,20 @@ struct SynthCapture {
 inline SynthCapture capture_synth_take(const render::SynthPlan& plan, const render::SynthOptions& options,
                                        const MarkerSet& set) {
     render::SynthRenderer synth(plan, options);
-    const MarkerColourSet colours = default_marker_colours();
-    CaptureOptions capture_options;
-    capture_options.tracker.rate = plan.truth.rate;
-    CaptureSession session(plan.rig, tracker_model_from_marker_set(set, colours), capture_options);
-    MarkerDetector detector(colours);
+    StereoCaptureOptions capture_options;
+    capture_options.session.tracker.rate = plan.truth.rate;
+    StereoCapture capture(plan.rig, set, default_marker_colours(), capture_options);
     SynthCapture out;
-    std::vector<Blob> lb, rb;
     std::vector<render::MarkerVisibility> lv, rv;
     for (int i = 0; i < synth.frame_count(); ++i) {
         const render::SynthFrame frame = synth.render(i, &lv, &rv);
-        detector.detect(frame.left, lb);
-        detector.detect(frame.right, rb);
-        session.add_frame(lb, rb);
+        capture.add_frame(frame.left, frame.right);
         out.left_seen.emplace_back();
         out.right_seen.emplace_back();
         for (const auto& v : lv) out.left_seen.back().push_back(v.fraction());
         for (const auto& v : rv) out.right_seen.back().push_back(v.fraction());
     }
-    out.captured = session.result(optional_marker_names(set));
+    out.captured = capture.result().markers;
     return out;
 }
 

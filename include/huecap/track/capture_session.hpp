@@ -1,8 +1,8 @@
 #pragma once
 // One take through the stereo front end, frame by frame: left and right blobs -> link table ->
 // triangulated points -> labelled markers, with the figures a user needs to judge the take.
-// Image reading and detection stay outside (the capture command does them), so this runs on
-// blobs from any detector or from a test.
+// Image reading and detection stay outside (the capture layer, capture/stereo_capture.hpp,
+// does them), so this runs on blobs from any detector or from a test.
 #include <vector>
 
 #include "huecap/detect/blob.hpp"
@@ -37,6 +37,7 @@ struct CaptureStats {
     double depth_resolution_m = 0.0;       // eq. 11, summed over links
     std::vector<int> missing;  // per marker: frames without a sample
     std::vector<int> gaps;     // per marker: runs of missing frames (leading and trailing included)
+    std::vector<int> longest_gap;  // per marker: frames in its longest run of missing frames
 
     double mean_row_mismatch_px() const { return points > 0 ? abs_row_mismatch_px / points : 0.0; }
     double mean_depth_resolution_m() const { return points > 0 ? depth_resolution_m / points : 0.0; }
@@ -56,6 +57,7 @@ public:
     const std::vector<StereoLink>& last_links() const { return links_; }
     const TrackedFrame& last_frame() const { return frame_; }
     const CaptureStats& stats() const { return stats_; }
+    const TrackerModel& model() const { return tracker_.model(); }
     const MarkerSequence& sequence() const { return sequence_; }
     // The take so far; markers in `drop_if_never_seen` (by name) that never got a sample are
     // left out (optional markers the actor did not wear).
@@ -69,7 +71,7 @@ private:
     CaptureStats stats_;
     std::vector<StereoLink> links_;
     TrackedFrame frame_;
-    std::vector<char> was_missing_;
+    std::vector<int> missing_run_;  // per marker: frames missing since last seen
 };
 
 }  // namespace huecap

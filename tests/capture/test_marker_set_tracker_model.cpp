@@ -4,7 +4,7 @@
 
 #include "huecap/error.hpp"
 #include "huecap/solve/skeleton_template.hpp"
-#include "huecap/track/marker_set_tracker_model.hpp"
+#include "huecap/capture/marker_set_tracker_model.hpp"
 
 namespace {
 

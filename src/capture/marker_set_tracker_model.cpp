@@ -1,4 +1,4 @@
-#include "huecap/track/marker_set_tracker_model.hpp"
+#include "huecap/capture/marker_set_tracker_model.hpp"
 
 #include "huecap/error.hpp"
 #include "huecap/solve/skeleton_template.hpp"
