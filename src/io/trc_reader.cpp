@@ -63,6 +63,36 @@ TrcHeader parse_header(const std::vector<std::string_view>& keys,
     return h;
 }
 
+// A frame number: an integer, or a number with nothing after the point ("12.0", as some
+// spreadsheets write them).
+bool parse_frame_number(std::string_view cell, long& frame) {
+    if (parse_long(cell, frame)) return frame >= INT_MIN && frame <= INT_MAX;
+    double v;
+    if (!parse_double(cell, v) || v != std::floor(v) || !(std::fabs(v) <= INT_MAX)) return false;
+    frame = static_cast<long>(v);
+    return true;
+}
+
+// How many markers the data rows hold values for: (last column with a value - Frame#, Time) / 3,
+// rounded up, over every row from `first_row` on. Reads ahead on a copy of the cursor.
+long data_marker_count(LineCursor lines, std::string_view first_row) {
+    std::vector<std::string_view> cells;
+    std::size_t last = 0;  // 1 + index of the last column holding a value
+    auto scan = [&](std::string_view row) {
+        split_tabs_or_spaces(row, cells);
+        for (std::size_t c = cells.size(); c > last; --c)
+            if (!cells[c - 1].empty()) {
+                last = c;
+                break;
+            }
+    };
+    if (!first_row.empty()) scan(first_row);
+    std::string_view line;
+    while (lines.next(line))
+        if (!is_blank(line)) scan(line);
+    return last > 2 ? static_cast<long>((last - 2 + 2) / 3) : 0;
+}
+
 bool next_line(LineCursor& lines, std::string_view& line, const std::string& file, const char* expected) {
     if (!lines.next(line))
         throw ParseError(file, at_line(lines.line_number() + 1), std::string("file ends; expected ") + expected);
@@ -83,14 +113,16 @@ MarkerSequence parse_trc(std::string_view text, const std::string& file,
         throw ParseError(file, at_line(1),
                          "expected a TRC file starting with 'PathFileType', found " + excerpt(trim(line)));
 
+    // The two header lines split on any run of whitespace: writers pad the values with spaces
+    // and separate them by one tab or several, so empty cells there mean nothing.
     next_line(lines, line, file, "the header keys (DataRate CameraRate NumFrames NumMarkers Units ...)");
-    split_tabs_or_spaces(line, keys);
+    split_whitespace(line, keys);
     if (std::none_of(keys.begin(), keys.end(), [](std::string_view k) { return equals_nocase(k, "Units"); }))
         throw ParseError(file, at_line(2),
                          "expected the header keys (DataRate CameraRate NumFrames NumMarkers Units ...), found " +
                              excerpt(trim(line)));
     next_line(lines, line, file, "the header values");
-    split_tabs_or_spaces(line, cells);
+    split_whitespace(line, cells);
     const TrcHeader header = parse_header(keys, cells, file, 3);
 
     const std::string_view unit_name = canonical_unit_name(header.units);
@@ -135,6 +167,17 @@ MarkerSequence parse_trc(std::string_view text, const std::string& file,
         first_data_line = lines.line_number();
         break;
     }
+    // Markers the data rows hold values for: a names line shorter than the data (an EVaRT export
+    // names 33 markers, says NumMarkers 66 and fills columns for 66) loses no data.
+    const long data_markers = data_marker_count(lines, first_data);
+    if (data_markers > static_cast<long>(names.size())) {
+        note(warnings, file,
+             "the rows hold values for " + std::to_string(data_markers) + " markers but line " +
+                 std::to_string(names_line) + " names " + std::to_string(names.size()) +
+                 "; the unnamed ones are called unnamed_<n>");
+        for (long m = static_cast<long>(names.size()); m < data_markers; ++m)
+            names.push_back("unnamed_" + std::to_string(m + 1));
+    }
     if (names.empty())
         throw ParseError(file, at_line(names_line), "expected at least one marker name after 'Frame#' and 'Time'");
     make_names_unique(names, [&](const std::string& text) { note(warnings, file, text); });
@@ -142,8 +185,8 @@ MarkerSequence parse_trc(std::string_view text, const std::string& file,
     const int markers = static_cast<int>(names.size());
     if (header.num_markers && *header.num_markers != markers)
         note(warnings, file,
-             "header says NumMarkers " + std::to_string(*header.num_markers) + " but the names line lists " +
-                 std::to_string(markers) + " markers; using the " + std::to_string(markers) + " names");
+             "header says NumMarkers " + std::to_string(*header.num_markers) + " but the names line and the rows hold " +
+                 std::to_string(markers) + " markers; using " + std::to_string(markers));
 
     MarkerSequence seq;
     seq.names = std::move(names);
@@ -160,21 +203,21 @@ MarkerSequence parse_trc(std::string_view text, const std::string& file,
     }
     std::vector<double> times;
     long previous_frame = 0;
-    bool gap_noted = false;
+    bool gap_noted = false, frame_blank_noted = false;
     int rows = 0;
     auto take_row = [&](std::string_view row, long line_no, bool terminated) {
         split_tabs_or_spaces(row, cells);
-        long frame_number;
-        if (!parse_long(cells[0], frame_number) || frame_number < INT_MIN || frame_number > INT_MAX)
+        long frame_number = previous_frame + 1;
+        if (cells[0].empty()) {
+            if (!frame_blank_noted)
+                note(warnings, file,
+                     "line " + std::to_string(line_no) + ": no frame number in column 1; taken as the next frame");
+            frame_blank_noted = true;
+        } else if (!parse_frame_number(cells[0], frame_number)) {
             throw ParseError(file, at_line(line_no), "expected a frame number in column 1, found " + excerpt(cells[0]));
-        if (cells.size() > columns) {
-            for (std::size_t c = columns; c < cells.size(); ++c)
-                if (!cells[c].empty())
-                    throw ParseError(file, at_line(line_no),
-                                     "expected at most " + std::to_string(columns) + " columns (Frame#, Time and " +
-                                         std::to_string(markers) + " markers x 3), found a value in column " +
-                                         std::to_string(c + 1) + ": " + excerpt(cells[c]));
-        } else if (cells.size() < columns && !terminated) {
+        }
+        // Columns beyond the markers hold no values (data_marker_count made room for all).
+        if (cells.size() < columns && !terminated) {
             throw ParseError(file, at_line(line_no),
                              "the file ends inside this row after " + std::to_string(cells.size()) + " of " +
                                  std::to_string(columns) + " columns (truncated?)");
@@ -215,13 +258,19 @@ MarkerSequence parse_trc(std::string_view text, const std::string& file,
              "header says NumFrames " + std::to_string(*header.num_frames) + " but the file holds " +
                  std::to_string(rows) + " rows; all are kept");
 
+    const std::optional<double> time_rate = rate_from_times(times);
     if (header.data_rate && *header.data_rate > 0) seq.rate = *header.data_rate;
     else if (header.camera_rate && *header.camera_rate > 0) seq.rate = *header.camera_rate;
-    else if (const auto r = rate_from_times(times)) {
+    else if (const auto r = time_rate) {
         seq.rate = *r;
         note(warnings, file, "no usable DataRate; " + std::to_string(seq.rate) + " Hz derived from the Time column");
     } else
         throw ParseError(file, at_line(3), "expected a positive DataRate (or a Time column to derive it from)");
+    // The Time column is checked, not trusted: the header's rate wins, but a disagreement is said.
+    if (time_rate && std::abs(*time_rate - seq.rate) > 0.01 * seq.rate)
+        note(warnings, file,
+             "the Time column steps at " + std::to_string(*time_rate) + " Hz but the header says " +
+                 std::to_string(seq.rate) + " Hz; using the header's rate");
     return seq;
 }
 

@@ -170,6 +170,102 @@ TEST(TrcReader, CoordinateLabelsBeyondTheNamesBecomeUnnamedMarkers) {
     EXPECT_FALSE(warnings.empty());
 }
 
+// OpenSim pipeline files pad the header values with spaces and separate them with runs of tabs;
+// every padding reads as the plain header does.
+TEST(TrcReader, HeaderValuesPaddedAndSeparatedByTabRunsMatchTheirKeys) {
+    const std::string body = "Frame#\tTime\tA\t\t\tB\t\t\n\t\tX1\tY1\tZ1\tX2\tY2\tZ2\n"
+                             "1\t0.00\t1\t2\t3\t4\t5\t6\n2\t0.01\t7\t8\t9\t10\t11\t12\n";
+    const std::vector<std::string> values = {"100.0", "100.0", "2", "2", "mm", "100.0", "1", "2"};
+    const MarkerSequence clean = parse_trc(std::string(kHeader) + "100\t100\t2\t2\tmm\t100\t1\t2\n" + body, "clean.trc");
+    int variants = 0;
+    for (int tabs = 1; tabs <= 3; ++tabs)
+        for (int spaces = 0; spaces <= 5; spaces += 1) {
+            std::string line;
+            for (std::size_t i = 0; i < values.size(); ++i)
+                line += std::string(i ? tabs : 0, '\t') + std::string(spaces + static_cast<int>(i % 3), ' ') + values[i];
+            line += std::string(tabs, '\t') + "\n";
+            std::vector<std::string> warnings;
+            const MarkerSequence seq = parse_trc(std::string(kHeader) + line + body, "padded.trc", &warnings);
+            EXPECT_TRUE(warnings.empty()) << line << warnings.front();
+            EXPECT_DOUBLE_EQ(seq.rate, 100.0) << line;
+            ASSERT_EQ(seq.frame_count(), clean.frame_count()) << line;
+            EXPECT_EQ(seq.names, clean.names);
+            EXPECT_EQ(seq.source_units, "mm");
+            for (std::size_t k = 0; k < seq.positions.size(); ++k) EXPECT_EQ(seq.positions[k], clean.positions[k]);
+            ++variants;
+        }
+    EXPECT_EQ(variants, 18);
+}
+
+// An EVaRT-style export: NumMarkers 66, a names line naming 33, CRLF, rows with a column for
+// each of the 66 (mostly blank). Every value is kept; the markers without names get names.
+TEST(TrcReader, NumMarkersBeyondTheNamesLineKeepsEveryColumnOfTheRows) {
+    const int named = 33, held = 66, frames = 4;
+    std::string text = "PathFileType\t4\t(X/Y/Z)\tevart.trc\r\n"
+                       "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\r\n"
+                       "60\t60\t" + std::to_string(frames) + "\t" + std::to_string(held) + "\tmm\t60\t1\t4\r\nFrame#\tTime";
+    for (int m = 0; m < named; ++m) text += "\tM" + std::to_string(m + 1) + "\t\t";
+    text += "\r\n\t";
+    for (int m = 0; m < named; ++m)
+        for (const char* axis : {"X", "Y", "Z"}) text += "\t" + std::string(axis) + std::to_string(m + 1);
+    text += "\r\n\r\n";
+    // Marker m holds a value in frame f when (m + f) % 5 == 0, else its cells are blank.
+    auto value = [](int f, int m, int k) { return 1000.0 * f + 10.0 * m + k; };
+    for (int f = 0; f < frames; ++f) {
+        text += std::to_string(f + 1) + "\t" + std::to_string(f / 60.0);
+        for (int m = 0; m < held; ++m)
+            for (int k = 0; k < 3; ++k) {
+                text += "\t";
+                if ((m + f) % 5 == 0) text += std::to_string(value(f, m, k));
+            }
+        text += "\r\n";
+    }
+    std::vector<std::string> warnings;
+    const MarkerSequence seq = parse_trc(text, "evart.trc", &warnings);
+    ASSERT_EQ(seq.marker_count(), held);
+    ASSERT_EQ(seq.frame_count(), frames);
+    EXPECT_EQ(seq.names[named - 1], "M33");
+    EXPECT_EQ(seq.names[named], "unnamed_34");
+    for (int f = 0; f < frames; ++f)
+        for (int m = 0; m < held; ++m) {
+            if ((m + f) % 5 != 0) {
+                EXPECT_TRUE(seq.is_missing(f, m)) << f << " " << m;
+                continue;
+            }
+            for (int k = 0; k < 3; ++k) EXPECT_FLOAT_EQ(seq.at(f, m)[k], static_cast<float>(value(f, m, k) / 1000.0));
+        }
+    ASSERT_FALSE(warnings.empty());
+    EXPECT_NE(warnings[0].find("values for 66 markers"), std::string::npos) << warnings[0];
+}
+
+// A value past the named columns is a marker of its own, said in a note, never dropped unsaid.
+TEST(TrcReader, AValueBeyondTheNamedColumnsIsAnUnnamedMarkerWithANote) {
+    const std::string text = std::string(kHeader) + "30\t30\t1\t1\tmm\t30\t1\t1\nFrame#\tTime\tA\t\t\n"
+                             "\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\t4\t5\t6\t\t\n";
+    std::vector<std::string> warnings;
+    const MarkerSequence seq = parse_trc(text, "extra.trc", &warnings);
+    ASSERT_EQ(seq.marker_count(), 2);
+    EXPECT_EQ(seq.names[1], "unnamed_2");
+    EXPECT_FLOAT_EQ(seq.at(0, 1).z(), 0.006f);
+    ASSERT_GE(warnings.size(), 1u);
+}
+
+// Frame# and Time are checked: an empty frame cell is the next frame, "3.0" is 3, and a Time
+// column at another rate than DataRate is said.
+TEST(TrcReader, FrameAndTimeColumnsAreCheckedNotTrusted) {
+    const std::string text = std::string(kHeader) + "100\t100\t3\t1\tmm\t100\t1\t3\nFrame#\tTime\tA\t\t\n"
+                             "\t\tX1\tY1\tZ1\n1\t0\t1\t2\t3\n\t0.1\t1\t2\t3\n3.0\t0.2\t1\t2\t3\n";
+    std::vector<std::string> warnings;
+    const MarkerSequence seq = parse_trc(text, "frames.trc", &warnings);
+    EXPECT_EQ(seq.frame_count(), 3);
+    EXPECT_DOUBLE_EQ(seq.rate, 100.0);
+    std::string all;
+    for (const auto& w : warnings) all += w + "\n";
+    EXPECT_NE(all.find("no frame number"), std::string::npos) << all;
+    EXPECT_NE(all.find("Time column steps at 10"), std::string::npos) << all;
+    EXPECT_EQ(all.find("follows frame"), std::string::npos) << all;  // 3.0 follows the blank (2)
+}
+
 TEST(TrcReader, RepeatedNamesAreMadeUnique) {
     const std::string text = std::string(kHeader) +
                              "30\t30\t1\t2\tmm\t30\t1\t1\n"
@@ -235,7 +331,6 @@ TEST(TrcReader, MalformedFilesGiveTheLineAndWhatWasExpected) {
     expect_parse_error(std::string(kHeader) + "30\t30\t2\t1\tmm\nTime\tA\n", "line 4", "Frame#");
     expect_parse_error(good_head + "1\t0\t1\t2\t3\n2\t0.03\t1\tabc\t3\n", "line 7", "column 4 (A Y)");
     expect_parse_error(good_head + "1\t0\t1\t2\t3\n", "line", "NumFrames 2");  // truncated
-    expect_parse_error(good_head + "1\t0\t1\t2\t3\n2\t0.03\t1\t2\t3\t9\n", "line 7", "at most 5 columns");
     expect_parse_error(good_head + "1\t0\t1\t2\t3\nx\t0.03\t1\t2\t3\n", "line 7", "frame number");
     expect_parse_error(good_head + "1\t0\t1\t2\t3\n2\t0.03\t1\t2", "line 7", "truncated");
     expect_parse_error(std::string(kHeader) + "30\t30\t2\t1\tmm\nFrame#\tTime\n1\t0\n", "line 4", "marker name");
