@@ -63,6 +63,19 @@ TrcHeader parse_header(const std::vector<std::string_view>& keys,
     return h;
 }
 
+// Header values matched to `keys` keys: writers pad them with spaces and separate them by one
+// tab or several, so a whitespace split is taken when it gives one value per key, or when the
+// tab cells outnumber the keys; otherwise the tab cells, where an empty cell is a value left out
+// ("\t\t2\t1\tmm": no DataRate, no CameraRate).
+void split_header_values(std::string_view line, std::size_t keys, std::vector<std::string_view>& cells) {
+    split_whitespace(line, cells);
+    if (cells.size() == keys || line.find('\t') == std::string_view::npos) return;
+    std::vector<std::string_view> tab_cells;
+    split_on(line, '\t', tab_cells);
+    while (!tab_cells.empty() && tab_cells.back().empty()) tab_cells.pop_back();
+    if (tab_cells.size() <= keys) cells = std::move(tab_cells);
+}
+
 // A frame number: an integer, or a number with nothing after the point ("12.0", as some
 // spreadsheets write them).
 bool parse_frame_number(std::string_view cell, long& frame) {
@@ -113,8 +126,8 @@ MarkerSequence parse_trc(std::string_view text, const std::string& file,
         throw ParseError(file, at_line(1),
                          "expected a TRC file starting with 'PathFileType', found " + excerpt(trim(line)));
 
-    // The two header lines split on any run of whitespace: writers pad the values with spaces
-    // and separate them by one tab or several, so empty cells there mean nothing.
+    // The keys split on any run of whitespace; the values too unless one tab per key with
+    // empty cells lines up with the keys better (see split_header_values).
     next_line(lines, line, file, "the header keys (DataRate CameraRate NumFrames NumMarkers Units ...)");
     split_whitespace(line, keys);
     if (std::none_of(keys.begin(), keys.end(), [](std::string_view k) { return equals_nocase(k, "Units"); }))
@@ -122,7 +135,7 @@ MarkerSequence parse_trc(std::string_view text, const std::string& file,
                          "expected the header keys (DataRate CameraRate NumFrames NumMarkers Units ...), found " +
                              excerpt(trim(line)));
     next_line(lines, line, file, "the header values");
-    split_whitespace(line, cells);
+    split_header_values(line, keys.size(), cells);
     const TrcHeader header = parse_header(keys, cells, file, 3);
 
     const std::string_view unit_name = canonical_unit_name(header.units);

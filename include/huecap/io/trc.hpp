@@ -8,8 +8,10 @@
 //   line 4  "Frame# Time NAME1 [ ] [ ] NAME2 ..."  marker names (empty cells between them skipped)
 //   line 5  "X1 Y1 Z1 X2 ..."  coordinate labels (optional)
 //   then one row per frame: frame number, time, x y z per marker; blank lines are skipped.
-// Lines 2 and 3 split on any run of spaces and tabs (values padded with spaces and separated by
-// several tabs line up with their keys). Lines 4 on are tab-separated when the line holds a tab
+// Line 2 splits on any run of spaces and tabs; line 3 too when that gives one value per key or
+// the line holds more tab cells than there are keys (values padded with spaces and separated by
+// several tabs line up with their keys), otherwise on single tabs, an empty cell being a value
+// left out. Lines 4 on are tab-separated when the line holds a tab
 // (then an empty cell is a missing value, and trailing tabs add nothing), otherwise separated by
 // runs of spaces. LF or CRLF line ends; a UTF-8 byte order mark is skipped.
 //
