@@ -289,6 +289,7 @@ void apply_frame(const Skeleton& skel, const double* values, double scale, Eigen
 Skeleton parse_bvh_skeleton(std::string_view text, const std::string& file, const BvhReadOptions& options) {
     if (!(options.scale > 0) || !std::isfinite(options.scale))
         throw Error("BVH scale must be a positive number of metres per file unit");
+    if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
     BvhTokens tok(text, file);
     return parse_hierarchy(tok, options.scale);
 }
@@ -300,6 +301,7 @@ Skeleton read_bvh_skeleton(const std::filesystem::path& path, const BvhReadOptio
 Clip parse_bvh(std::string_view text, const std::string& file, const BvhReadOptions& options) {
     if (!(options.scale > 0) || !std::isfinite(options.scale))
         throw Error("BVH scale must be a positive number of metres per file unit");
+    if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
     BvhTokens tok(text, file);
     Clip clip;
     clip.skeleton = parse_hierarchy(tok, options.scale);

@@ -76,6 +76,7 @@ MarkerSequence parse_markers_csv(std::string_view text, const std::string& file,
     if (!header_line)
         throw ParseError(file, at_line(lines.line_number()), "file ends; expected the header 'frame,time,NAME_x,NAME_y,NAME_z,...'");
     split_on(line, ',', cells);
+    drop_trailing_empty_cells(cells);  // "frame,time,A_x,A_y,A_z," (a trailing comma)
     if (cells.size() < 2 || !equals_nocase(cells[0], "frame") || !equals_nocase(cells[1], "time"))
         throw ParseError(file, at_line(header_line),
                          "expected the header to start with 'frame,time', found " + excerpt(trim(line)));
@@ -114,12 +115,13 @@ MarkerSequence parse_markers_csv(std::string_view text, const std::string& file,
         if (t.empty() || t[0] == '#') continue;
         const long ln = lines.line_number();
         split_on(line, ',', cells);
+        drop_trailing_empty_cells(cells, columns);
         if (cells.size() != columns)
             throw ParseError(file, at_line(ln),
                              "expected " + std::to_string(columns) + " cells as in the header, found " +
                                  std::to_string(cells.size()) + (lines.last_line_terminated() ? "" : " (truncated?)"));
         long frame;
-        if (!parse_long(cells[0], frame) || frame < INT_MIN || frame > INT_MAX)
+        if (!parse_frame_number(cells[0], frame))
             throw ParseError(file, at_line(ln), "expected a frame number in column 1, found " + excerpt(cells[0]));
         if (times.empty()) seq.first_frame = static_cast<int>(frame);
         double time = std::nan("");

@@ -1,5 +1,6 @@
 #include "marker_rows.hpp"
 
+#include <climits>
 #include <map>
 #include <set>
 
@@ -21,6 +22,18 @@ void make_names_unique(std::vector<std::string>& names, const std::function<void
         used.insert(renamed);
         name = renamed;
     }
+}
+
+bool parse_frame_number(std::string_view cell, long& frame) {
+    if (parse_long(cell, frame)) return frame >= INT_MIN && frame <= INT_MAX;
+    double v;
+    if (!parse_double(cell, v) || v != std::floor(v) || !(std::fabs(v) <= INT_MAX)) return false;
+    frame = static_cast<long>(v);
+    return true;
+}
+
+void drop_trailing_empty_cells(std::vector<std::string_view>& cells, std::size_t keep) {
+    while (cells.size() > keep && cells.back().empty()) cells.pop_back();
 }
 
 std::optional<double> rate_from_times(const std::vector<double>& times) {

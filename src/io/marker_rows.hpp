@@ -50,6 +50,13 @@ void append_xyz_cells(const std::vector<std::string_view>& cells, std::size_t fi
 // rename is reported through `note`.
 void make_names_unique(std::vector<std::string>& names, const std::function<void(const std::string&)>& note);
 
+// A frame number cell: an integer, or a number with nothing after the point ("12.0", as some
+// spreadsheets write them), within int range. False otherwise.
+bool parse_frame_number(std::string_view cell, long& frame);
+
+// Drops empty cells at the end of a row beyond `keep` cells (trailing separators).
+void drop_trailing_empty_cells(std::vector<std::string_view>& cells, std::size_t keep = 0);
+
 // Frames per second from per-row times (NaN where a row has none): (rows apart) / (seconds
 // apart) between the first and last timed rows, snapped to a whole number when within 0.05%
 // (times printed with three decimals make 30 Hz look like 30.003 Hz). nullopt when fewer than

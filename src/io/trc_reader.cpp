@@ -76,16 +76,6 @@ void split_header_values(std::string_view line, std::size_t keys, std::vector<st
     if (tab_cells.size() <= keys) cells = std::move(tab_cells);
 }
 
-// A frame number: an integer, or a number with nothing after the point ("12.0", as some
-// spreadsheets write them).
-bool parse_frame_number(std::string_view cell, long& frame) {
-    if (parse_long(cell, frame)) return frame >= INT_MIN && frame <= INT_MAX;
-    double v;
-    if (!parse_double(cell, v) || v != std::floor(v) || !(std::fabs(v) <= INT_MAX)) return false;
-    frame = static_cast<long>(v);
-    return true;
-}
-
 // How many markers the data rows hold values for: (last column with a value - Frame#, Time) / 3,
 // rounded up, over every row from `first_row` on. Reads ahead on a copy of the cursor.
 long data_marker_count(LineCursor lines, std::string_view first_row) {

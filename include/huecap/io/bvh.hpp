@@ -4,9 +4,9 @@
 //
 // Read as written: each joint's CHANNELS list in its own order (any rotation order, any
 // mixture of 0 to 6 position and rotation channels per joint), End Sites, `Frame Time`, LF or
-// CRLF line ends, tabs or spaces. Rotation channels compose in the order listed,
-// R = R(first) R(second) R(third) on column vectors (as Blender and most readers do). Position
-// channels on a joint replace that joint's OFFSET for the frame, component by component (the
+// CRLF line ends, tabs or spaces (any run of whitespace), blank lines, a UTF-8 byte order
+// mark. Rotation channels compose in the order listed, R = R(first) R(second) R(third) on
+// column vectors (as Blender and most readers do). Position channels on a joint replace that joint's OFFSET for the frame, component by component (the
 // reading Blender's importer and 6-channel-per-joint data such as Bandai-Namco's need).
 //
 // Units: huecap works in metres, and a BVH file names no unit, so every length (OFFSET,

@@ -16,8 +16,10 @@
 // - Positions in metres unless `# units=` says otherwise; right-handed, Y up (huecap's own
 //   convention, nothing is converted).
 // - An empty cell (or "nan") is a missing coordinate; a marker with any coordinate missing is
-//   missing in all three. Every row has exactly as many cells as the header.
-// - `frame` is an integer; the first row's value is the first frame, rows are consecutive
+//   missing in all three. Every row has as many cells as the header (trailing empty cells, as
+//   a trailing comma makes, are ignored in the header and the rows; a short row is an error).
+//   Numbers are read locale-free ("1e3", "-0", "+1.5", ".5").
+// - `frame` is an integer (or "12.0"); the first row's value is the first frame, rows are consecutive
 //   frames. `time` is in seconds and may be empty.
 // - The rate is `# rate=` when given; otherwise it is derived from the time column (rows apart
 //   over seconds apart, first to last timed row, snapped to a whole number within 0.05%); a file
