@@ -2,7 +2,6 @@
 // animation, bend angles and a fit report.
 #include <cstdio>
 #include <iostream>
-#include <set>
 
 #include "commands.hpp"
 #include "onto_options.hpp"
@@ -11,6 +10,7 @@
 #include "huecap/exporters/bvh_writer.hpp"
 #include "huecap/exporters/gltf_writer.hpp"
 #include "huecap/io/read.hpp"
+#include "huecap/solve/marker_set_choice.hpp"
 #include "huecap/solve/solve.hpp"
 
 namespace huecap::cli {
@@ -29,27 +29,6 @@ struct SolveArgs {
     bool quiet = false;
 };
 
-// The shipped marker set most of whose markers the file carries (at least half), or "".
-// Binding then names whatever is still missing.
-std::string detect_marker_set(const MarkerSequence& markers) {
-    std::set<std::string> labels;
-    for (const auto& n : markers.names) labels.insert(strip_subject_prefix(n));
-    std::string best;
-    double best_share = 0.5;
-    for (const auto& name : shipped_marker_sets()) {
-        const MarkerSet set = find_marker_set(name);
-        int wanted = 0, present = 0;
-        for (const auto& m : set.markers) {
-            if (m.optional) continue;
-            ++wanted;
-            present += labels.count(m.name) > 0;
-        }
-        const double share = wanted ? static_cast<double>(present) / wanted : 0.0;
-        if (share >= best_share) best_share = share, best = name;
-    }
-    return best;
-}
-
 void run(const SolveArgs& a) {
     for (const auto& out : a.outputs) {
         const std::string ext = lower_extension(out);
@@ -63,16 +42,21 @@ void run(const SolveArgs& a) {
     MarkerSet set;
     SkeletonTemplate skeleton;
     std::string set_name = a.marker_set;
+    std::string choice = set_name.empty() ? "" : "given";
     if (set_name.empty() && a.skeleton.empty()) {
-        set_name = detect_marker_set(markers);
-        if (set_name.empty()) {
+        const auto fit = choose_marker_set(markers.names);
+        if (!fit) {
             std::string names;
             for (const auto& n : shipped_marker_sets()) names += (names.empty() ? "" : ", ") + n;
             throw Error(a.markers + ": no shipped marker set (" + names +
-                        ") finds all its markers in this file; give --markerset FILE.json or --skeleton FILE.bvh "
+                        ") defines enough joints from this file's markers; give --markerset FILE.json or --skeleton FILE.bvh "
                         "(markers named after its joints)");
         }
-        if (!a.quiet) std::printf("marker set: %s (detected)\n", set_name.c_str());
+        set_name = fit->name;
+        choice = "matched: defines " + std::to_string(fit->joints_defined) + " of its " + std::to_string(fit->joints_total) +
+                 " joints, " + std::to_string(fit->markers_found) + " of its " + std::to_string(fit->markers_total) +
+                 " markers found";
+        if (!a.quiet) std::printf("marker set: %s (detected; %s)\n", set_name.c_str(), choice.c_str());
     }
     if (!set_name.empty()) {
         set = find_marker_set(set_name);
@@ -96,6 +80,8 @@ void run(const SolveArgs& a) {
     options.calibrate = !a.keep_lengths;
     SolveResult result = solve_markers(markers, set, skeleton, options, a.static_trial.empty() ? nullptr : &static_markers);
     result.report.markers_file = a.markers;
+    result.report.marker_set_choice = choice.empty() ? "joint names" : choice;
+    for (const auto& w : result.report.warnings) std::fprintf(stderr, "huecap: warning: %s\n", w.c_str());
 
     const Clip animation = apply_onto(result.clip, a.onto, a.quiet);
     const auto character = rig_character_mesh(a.onto.rig);  // the --onto rig's own mesh, if it has one

@@ -39,6 +39,17 @@ std::string fit_report_json(const FitReport& r) {
     j["bone_lengths_m"] = bones;
     j["unused_markers"] = r.unused_markers;
     j["skipped_joints"] = r.skipped_joints;
+    j["marker_set_choice"] = r.marker_set_choice;
+    ordered_json mapping = ordered_json::object();
+    for (const auto& [marker, label] : r.name_mapping) mapping[marker] = label;
+    j["name_mapping"] = mapping;
+    j["posed_joints"] = r.posed_joints;
+    j["placed_joints"] = r.placed_joints;
+    j["rest_joints"] = r.rest_joints;
+    ordered_json undefined = ordered_json::object();
+    for (const auto& [joint, why] : r.undefined_joints) undefined[joint] = why;
+    j["undefined_joints"] = undefined;
+    j["warnings"] = r.warnings;
     return j.dump(2) + "\n";
 }
 
@@ -77,6 +88,16 @@ std::string fit_report_summary(const FitReport& r) {
         s += buf;
     }
     s += "\n";
+    if (!r.marker_set_choice.empty()) s += "  marker set " + r.marker_set + " (" + r.marker_set_choice + ")\n";
+    auto list = [&](const char* what, const std::vector<std::string>& joints) {
+        if (joints.empty()) return;
+        s += what;
+        for (const auto& j : joints) s += " " + j;
+        s += "\n";
+    };
+    list("  joints posed from the markers:", r.posed_joints);
+    list("  joints placed between their neighbours:", r.placed_joints);
+    list("  joints not posed (template rest pose):", r.rest_joints);
     if (!r.unused_markers.empty()) {
         s += "  markers not used by the marker set:";
         for (const auto& m : r.unused_markers) s += " " + m;

@@ -6,13 +6,9 @@
 #include <map>
 
 #include "huecap/error.hpp"
+#include "huecap/solve/marker_names.hpp"
 
 namespace huecap {
-
-static std::string lower(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-    return s;
-}
 
 static std::string joined(const std::vector<std::string>& v, std::size_t limit = 60) {
     std::string s;
@@ -21,21 +17,39 @@ static std::string joined(const std::vector<std::string>& v, std::size_t limit =
     return s;
 }
 
-// Lower-case stripped label -> first file column carrying it.
-static std::map<std::string, int> label_columns(const std::vector<std::string>& labels) {
-    std::map<std::string, int> out;
-    for (int i = 0; i < static_cast<int>(labels.size()); ++i)
-        if (!is_unlabelled(labels[i])) out.emplace(lower(strip_subject_prefix(labels[i])), i);
-    return out;
-}
+// A set's markers found among a file's columns by key (see marker_names.hpp), through the
+// marker's name or any of its aliases.
+class ColumnLookup {
+public:
+    ColumnLookup(const MarkerSet& set, const std::vector<std::string>& labels) : set_(set) {
+        const auto keys = marker_name_keys(labels);
+        for (int i = 0; i < static_cast<int>(labels.size()); ++i)
+            if (!keys[i].empty()) by_key_.emplace(keys[i], i);
+    }
+    // The file column of a set marker, or -1.
+    int find(const std::string& marker) const {
+        if (const auto it = by_key_.find(marker_name_key(marker)); it != by_key_.end()) return it->second;
+        if (const MarkerDefinition* d = set_.find_marker(marker))
+            for (const auto& alias : d->aliases)
+                if (const auto it = by_key_.find(marker_name_key(alias)); it != by_key_.end()) return it->second;
+        return -1;
+    }
+    bool has(const std::string& marker) const { return find(marker) >= 0; }
+    const std::map<std::string, int>& by_key() const { return by_key_; }
+
+private:
+    const MarkerSet& set_;
+    std::map<std::string, int> by_key_;
+};
 
 MarkerBinding bind_marker_set(const MarkerSet& set, const Skeleton& skeleton,
                               const std::vector<std::string>& file_labels,
                               const std::map<std::string, Eigen::Vector3d>& cluster_offsets) {
-    const auto columns = label_columns(file_labels);
+    const ColumnLookup columns(set, file_labels);
     MarkerBinding b;
     std::vector<char> used(file_labels.size(), 0);
     std::vector<std::string> problems;
+    std::map<std::string, int> mapped;  // set marker -> file column, for the report
     for (const JointFormula& f : set.joints) {
         const int joint = skeleton.find(f.joint);
         if (joint < 0) {
@@ -49,38 +63,36 @@ MarkerBinding bind_marker_set(const MarkerSet& set, const Skeleton& skeleton,
         }
         std::vector<std::string> absent;
         for (const auto& m : f.all_markers())
-            if (!columns.count(lower(m))) absent.push_back(m);
+            if (!columns.has(m)) absent.push_back(m);
         const auto learned = cluster_offsets.find(f.joint);
+        const bool fixed_cluster = f.cluster_offset.has_value();
         const bool cluster_present = !f.cluster.empty() && std::all_of(f.cluster.begin(), f.cluster.end(), [&](const std::string& m) {
-            return columns.count(lower(m)) > 0;
+            return columns.has(m);
         });
-        if (!absent.empty() && cluster_present && learned != cluster_offsets.end()) {
+        const bool own = !f.markers.empty() && absent.empty();
+        if (!own && cluster_present && (learned != cluster_offsets.end() || fixed_cluster)) {
             MarkerBinding::Term t;
             t.joint = joint;
             t.formula = &f;
             for (const auto& m : f.cluster) {
-                t.cluster_columns.push_back(columns.at(lower(m)));
+                t.cluster_columns.push_back(columns.find(m));
                 used[t.cluster_columns.back()] = 1;
+                mapped.emplace(m, t.cluster_columns.back());
             }
-            t.cluster_local = learned->second;
+            t.cluster_local = learned != cluster_offsets.end() ? learned->second : *f.cluster_offset;
             b.terms.push_back(std::move(t));
             continue;
         }
-        if (!absent.empty() && cluster_present) {
+        if (!own) {
             if (f.optional) {
                 b.skipped_joints.push_back(f.joint);
                 continue;
             }
-            problems.push_back("joint " + f.joint + " needs " + joined(absent) +
-                               ", or a static trial with them (--calibrate) to follow its cluster " + joined(f.cluster));
-            continue;
-        }
-        if (!absent.empty()) {
-            if (f.optional) {
-                b.skipped_joints.push_back(f.joint);
-                continue;
-            }
-            problems.push_back("joint " + f.joint + " needs " + joined(absent));
+            if (absent.empty()) absent = f.cluster;
+            std::string why = "joint " + f.joint + " needs " + joined(absent);
+            if (cluster_present) why += ", or a static trial with them (--calibrate) to follow its cluster " + joined(f.cluster);
+            problems.push_back(why);
+            b.undefined_joints.push_back({f.joint, why});
             continue;
         }
         MarkerBinding::Term t;
@@ -89,8 +101,9 @@ MarkerBinding bind_marker_set(const MarkerSet& set, const Skeleton& skeleton,
         auto cols = [&](const std::vector<std::string>& names) {
             std::vector<int> c;
             for (const auto& n : names) {
-                c.push_back(columns.at(lower(n)));
+                c.push_back(columns.find(n));
                 used[c.back()] = 1;
+                mapped.emplace(n, c.back());
             }
             return c;
         };
@@ -105,32 +118,36 @@ MarkerBinding bind_marker_set(const MarkerSet& set, const Skeleton& skeleton,
         }
         b.terms.push_back(std::move(t));
     }
-    if (!problems.empty()) {
+    if (b.terms.empty()) {
         std::vector<std::string> present;
-        for (const auto& [name, col] : columns) present.push_back(file_labels[col]);
-        throw Error("marker set " + set.name + " cannot define every joint from this file's markers: " +
-                    joined(problems, 20) + " (not in the file; the file has " + joined(present) + ")");
+        for (const auto& [key, col] : columns.by_key()) present.push_back(file_labels[col]);
+        throw Error("marker set " + set.name + " defines no joint from this file's markers" +
+                    (problems.empty() ? std::string() : ": " + joined(problems, 20)) + " (the file has " +
+                    joined(present) + ")");
     }
-    if (b.terms.empty()) throw Error("marker set " + set.name + " defines no joint from this file's markers");
+    for (const auto& [marker, col] : mapped) b.name_mapping.emplace_back(marker, file_labels[col]);
     for (std::size_t i = 0; i < file_labels.size(); ++i)
         if (!used[i] && !is_unlabelled(file_labels[i])) b.unused_markers.push_back(file_labels[i]);
     return b;
 }
 
 MarkerSet marker_set_from_joint_names(const Skeleton& skeleton, const std::vector<std::string>& file_labels) {
-    const auto columns = label_columns(file_labels);
+    const auto keys = marker_name_keys(file_labels);
+    std::map<std::string, int> columns;
+    for (int i = 0; i < static_cast<int>(keys.size()); ++i)
+        if (!keys[i].empty()) columns.emplace(keys[i], i);
     MarkerSet set;
     set.name = "joint names";
     set.description = "one marker per joint, named after the joint";
     for (const auto& j : skeleton.joints) {
-        const auto it = columns.find(lower(j.name));
+        const auto it = columns.find(marker_name_key(j.name));
         if (it == columns.end()) continue;
         JointFormula f;
         f.joint = j.name;
-        f.markers = {strip_subject_prefix(file_labels[it->second])};
+        f.markers = {j.name};  // the same key as the file's label
         f.weights = {1.0};
         set.joints.push_back(f);
-        set.markers.push_back({f.markers[0], "", j.name, false});
+        set.markers.push_back({f.markers[0], "", j.name, false, {}});
     }
     if (set.joints.empty()) {
         std::vector<std::string> joints;
@@ -164,9 +181,9 @@ static bool cluster_frame(const MarkerSequence& m, int frame, const std::vector<
 std::map<std::string, Eigen::Vector3d> learn_cluster_offsets(const MarkerSet& set, const Skeleton& skeleton,
                                                              const MarkerSequence& st) {
     std::map<std::string, Eigen::Vector3d> out;
-    const auto columns = label_columns(st.names);
+    const ColumnLookup columns(set, st.names);
     MarkerSet direct = set;  // the static trial's own markers define the joints
-    for (auto& f : direct.joints) f.optional = true;
+    for (auto& f : direct.joints) f.optional = true, f.cluster_offset.reset();
     const MarkerBinding b = bind_marker_set(direct, skeleton, st.names);
     const JointTargets targets = compute_joint_targets(b, st, skeleton.joint_count());
     for (const auto& f : set.joints) {
@@ -174,7 +191,7 @@ std::map<std::string, Eigen::Vector3d> learn_cluster_offsets(const MarkerSet& se
         const int joint = skeleton.find(f.joint);
         std::vector<int> cols;
         for (const auto& m : f.cluster)
-            if (columns.count(lower(m))) cols.push_back(columns.at(lower(m)));
+            if (columns.has(m)) cols.push_back(columns.find(m));
         if (joint < 0 || cols.size() != f.cluster.size() || !targets.targeted(joint)) continue;
         std::vector<double> local[3];
         for (int fr = 0; fr < targets.frames; ++fr) {

@@ -46,8 +46,11 @@ static JointFormula parse_formula(const json& j, const std::string& joint, const
     JointFormula f;
     f.joint = joint;
     const auto mean = j.find("mean");
-    if (mean == j.end()) fail(source, path + "mean", "missing: the markers whose mean is the joint");
-    if (mean->is_object()) {  // {"LASI": 1, "RASI": 1}
+    const bool cluster_only = mean == j.end() && j.contains("cluster") && j.contains("cluster_offset");
+    if (mean == j.end() && !cluster_only) fail(source, path + "mean", "missing: the markers whose mean is the joint");
+    if (cluster_only) {
+        // placed in its cluster's frame alone (below)
+    } else if (mean->is_object()) {  // {"LASI": 1, "RASI": 1}
         for (auto it = mean->begin(); it != mean->end(); ++it) {
             f.markers.push_back(it.key());
             f.weights.push_back(number(it.value(), source, path + "mean." + it.key()));
@@ -62,7 +65,7 @@ static JointFormula parse_formula(const json& j, const std::string& joint, const
         if (w < 0) fail(source, path + "mean", "weights must not be negative");
         total += w;
     }
-    if (total <= 0) fail(source, path + "mean", "weights sum to zero");
+    if (!cluster_only && total <= 0) fail(source, path + "mean", "weights sum to zero");
     if (const auto fr = j.find("frame"); fr != j.end()) {
         if (!fr->is_object()) fail(source, path + "frame", "expected {\"x\": [from, to], \"y\": [from, to]}");
         MarkerFrame frame;
@@ -91,6 +94,10 @@ static JointFormula parse_formula(const json& j, const std::string& joint, const
     if (j.contains("cluster")) {
         f.cluster = names(j["cluster"], source, path + "cluster");
         if (f.cluster.size() < 3) fail(source, path + "cluster", "needs three or more markers to define a frame");
+    }
+    if (j.contains("cluster_offset")) {
+        if (f.cluster.empty()) fail(source, path + "cluster_offset", "needs a \"cluster\" to be expressed in");
+        f.cluster_offset = vector3(j["cluster_offset"], source, path + "cluster_offset");
     }
     if (j.contains("weight")) {
         f.weight = number(j["weight"], source, path + "weight");
@@ -129,6 +136,7 @@ MarkerSet parse_marker_set(const std::string& text, const std::string& source) {
             d.colour = string_field(m, "colour", source, path, false);
             d.joint = string_field(m, "joint", source, path, false);
             if (m.contains("optional")) d.optional = m["optional"].is_boolean() && m["optional"].get<bool>();
+            if (m.contains("aliases")) d.aliases = names(m["aliases"], source, path + "aliases");
             if (!seen.insert(d.name).second) fail(source, path + "name", "marker " + d.name + " repeats");
             set.markers.push_back(d);
         }
@@ -142,9 +150,20 @@ MarkerSet parse_marker_set(const std::string& text, const std::string& source) {
         read.insert(read.end(), f.cluster.begin(), f.cluster.end());
         for (const auto& n : read) {
             const auto [it, added] = declared.emplace(n, set.markers.size());
-            if (added) set.markers.push_back({n, "", f.joint, f.optional});
+            if (added) set.markers.push_back({n, "", f.joint, f.optional, {}});
             MarkerDefinition& d = set.markers[it->second];
             if (d.joint.empty()) d.joint = f.joint;
+        }
+    }
+    // Spellings per marker, also as one object: {"LASI": ["L.ASIS", "l asis"]}.
+    if (const auto aliases = doc.find("aliases"); aliases != doc.end()) {
+        if (!aliases->is_object()) fail(source, "aliases", "expected an object mapping marker names to other spellings");
+        for (auto it = aliases->begin(); it != aliases->end(); ++it) {
+            const auto d = declared.find(it.key());
+            if (d == declared.end()) fail(source, "aliases." + it.key(), "names a marker no formula reads");
+            const auto more = names(it.value(), source, "aliases." + it.key());
+            auto& list = set.markers[d->second].aliases;
+            list.insert(list.end(), more.begin(), more.end());
         }
     }
     std::set<std::string> joint_names;

@@ -6,6 +6,7 @@
 #include "huecap/error.hpp"
 #include "huecap/solve/butterworth.hpp"
 #include "huecap/solve/calibration.hpp"
+#include "huecap/solve/posed_joints.hpp"
 
 namespace huecap {
 
@@ -41,18 +42,18 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
         }
         usable += any;
     }
-    // A joint whose formula gives a position in no frame at all: its markers are always missing
-    // or its frame markers are degenerate (coincident, collinear).
-    std::string undefined;
+    // A joint whose formula gives a position in no frame at all (its markers are always missing
+    // or the frame they span is degenerate) has no target: its neighbours and the template place it.
+    std::vector<std::pair<std::string, std::string>> undefined = binding.undefined_joints;
     for (const auto& term : binding.terms) {
         bool seen = false;
         for (int f = 0; f < targets.frames && !seen; ++f) seen = targets.has(f, term.joint);
-        if (!seen && !term.formula->optional && usable > 0)
-            undefined += (undefined.empty() ? "" : "; ") + term.formula->joint + " (from " + targets.sources[term.joint] + ")";
+        if (seen) continue;
+        undefined.emplace_back(term.formula->joint, "no frame gives it a position from " + targets.sources[term.joint] +
+                                                        " (missing in every frame, or the frame they span is degenerate)");
+        targets.weights[term.joint] = 0.0;
+        targets.sources[term.joint].clear();
     }
-    if (!undefined.empty())
-        throw Error("marker set " + set.name + " cannot define joint " + undefined +
-                    ": no frame gives it a position (the markers are missing in every frame, or the frame they span is degenerate)");
     if (usable == 0) {
         std::string need;
         for (const auto& term : binding.terms) need += (need.empty() ? "" : "; ") + term.formula->joint;
@@ -132,6 +133,8 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
         r.bone_lengths_m.emplace_back(clip.skeleton.joints[j].name, clip.skeleton.joints[j].offset.norm());
     r.unused_markers = binding.unused_markers;
     r.skipped_joints = binding.skipped_joints;
+    r.name_mapping = binding.name_mapping;
+    report_posed_joints(clip.skeleton, targets, undefined, set.name, r);
     out.angles = compute_bend_angles(clip, out.skeleton.roles);
     r.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return out;

@@ -35,11 +35,22 @@ TEST(SolveErrors, MarkersTheSetNeedsAreNamed) {
     const fs::path take = paper15_take(dir, [](MarkerSequence& m) {
         m.names[m.find("l_knee")] = "LKNE";  // renamed: the set's l_knee marker is absent
     });
-    const auto r = solve(q(take) + " --markerset paper15 -o " + q(dir / "out.bvh"));
+    // The rest of the body still solves; the warning names the marker the knee lacks.
+    auto r = solve(q(take) + " --markerset paper15 -o " + q(dir / "out.bvh"));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("huecap: warning:"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("joint l_knee needs l_knee"), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(dir / "out.bvh"));
+    // Nothing the set knows: refused, naming what it needs.
+    const fs::path none = paper15_take(dir, [](MarkerSequence& m) {
+        for (auto& n : m.names) n = "M" + n;
+    });
+    r = solve(q(none) + " --markerset paper15 -o " + q(dir / "none.bvh"));
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_NE(r.output.find("huecap: error:"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("defines no joint from this file's markers"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("joint l_knee needs l_knee"), std::string::npos) << r.output;
-    EXPECT_FALSE(fs::exists(dir / "out.bvh"));
+    EXPECT_FALSE(fs::exists(dir / "none.bvh"));
 }
 
 TEST(SolveErrors, MarkersMatchingNoJointOfABvhSkeleton) {
@@ -62,9 +73,10 @@ TEST(SolveErrors, AMarkerSetThatCannotDefineAJoint) {
         "pelvis": {"mean": ["pelvis"]}, "l_hip": {"mean": ["l_hip"]}, "r_hip": {"mean": ["r_hip"]},
         "l_knee": {"mean": ["l_knee"], "frame": {"x": ["l_hip", "l_ankle"], "y": ["l_hip", "l_ankle"]}, "offset": [0, 0, 0.05]}}})";
     write_file_atomically(dir / "broken.json", set);
-    auto r = solve(q(take) + " --markerset " + q(dir / "broken.json") + " -o " + q(dir / "out.bvh"));
-    EXPECT_EQ(r.exit_code, 1);
-    EXPECT_NE(r.output.find("cannot define joint l_knee"), std::string::npos) << r.output;
+    auto r = solve(q(take) + " --markerset " + q(dir / "broken.json") + " -o " + q(dir / "ok.bvh"));
+    EXPECT_EQ(r.exit_code, 0) << r.output;  // the other joints still pose
+    EXPECT_NE(r.output.find("cannot define l_knee (no frame gives it a position"), std::string::npos) << r.output;
+    EXPECT_TRUE(fs::exists(dir / "ok.bvh"));
     // A joint the skeleton does not have.
     write_file_atomically(dir / "elsewhere.json", R"({"format": "huecap-markerset", "name": "elsewhere",
         "skeleton": "paper15", "joints": {"pelvis": {"mean": ["pelvis"]}, "tail": {"mean": ["l_hip"]}}})");
@@ -98,6 +110,6 @@ TEST(SolveErrors, Paper15TakeSolvesThroughTheCli) {
     const fs::path take = paper15_take(dir);
     const auto r = solve(q(take) + " -o " + q(dir / "out.bvh") + " --report " + q(dir / "r.json"));
     EXPECT_EQ(r.exit_code, 0) << r.output;
-    EXPECT_NE(r.output.find("marker set: paper15 (detected)"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("marker set: paper15 (detected"), std::string::npos) << r.output;
     EXPECT_TRUE(fs::exists(dir / "out.bvh"));
 }

@@ -37,6 +37,15 @@ struct FitReport {
     std::vector<std::pair<std::string, double>> bone_lengths_m;  // joint, distance to its parent
     std::vector<std::string> unused_markers;
     std::vector<std::string> skipped_joints;
+    // What was decided: how the marker set was chosen ("given", "matched", "inferred"), which
+    // file label each set marker was matched to, which joints the take could pose.
+    std::string marker_set_choice;
+    std::vector<std::pair<std::string, std::string>> name_mapping;  // set marker -> file label
+    std::vector<std::string> posed_joints;      // with a target from the markers
+    std::vector<std::string> placed_joints;     // no target: placed between targeted neighbours
+    std::vector<std::string> rest_joints;       // nothing below them seen: the template's rest rotation
+    std::vector<std::pair<std::string, std::string>> undefined_joints;  // joint, what it lacked
+    std::vector<std::string> warnings;
     double lowpass_hz = 0.0;
     int max_gap_frames = 0;
     double solve_seconds = 0.0;

@@ -27,11 +27,16 @@ struct MarkerBinding {
     std::vector<Term> terms;
     std::vector<std::string> unused_markers;     // labelled file markers the set does not read
     std::vector<std::string> skipped_joints;     // optional joints whose markers are absent
+    // Required joints the file cannot define (joint, what it lacks): the solve leaves them to
+    // their neighbours and the template.
+    std::vector<std::pair<std::string, std::string>> undefined_joints;
+    std::vector<std::pair<std::string, std::string>> name_mapping;  // set marker -> file label
 };
 
-// Matches file labels to the set's marker names (case-insensitive, subject prefixes such as
-// "Male:" removed, unlabelled "*12" points ignored). Throws Error naming what is missing: a
-// formula joint the skeleton lacks, or markers a required joint needs that the file lacks.
+// Matches file labels to the set's marker names and aliases by key (marker_names.hpp: case,
+// separators, subject prefixes and side spellings do not matter; unlabelled "*12" points are
+// ignored). A joint whose markers the file lacks is listed in undefined_joints. Throws Error
+// when a formula names a joint the skeleton lacks, or when the set defines no joint at all.
 // `set` must outlive the binding.
 // `cluster_offsets` (joint name -> place in its cluster's frame, from a static trial) lets joints
 // whose own markers are absent follow their cluster instead.

@@ -30,6 +30,7 @@ struct MarkerDefinition {
     std::string colour;  // colour class in skeletons/marker_colours.json; empty for passive sets
     std::string joint;   // the joint whose target it (first) feeds
     bool optional = false;
+    std::vector<std::string> aliases;  // other spellings files use ("L.ASIS", "EIAS gauche")
 };
 
 // A point as the mean of named markers.
@@ -49,6 +50,9 @@ struct JointFormula {
     Eigen::Vector3d offset_per_width = Eigen::Vector3d::Zero();  // times |width_to - width_from|
     MarkerMean width_from, width_to;
     std::vector<std::string> cluster;  // >= 3 markers the joint is rigid with, or empty
+    // The joint's place in the cluster frame when the set itself gives it (inferred sets); then
+    // no "mean" is needed and no static trial.
+    std::optional<Eigen::Vector3d> cluster_offset;
     double weight = 1.0;    // weight of this joint's target in the solver's cost
     bool optional = false;  // not an error when its markers are absent from the file
 
