@@ -13,6 +13,20 @@ static double median(std::vector<double> v) {
     return 0.5 * (*mid + *std::max_element(v.begin(), mid));
 }
 
+// A bone is measurable when some frame sees targets at both of its ends (or at the nearest
+// targeted joints above and below it).
+bool measurable_bones(const Skeleton& skeleton, const JointTargets& targets) {
+    for (int j = 1; j < skeleton.joint_count(); ++j) {
+        if (!targets.targeted(j)) continue;
+        int a = skeleton.joints[j].parent;
+        while (a >= 0 && !targets.targeted(a)) a = skeleton.joints[a].parent;
+        if (a < 0) continue;
+        for (int f = 0; f < targets.frames; ++f)
+            if (targets.has(f, j) && targets.has(f, a)) return true;
+    }
+    return false;
+}
+
 BoneCalibration calibrate_bone_lengths(const Skeleton& skeleton, const JointTargets& targets) {
     const int n = skeleton.joint_count();
     const auto rest = skeleton.rest_positions();

@@ -76,7 +76,11 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
         }
         const JointTargets& calibration_targets = static_trial ? static_targets : targets;
         Skeleton& calibrated = out.skeleton.skeleton;
-        calibrated = calibrate_bone_lengths(skeleton.skeleton, calibration_targets).skeleton;
+        if (measurable_bones(skeleton.skeleton, calibration_targets)) {
+            calibrated = calibrate_bone_lengths(skeleton.skeleton, calibration_targets).skeleton;
+        } else {
+            out.report.warnings.push_back("no frame sees both ends of any bone: the template's bone lengths are kept");
+        }
         // Bones from joints without targets: measured on a first solve.
         Clip first;
         first.skeleton = calibrated;

@@ -20,6 +20,9 @@ struct BoneCalibration {
 };
 
 // Throws Error when no bone can be measured (no frame sees both ends of any bone).
+// True when some frame sees both ends of a bone between targeted joints: calibrate_bone_lengths
+// has something to measure (a take of isolated joints keeps the template's lengths).
+bool measurable_bones(const Skeleton& skeleton, const JointTargets& targets);
 BoneCalibration calibrate_bone_lengths(const Skeleton& skeleton, const JointTargets& targets);
 
 // Second pass, after a first solve of the same targets with `skeleton`: a targeted joint whose
