@@ -1,4 +1,4 @@
-#include "huecap/solve/ik_solver.hpp"
+#include "ik_solver_impl.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -33,6 +33,41 @@ SkeletonPose SkeletonPose::rest(int joints) {
 
 IkSolver::IkSolver(const Skeleton& skeleton, const std::vector<std::optional<Hinge>>& hinges,
                    const std::vector<double>& weights, const IkOptions& options)
+    : impl_(std::make_unique<Impl>(skeleton, hinges, weights, options)) {}
+IkSolver::~IkSolver() = default;
+IkSolver::IkSolver(IkSolver&&) noexcept = default;
+IkSolver& IkSolver::operator=(IkSolver&&) noexcept = default;
+
+FrameFit IkSolver::solve(const Eigen::Vector3d* targets, SkeletonPose& pose, const std::uint8_t* bridged,
+                         const Eigen::Matrix3d* shapes) {
+    return impl_->solve(targets, pose, bridged, shapes);
+}
+const std::vector<Eigen::Vector3d>& IkSolver::positions() const { return impl_->p_; }
+const std::vector<Eigen::Matrix3d>& IkSolver::world_rotations() const { return impl_->R_; }
+int IkSolver::joint_count() const { return impl_->n_; }
+
+void IkSolver::information(std::vector<Eigen::Matrix3d>& per_node) const {
+    Impl& m = *impl_;
+    per_node.resize(m.n_ + 1);
+    if (m.solved_targets_ == 0) {
+        for (auto& h : per_node) h.setZero();
+        return;
+    }
+    m.build_normal_equations(m.last_targets_.data());  // at the solution, not where the last step began
+    for (int node = 0; node <= m.n_; ++node) {
+        if (!m.active_[node]) {
+            per_node[node].setZero();
+        } else if (node > 0 && m.hinge_[node - 1]) {
+            const Eigen::Vector3d& a = m.hinge_world_axis_[node - 1];
+            per_node[node] = a.dot(m.Hd0_[node] * a) * a * a.transpose();
+        } else {
+            per_node[node] = m.Hd0_[node];
+        }
+    }
+}
+
+IkSolver::Impl::Impl(const Skeleton& skeleton, const std::vector<std::optional<Hinge>>& hinges,
+                     const std::vector<double>& weights, const IkOptions& options)
     : n_(skeleton.joint_count()), options_(options) {
     skeleton.validate();
     if (static_cast<int>(weights.size()) != n_ || static_cast<int>(hinges.size()) != n_)
@@ -93,14 +128,16 @@ IkSolver::IkSolver(const Skeleton& skeleton, const std::vector<std::optional<Hin
     }
     const int nodes = n_ + 1;
     w_.assign(n_, 0.0);
+    W_.assign(n_, Eigen::Matrix3d::Zero());
+    last_targets_.assign(n_, Eigen::Vector3d::Zero());
     R_.assign(n_, Eigen::Matrix3d::Identity());
     R_base_ = R_;
     p_.assign(n_, Eigen::Vector3d::Zero());
     r_.assign(n_, Eigen::Vector3d::Zero());
-    mW_.assign(n_, 0.0);
-    mM_.assign(n_, Eigen::Vector3d::Zero());
-    mN_ = mR_ = mM_;
-    mS_.assign(n_, Eigen::Matrix3d::Zero());
+    mT0_.assign(n_, Eigen::Matrix3d::Zero());
+    mT1_ = mT2_ = mT0_;
+    mG0_.assign(n_, Eigen::Vector3d::Zero());
+    mG1_ = mG0_;
     active_.assign(nodes, 0);
     Hd_.assign(nodes, Eigen::Matrix3d::Zero());
     Hd0_ = Dinv_ = Hd_;
@@ -117,7 +154,7 @@ IkSolver::IkSolver(const Skeleton& skeleton, const std::vector<std::optional<Hin
     guide_w_.assign(max_guides + 1, 0.0);
 }
 
-void IkSolver::forward(const SkeletonPose& pose) {
+void IkSolver::Impl::forward(const SkeletonPose& pose) {
     for (int j = 0; j < n_; ++j) {
         const Eigen::Matrix3d local = pose.rotations[j].toRotationMatrix();
         const int a = parent_[j];
@@ -131,70 +168,88 @@ void IkSolver::forward(const SkeletonPose& pose) {
     }
 }
 
-double IkSolver::cost(const Eigen::Vector3d* t) const {
+double IkSolver::Impl::cost(const Eigen::Vector3d* t) const {
     double e = 0;
-    for (int j = 0; j < n_; ++j)
-        if (w_[j] > 0) e += w_[j] * (p_[j] - t[j]).squaredNorm();
+    for (int j = 0; j < n_; ++j) {
+        if (!(w_[j] > 0)) continue;
+        const Eigen::Vector3d r = p_[j] - t[j];
+        e += isotropic_ ? w_[j] * r.squaredNorm() : r.dot(W_[j] * r);
+    }
     return e;
 }
 
-void IkSolver::build_normal_equations(const Eigen::Vector3d* t) {
-    // Subtree moments, leaves first: the m*_ of joint j sum over its strict descendants.
-    double W_all = 0;
-    Eigen::Vector3d R_all = Eigen::Vector3d::Zero();
+void IkSolver::Impl::build_normal_equations(const Eigen::Vector3d* t) {
+    // Subtree moments, leaves first: the m*_ of joint j sum over its strict descendants i, with
+    // P_i = [p_i]x: T0 = sum W_i, T1 = sum W_i P_i, T2 = sum P_i W_i P_i, G0 = sum W_i r_i,
+    // G1 = sum p_i x W_i r_i.
+    Eigen::Matrix3d T0_all = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d G0_all = Eigen::Vector3d::Zero();
     for (int j = 0; j < n_; ++j) {
-        mW_[j] = 0;
-        mM_[j].setZero(), mN_[j].setZero(), mR_[j].setZero();
-        mS_[j].setZero();
+        mT0_[j].setZero(), mT1_[j].setZero(), mT2_[j].setZero();
+        mG0_[j].setZero(), mG1_[j].setZero();
     }
     for (int j = n_ - 1; j >= 0; --j) {
         const int a = parent_[j];
-        double W = mW_[j];
-        Eigen::Vector3d M = mM_[j], N = mN_[j], Rs = mR_[j];
-        Eigen::Matrix3d S = mS_[j];
+        if (a < 0) continue;
+        Eigen::Matrix3d T0 = mT0_[j], T1 = mT1_[j], T2 = mT2_[j];
+        Eigen::Vector3d G0 = mG0_[j], G1 = mG1_[j];
         if (w_[j] > 0) {
-            const double w = w_[j];
             r_[j] = p_[j] - t[j];
-            W += w;
-            M += w * p_[j];
-            S.noalias() += w * p_[j] * p_[j].transpose();
-            N += w * p_[j].cross(r_[j]);
-            Rs += w * r_[j];
-            W_all += w;
-            R_all += w * r_[j];
+            const Eigen::Matrix3d P = cross_matrix(p_[j]);
+            if (isotropic_) {
+                const double w = w_[j];
+                T0.diagonal().array() += w;
+                T1.noalias() += w * P;
+                T2.noalias() += w * (p_[j] * p_[j].transpose());  // w [p]x [p]x = w (p p^T - |p|^2 I)
+                T2.diagonal().array() -= w * p_[j].squaredNorm();
+                G0 += w * r_[j];
+                G1 += w * p_[j].cross(r_[j]);
+            } else {
+                const Eigen::Matrix3d WP = W_[j] * P;
+                const Eigen::Vector3d Wr = W_[j] * r_[j];
+                T0 += W_[j];
+                T1 += WP;
+                T2.noalias() += P * WP;
+                G0 += Wr;
+                G1 += p_[j].cross(Wr);
+            }
         }
-        if (a >= 0) {
-            mW_[a] += W, mM_[a] += M, mS_[a] += S, mN_[a] += N, mR_[a] += Rs;
-        }
+        mT0_[a] += T0, mT1_[a] += T1, mT2_[a] += T2, mG0_[a] += G0, mG1_[a] += G1;
     }
-    active_[0] = W_all > 0;
-    Hd0_[0] = W_all * Eigen::Matrix3d::Identity();
-    g0_[0] = R_all;
+    // The root: its own target counts for the translation only.
+    T0_all = mT0_[0];
+    G0_all = mG0_[0];
+    if (w_[0] > 0) {
+        r_[0] = p_[0] - t[0];
+        const Eigen::Matrix3d W0 = isotropic_ ? Eigen::Matrix3d(w_[0] * Eigen::Matrix3d::Identity()) : W_[0];
+        T0_all += W0;
+        G0_all += W0 * r_[0];
+    }
+    active_[0] = T0_all.trace() > 0;
+    Hd0_[0] = T0_all;
+    g0_[0] = G0_all;
     for (int k = 0; k < n_; ++k) {
         const int node = k + 1;
-        active_[node] = mW_[k] > 0;
+        active_[node] = mT0_[k].trace() > 0;
         if (!active_[node]) continue;
-        const double W = mW_[k];
-        const Eigen::Vector3d& M = mM_[k];
-        const Eigen::Matrix3d& S = mS_[k];
-        const Eigen::Vector3d& ck = p_[k];
-        // H_kl = tr(Y) I - Y, Y = sum w (p - c_l)(p - c_k)^T over the descendants of k.
-        auto block = [&](const Eigen::Vector3d& cl) {
-            const Eigen::Matrix3d Y = S - M * ck.transpose() - cl * M.transpose() + W * cl * ck.transpose();
-            return Eigen::Matrix3d(Y.trace() * Eigen::Matrix3d::Identity() - Y);
-        };
-        Hd0_[node] = block(ck);
-        g0_[node] = mN_[k] - ck.cross(mR_[k]);
+        // With a_i = p_i - c and J_i = -[a_i]x for a rotation at a joint c:
+        // H_kl = -sum [a_ik]x W_i [a_il]x = A_k - B_k [c_l]x, A_k = -T2 + C_k T1, B_k = T1^T + C_k T0
+        // (C_k = [c_k]x); H_k0 = -B_k; g_k = G1 - c_k x G0.
+        const Eigen::Matrix3d Ck = cross_matrix(p_[k]);
+        const Eigen::Matrix3d A = -mT2_[k] + Ck * mT1_[k];
+        const Eigen::Matrix3d B = mT1_[k].transpose() + Ck * mT0_[k];
+        Hd0_[node] = A - B * Ck;
+        g0_[node] = mG1_[k] - p_[k].cross(mG0_[k]);
         const int b = anc_begin_[node], e = anc_begin_[node + 1];
         for (int i = b; i < e; ++i) {
             const int an = anc_[i];
-            Hoff0_[i] = an == 0 ? cross_matrix(M - W * ck) : block(p_[an - 1]);
+            Hoff0_[i] = an == 0 ? Eigen::Matrix3d(-B) : Eigen::Matrix3d(A - B * cross_matrix(p_[an - 1]));
         }
         if (hinge_[k]) hinge_world_axis_[k] = R_[k] * axis_[k];
     }
 }
 
-void IkSolver::solve_normal_equations(double lambda) {
+void IkSolver::Impl::solve_normal_equations(double lambda) {
     const int nodes = n_ + 1;
     for (int node = 0; node < nodes; ++node) {
         if (!active_[node]) continue;
@@ -233,7 +288,7 @@ void IkSolver::solve_normal_equations(double lambda) {
     }
 }
 
-void IkSolver::apply_step(const SkeletonPose& from, SkeletonPose& to) const {
+void IkSolver::Impl::apply_step(const SkeletonPose& from, SkeletonPose& to) const {
     to.root_position = from.root_position + delta_[0];
     for (int k = 0; k < n_; ++k) {
         const Eigen::Vector3d& d = delta_[k + 1];
@@ -253,12 +308,17 @@ void IkSolver::apply_step(const SkeletonPose& from, SkeletonPose& to) const {
     }
 }
 
-FrameFit IkSolver::solve(const Eigen::Vector3d* targets, SkeletonPose& pose, const std::uint8_t* bridged) {
+FrameFit IkSolver::Impl::solve(const Eigen::Vector3d* targets, SkeletonPose& pose, const std::uint8_t* bridged,
+                               const Eigen::Matrix3d* shapes) {
     FrameFit fit;
+    isotropic_ = shapes == nullptr;
     for (int j = 0; j < n_; ++j) {
         w_[j] = targets[j].allFinite() ? weight_[j] * (bridged && bridged[j] ? options_.bridged_weight : 1.0) : 0.0;
+        if (!isotropic_) W_[j] = w_[j] * shapes[j];
         fit.targets += w_[j] > 0;
+        last_targets_[j] = targets[j];
     }
+    solved_targets_ = fit.targets;
     if (fit.targets == 0) {
         forward(pose);
         return fit;

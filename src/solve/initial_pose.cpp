@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "huecap/solve/ik_solver.hpp"
+#include "ik_solver_impl.hpp"
 
 namespace huecap {
 
@@ -26,7 +26,7 @@ bool kabsch(const Eigen::Vector3d* r, const Eigen::Vector3d* u, const double* w,
 
 }  // namespace
 
-void IkSolver::guess(const Eigen::Vector3d* t, SkeletonPose& pose) {
+void IkSolver::Impl::guess(const Eigen::Vector3d* t, SkeletonPose& pose) {
     for (int k = 0; k < n_; ++k) {
         const int a = parent_[k];
         const Eigen::Matrix3d Rp = a < 0 ? Eigen::Matrix3d::Identity() : R_[a];

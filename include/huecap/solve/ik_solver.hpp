@@ -4,11 +4,13 @@
 //
 // Cost minimised in each frame:
 //
-//     E(x, q) = sum_j  w_j * || p_j(x, q) - t_j ||^2
+//     E(x, q) = sum_j  w_j * (p_j(x, q) - t_j)^T S_j (p_j(x, q) - t_j)
 //
 // over the root position x and the local rotations q of all joints, where p_j is joint j's world
-// position by forward kinematics, t_j its target (from the marker set) and w_j the marker set's
-// weight for j, or 0 when the target is missing in this frame (NaN markers drop out). Hinge
+// position by forward kinematics, t_j its target (from the marker set), w_j the marker set's
+// weight for j, or 0 when the target is missing in this frame (NaN markers drop out), and S_j
+// the target's inverse covariance relative to the take's reference (identity unless the caller
+// gives shapes: a stereo point is far less sure along its depth than across it). Hinge
 // joints (knees, elbows) rotate only about their axis, within their range (the only joint
 // limits); a joint with no target below it keeps its warm-start rotation.
 //
@@ -21,8 +23,8 @@
 //    A hinge takes the angle that best aligns its rest vectors about its axis.
 //  - LM on world-frame rotation increments d_k at every joint and the root translation: with
 //    a = p_i - p_k the Jacobian of p_i is -[a]x for each descendant i of k, so J^T W J and J^T W r
-//    follow in closed form from per-subtree weighted moments (sum w, sum w p, sum w p p^T,
-//    sum w p x r, sum w r). The normal equations have the tree's sparsity (joint k couples only
+//    follow in closed form from per-subtree weighted moments (sum W, sum W [p]x, sum [p]x W [p]x,
+//    sum p x W r, sum W r, with W = w S). The normal equations have the tree's sparsity (joint k couples only
 //    with its ancestors); they are solved by block elimination from the leaves up, O(joints *
 //    depth^2) 3x3 products, with no allocation. Marquardt damping lambda * trace(H_kk)/3 on each
 //    block keeps the solution unique where the targets leave rotations free (bone twist with one
@@ -30,6 +32,7 @@
 //  - The previous frame's pose is the warm start; quaternions are kept in its hemisphere.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -72,55 +75,34 @@ public:
     // when sizes disagree or no weight is positive.
     IkSolver(const Skeleton& skeleton, const std::vector<std::optional<Hinge>>& hinges,
              const std::vector<double>& weights, const IkOptions& options = {});
+    ~IkSolver();
+    IkSolver(IkSolver&&) noexcept;
+    IkSolver& operator=(IkSolver&&) noexcept;
 
     // Solves one frame. `targets` holds joint_count() positions (NaN = missing); `bridged`, when
     // given, flags per joint the targets interpolated across a gap (weighed by bridged_weight);
-    // `pose` is the warm start on entry and the solution on return. No allocation.
-    FrameFit solve(const Eigen::Vector3d* targets, SkeletonPose& pose, const std::uint8_t* bridged = nullptr);
+    // `shapes`, when given, holds per joint a 3x3 weight matrix (the inverse of the target's
+    // covariance relative to the take's reference variance; identity = isotropic), which turns
+    // the squared distances of E into Mahalanobis ones: r^T w_j S_j r. `pose` is the warm start
+    // on entry and the solution on return. No allocation.
+    FrameFit solve(const Eigen::Vector3d* targets, SkeletonPose& pose, const std::uint8_t* bridged = nullptr,
+                   const Eigen::Matrix3d* shapes = nullptr);
+
+    // The Gauss-Newton information of the pose last solved, per node (0: root translation,
+    // j + 1: joint j's rotation as a world-frame increment): the diagonal blocks of J^T W J, in
+    // the weights' units per m^2 (translation) or per rad^2 (rotation). Zero where nothing
+    // constrains the node. Used by the temporal solve to weigh each frame's pose.
+    void information(std::vector<Eigen::Matrix3d>& per_node) const;
 
     // World joint positions of the pose last solved.
-    const std::vector<Eigen::Vector3d>& positions() const { return p_; }
-    int joint_count() const { return n_; }
+    const std::vector<Eigen::Vector3d>& positions() const;
+    // World rotations of the pose last solved.
+    const std::vector<Eigen::Matrix3d>& world_rotations() const;
+    int joint_count() const;
 
 private:
-    void forward(const SkeletonPose& pose);
-    double cost(const Eigen::Vector3d* targets) const;
-    void guess(const Eigen::Vector3d* targets, SkeletonPose& pose);
-    void build_normal_equations(const Eigen::Vector3d* targets);
-    void solve_normal_equations(double lambda);
-    void apply_step(const SkeletonPose& from, SkeletonPose& to) const;
-
-    int n_ = 0;
-    IkOptions options_;
-    std::vector<int> parent_;
-    std::vector<Eigen::Vector3d> offset_;
-    std::vector<char> hinge_;
-    std::vector<Eigen::Vector3d> axis_;
-    std::vector<double> min_angle_, max_angle_;
-    std::vector<double> weight_;
-    // Guess: per joint the nearest targeted descendants with a non-zero rest vector (CSR).
-    std::vector<int> guide_begin_, guide_joint_;
-    std::vector<Eigen::Vector3d> guide_rest_;
-    std::vector<int> twist_hinge_;  // the hinge child that fixes this joint's twist, or -1
-    // Normal equations: node 0 is the root translation, node j + 1 joint j's rotation; each node
-    // lists its ancestor nodes from the top (CSR), and the off-diagonal blocks follow that list.
-    std::vector<int> anc_begin_, anc_;
-    int max_depth_ = 0;
-    // Per-frame work space.
-    std::vector<double> w_;                       // effective weights this frame
-    std::vector<Eigen::Matrix3d> R_;              // world rotations
-    std::vector<Eigen::Matrix3d> R_base_;         // world rotations of the pose a step starts from
-    std::vector<Eigen::Vector3d> p_;              // world positions
-    std::vector<Eigen::Vector3d> r_;              // residuals p - t
-    std::vector<double> mW_;                      // strict-descendant moments per joint
-    std::vector<Eigen::Vector3d> mM_, mN_, mR_;
-    std::vector<Eigen::Matrix3d> mS_;
-    std::vector<char> active_;                    // per node
-    std::vector<Eigen::Matrix3d> Hd_, Hoff_, Hd0_, Hoff0_, Dinv_, L_;
-    std::vector<Eigen::Vector3d> g_, g0_, delta_, hinge_world_axis_;
-    SkeletonPose trial_;
-    std::vector<Eigen::Vector3d> guide_u_, guide_r_;
-    std::vector<double> guide_w_;
+    struct Impl;  // the solver's structure and scratch space (src/solve/ik_solver_impl.hpp)
+    std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace huecap
