@@ -38,6 +38,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(assimp REQUIRED)
+find_package(ZLIB REQUIRED)  # compressed arrays in FBX files
 if(HUECAP_BUILD_RENDER)
   find_package(glm REQUIRED)
   find_package(PkgConfig REQUIRED)
@@ -57,7 +58,7 @@ huecap_library(huecap_stereo    src/stereo  huecap_core nlohmann_json::nlohmann_
 huecap_library(huecap_track     src/track   huecap_stereo huecap_detect huecap_solve)
 huecap_library(huecap_solve     src/solve   huecap_io nlohmann_json::nlohmann_json)
 # TinyGLTF before assimp: assimp pulls in libdraco, which carries another copy of tinygltf.
-huecap_library(huecap_exporters exporters   huecap_io TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+huecap_library(huecap_exporters exporters   huecap_io TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ZLIB::ZLIB)
 huecap_library(huecap_import    src/import  huecap_exporters assimp::assimp)
 set(HUECAP_CLI_LIBS huecap_core huecap_io huecap_colour huecap_detect huecap_stereo huecap_track
     huecap_solve huecap_exporters huecap_import)

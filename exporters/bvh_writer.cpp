@@ -29,53 +29,17 @@ double metres_to(LengthUnit unit) {
 
 namespace {
 
-// Whether the clip moves this joint's translation away from its rest offset at some frame.
-bool translation_moves(const Clip& clip, int joint) {
-    const Eigen::Vector3d& rest = clip.skeleton.joints[joint].offset;
-    const double tolerance = 1e-9 * std::max(1.0, rest.norm());
-    for (int f = 0; f < clip.frame_count(); ++f)
-        if ((clip.translation(f, joint) - rest).cwiseAbs().maxCoeff() > tolerance) return true;
-    return false;
-}
-
 // The channels written for a joint: its own list when it is complete (three rotations and
 // none or all three positions, in any interleaving), otherwise positions X Y Z (when needed)
 // then the three rotations in the joint's rotation order. The root always gets positions, and
 // so does a joint whose translation moves (else the motion would be lost).
 std::vector<Channel> channels_to_write(const Clip& clip, int joint) {
     const Joint& j = clip.skeleton.joints[joint];
-    const bool positions = j.parent == kNoParent || j.has_position_channels() || translation_moves(clip, joint);
+    const bool positions = translation_moves(clip, joint);
     int rotations = 0, translations = 0;
     for (Channel c : j.channels) (is_rotation(c) ? rotations : translations) += 1;
     if (rotations == 3 && translations == (positions ? 3 : 0)) return j.channels;
     return default_channels(positions, j.rotation_order());
-}
-
-// Of the Euler triples equivalent to `angles` ((a, b, c) and (a + 180, 180 - b, c + 180), each
-// shifted by whole turns), the one nearest the previous frame's: no 360-degree jumps between
-// frames, so interpolating importers do not spin a joint around.
-Eigen::Vector3d nearest_equivalent(const Eigen::Vector3d& angles, const Eigen::Vector3d& previous) {
-    auto unwrap = [&](Eigen::Vector3d a) {
-        for (int k = 0; k < 3; ++k) a[k] += 360.0 * std::round((previous[k] - a[k]) / 360.0);
-        return a;
-    };
-    const Eigen::Vector3d first = unwrap(angles);
-    const Eigen::Vector3d second = unwrap(Eigen::Vector3d(angles[0] + 180.0, 180.0 - angles[1], angles[2] + 180.0));
-    return (second - previous).squaredNorm() < (first - previous).squaredNorm() ? second : first;
-}
-
-void check_clip(const Clip& clip) {
-    clip.skeleton.validate();
-    const std::size_t n = static_cast<std::size_t>(clip.frame_count()) * clip.skeleton.joints.size();
-    if (clip.rotations.size() != n || clip.translations.size() != n)
-        throw Error("clip has " + std::to_string(clip.rotations.size()) + " rotations and " +
-                    std::to_string(clip.translations.size()) + " translations for " +
-                    std::to_string(clip.joint_count()) + " joints");
-    if (!(clip.rate > 0) || !std::isfinite(clip.rate)) throw Error("clip has no positive frame rate to write as Frame Time");
-    for (std::size_t i = 0; i < n; ++i)
-        if (!clip.translations[i].allFinite() || !clip.rotations[i].coeffs().allFinite())
-            throw Error("clip frame " + std::to_string(i / clip.skeleton.joints.size()) + ", joint " +
-                        clip.skeleton.joints[i % clip.skeleton.joints.size()].name + " is not finite");
 }
 
 void append_vector(std::string& out, const Eigen::Vector3d& v, double scale) {
@@ -88,7 +52,9 @@ void append_vector(std::string& out, const Eigen::Vector3d& v, double scale) {
 }  // namespace
 
 std::string bvh_to_string(const Clip& clip, const BvhWriteOptions& options) {
-    check_clip(clip);
+    clip.validate();
+    // A BVH file states its rate (Frame Time) even when it holds no frames.
+    if (!(clip.rate > 0) || !std::isfinite(clip.rate)) throw Error("clip has no positive frame rate to write as Frame Time");
     const Skeleton& skel = clip.skeleton;
     const double scale = metres_to(options.units);
     const int joints = skel.joint_count();
@@ -160,7 +126,7 @@ std::string bvh_to_string(const Clip& clip, const BvhWriteOptions& options) {
             for (Channel c : layout[j])
                 if (is_rotation(c)) order[r++] = channel_axis(c);
             Eigen::Vector3d angles = quaternion_to_euler(order, clip.rotation(f, j));
-            if (f > 0) angles = nearest_equivalent(angles, previous[j]);
+            if (f > 0) angles = nearest_equivalent_euler(angles, previous[j]);
             previous[j] = angles;
             const Eigen::Vector3d& t = clip.translation(f, j);
             r = 0;

@@ -56,9 +56,7 @@ void write_markers_csv(const MarkerSequence& markers, const std::filesystem::pat
 }
 
 void write_joints_csv(const Clip& clip, const std::filesystem::path& path) {
-    clip.skeleton.validate();
-    const std::size_t n = static_cast<std::size_t>(clip.frame_count()) * clip.skeleton.joints.size();
-    if (clip.rotations.size() != n || clip.translations.size() != n) throw Error("clip sizes disagree with its skeleton");
+    clip.validate();
     if (!(clip.rate > 0) || !std::isfinite(clip.rate)) throw Error("clip has no positive frame rate");
     std::vector<std::string> names;
     for (const Joint& j : clip.skeleton.joints) {

@@ -79,34 +79,6 @@ struct Float32Block {
     std::size_t byte_offset() const { return values.size() * sizeof(float); }
 };
 
-void check_clip(const Clip& clip) {
-    clip.skeleton.validate();
-    const std::size_t joints = clip.skeleton.joints.size();
-    if (clip.rotations.size() % joints != 0 || clip.translations.size() != clip.rotations.size())
-        throw Error("clip has " + std::to_string(clip.rotations.size()) + " rotations and " +
-                    std::to_string(clip.translations.size()) + " translations for " +
-                    std::to_string(joints) + " joints: expected frames x joints of each");
-    if (clip.frame_count() > 0 && !(std::isfinite(clip.rate) && clip.rate > 0))
-        throw Error("clip has frames but no positive frame rate (" + std::to_string(clip.rate) + ")");
-    for (int f = 0; f < clip.frame_count(); ++f)
-        for (int j = 0; j < clip.joint_count(); ++j) {
-            const auto& q = clip.rotation(f, j);
-            if (!clip.translation(f, j).allFinite() || !q.coeffs().allFinite() || q.norm() < 1e-9)
-                throw Error("clip frame " + std::to_string(f) + ", joint " + clip.skeleton.joints[j].name +
-                            ": non-finite translation or rotation (glTF cannot store missing values)");
-        }
-}
-
-// Joints whose translation moves: the root, joints with position channels and any joint whose
-// per-frame translation leaves its rest offset.
-bool has_translation_track(const Clip& clip, int joint) {
-    if (joint == 0 || clip.skeleton.joints[joint].has_position_channels()) return true;
-    const Eigen::Vector3d& rest = clip.skeleton.joints[joint].offset;
-    for (int f = 0; f < clip.frame_count(); ++f)
-        if (clip.translation(f, joint) != rest) return true;
-    return false;
-}
-
 std::string unique_name(const std::string& wanted, std::set<std::string>& taken) {
     std::string name = wanted;
     for (int n = 2; !taken.insert(name).second; ++n) name = wanted + "." + std::to_string(n);
@@ -207,7 +179,7 @@ void add_animation(tinygltf::Model& model, BufferBuilder& buffer, const Clip& cl
     };
     std::vector<Track> tracks;
     for (int j = 0; j < clip.joint_count(); ++j) {
-        if (has_translation_track(clip, j)) {
+        if (translation_moves(clip, j)) {
             tracks.push_back({j, false, block.byte_offset()});
             for (int f = 0; f < frames; ++f)
                 for (int c = 0; c < 3; ++c) block.values.push_back(static_cast<float>(clip.translation(f, j)[c]));
@@ -345,7 +317,7 @@ std::size_t expected_buffer_bytes(const Clip& clip, const std::vector<BodyMesh>&
 }
 
 tinygltf::Model build_model(const Clip& clip, const GltfWriteOptions& options) {
-    check_clip(clip);
+    clip.validate();
     tinygltf::Model model;
     model.asset.version = "2.0";
     model.asset.generator = "huecap";

@@ -1,6 +1,6 @@
 # Reads a take into Blender the way a user would and writes where Blender puts every joint.
 #
-#   blender -b --factory-startup --python scripts/blender_joints.py -- IN.(bvh|glb|gltf) OUT.json
+#   blender -b --factory-startup --python scripts/blender_joints.py -- IN.(bvh|glb|gltf|fbx) OUT.json
 #           [--frames 0,10,...] [--fps RATE]
 #
 # --frames lists take frames counted from 0 (the first frame of the file is 0; default: 0).
@@ -9,6 +9,9 @@
 # importer, which turns key times into frames at the scene's frame rate: the scene's rate is set
 # to the take's first (--fps, else the animation's extras.frame_rate, else (keys - 1) / last key
 # time), and take frame k is Blender frame k / rate * fps.
+#
+# FBX goes through Blender's FBX importer with its defaults; it takes the rate from the file's
+# time mode, and take frame k is Blender frame 1 + k / rate * fps.
 #
 # OUT.json: {"input", "importer", "rate", "scene_fps", "bones": [names],
 #            "frames": [{"frame": k, "blender_frame": b, "heads": {name: [x, y, z]}}]}
@@ -119,6 +122,24 @@ def import_gltf(path, fps_override):
     return rate, fps, to_blender
 
 
+def import_fbx(path):
+    # Blender's FBX importer sets the scene's rate from the file's time mode (fps rounded, the
+    # rest in fps_base) and puts a key at time t on frame 1 + t * fps.
+    result = bpy.ops.import_scene.fbx(filepath=path)
+    if "FINISHED" not in result:
+        raise RuntimeError("Blender's FBX importer failed on " + path)
+    render = bpy.context.scene.render
+    fps = render.fps
+    rate = fps / render.fps_base
+
+    def to_blender(k):
+        t = 1 + k / rate * fps
+        whole = math.floor(t + 1e-9)
+        return whole, max(0.0, t - whole)
+
+    return rate, fps, to_blender
+
+
 def main():
     args = parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
     started = time.time()
@@ -130,8 +151,11 @@ def main():
     elif ext in (".glb", ".gltf"):
         importer = "gltf"
         rate, fps, to_blender = import_gltf(path, args.fps)
+    elif ext == ".fbx":
+        importer = "fbx"
+        rate, fps, to_blender = import_fbx(path)
     else:
-        raise RuntimeError("expected a .bvh, .glb or .gltf file, got " + args.input)
+        raise RuntimeError("expected a .bvh, .glb, .gltf or .fbx file, got " + args.input)
     imported = time.time()
 
     scene = bpy.context.scene

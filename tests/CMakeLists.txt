@@ -27,8 +27,9 @@ endif()
 foreach(t ${HUECAP_TESTS_cli} ${HUECAP_TESTS_import} ${HUECAP_TESTS_render})
   add_dependencies(${t} huecap)
 endforeach()
-# The glTF character tests run `huecap convert --onto`.
+# The glTF character tests run `huecap convert --onto`; the FBX tests `huecap convert` and `solve`.
 add_dependencies(test_exporters_gltf_character huecap)
+add_dependencies(test_exporters_fbx_writer huecap)
 # The solver's real-data tests run `huecap solve`.
 foreach(t ${HUECAP_TESTS_solve})
   add_dependencies(${t} huecap)

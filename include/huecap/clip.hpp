@@ -35,12 +35,22 @@ struct Clip {
     // Allocates `frames` frames in the rest pose (offsets, identity rotations).
     void resize(int frames);
 
+    // What every writer checks before it writes anything. Throws Error for an invalid skeleton
+    // (Skeleton::validate), translations and rotations that are not frames x joints of each, a
+    // clip with frames but no finite positive rate, and a non-finite translation or rotation or
+    // a zero quaternion (naming the frame and joint: files cannot store missing values).
+    void validate() const;
+
 private:
     std::size_t index(int frame, int joint) const {
         return static_cast<std::size_t>(frame) * skeleton.joints.size() +
                static_cast<std::size_t>(joint);
     }
 };
+
+// Whether a joint's translation is animated: the root, a joint with position channels, and any
+// joint whose translation leaves its rest offset at some frame. Writers key translation there.
+bool translation_moves(const Clip& clip, int joint);
 
 // World transforms of every joint at one frame (out is resized to joint_count()).
 void world_transforms(const Clip& clip, int frame, std::vector<Eigen::Isometry3d>& out);

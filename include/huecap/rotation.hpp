@@ -22,6 +22,11 @@ Eigen::Quaterniond euler_to_quaternion(const RotationOrder& order, const Eigen::
 // Inverse of euler_to_quaternion; angles in degrees, the middle one in [-90, 90].
 Eigen::Vector3d quaternion_to_euler(const RotationOrder& order, const Eigen::Quaterniond& q);
 
+// Of the Euler triples equivalent to `angles` (degrees, in any order's sequence: (a, b, c) and
+// (a + 180, 180 - b, c + 180), each shifted by whole turns), the one nearest `previous`: no
+// 360-degree jumps between frames, so interpolating importers do not spin a joint around.
+Eigen::Vector3d nearest_equivalent_euler(const Eigen::Vector3d& angles, const Eigen::Vector3d& previous);
+
 // q or -q, whichever is nearer to `previous`: keeps a sequence in one hemisphere so that
 // interpolation between keys takes the short way.
 Eigen::Quaterniond same_hemisphere(const Eigen::Quaterniond& q, const Eigen::Quaterniond& previous);

@@ -1,13 +1,12 @@
 // huecap convert IN OUT: between marker files (C3D, TRC, CSV) and from motion files (BVH) to
-// BVH, glTF/GLB and joint-position CSV, chosen by the extensions.
+// BVH, glTF/GLB, FBX and joint-position CSV, chosen by the extensions (write_motion).
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
 #include "huecap/error.hpp"
-#include "huecap/exporters/bvh_writer.hpp"
-#include "huecap/exporters/gltf_writer.hpp"
+#include "huecap/exporters/motion_writer.hpp"
 #include "huecap/exporters/marker_writers.hpp"
 #include "huecap/import/assimp_scene.hpp"
 #include "huecap/io/units.hpp"
@@ -55,27 +54,19 @@ void convert_motion(const ConvertArgs& a, const Clip& clip) {
                          a.in.c_str(), clip.skeleton.rest_height(), std::string(guess).c_str(),
                          std::string(guess).c_str());
     }
-    if (ext == ".bvh") {
-        BvhWriteOptions o;
-        if (!a.units.empty()) o.units = parse_length_unit(a.units);
-        write_bvh(clip, a.out, o);
-    } else if (ext == ".gltf" || ext == ".glb") {
-        GltfWriteOptions o;
-        const auto character = a.mesh.empty() ? rig_character_mesh(a.onto.rig) : std::nullopt;  // --onto rig's mesh
-        o.character = character ? &*character : nullptr;
-        if (!a.mesh.empty()) {
-            o.mesh_style = parse_body_mesh_style(a.mesh);
-            o.mesh = o.mesh_style != BodyMeshStyle::None;
-        }
-        write_gltf(clip, a.out, o);
-    } else if (ext == ".csv") {
-        write_joints_csv(clip, a.out);
-    } else if (ext == ".trc" || ext == ".c3d") {
+    if (ext == ".trc" || ext == ".c3d")
         throw Error(a.in + " is a skeleton animation, not markers: write its world joint positions as .csv, "
-                           "or the animation as .bvh, .gltf or .glb");
-    } else {
-        throw Error(a.out + ": motion is written as .bvh, .gltf, .glb or .csv (joint positions)");
+                           "or the animation as .bvh, .gltf, .glb or .fbx");
+    check_motion_path(a.out);
+    MotionWriteOptions o;
+    if (!a.units.empty()) o.bvh.units = parse_length_unit(a.units);
+    const auto character = a.mesh.empty() ? rig_character_mesh(a.onto.rig) : std::nullopt;  // --onto rig's mesh
+    o.character = character ? &*character : nullptr;
+    if (!a.mesh.empty()) {
+        o.gltf.mesh_style = parse_body_mesh_style(a.mesh);
+        o.gltf.mesh = o.gltf.mesh_style != BodyMeshStyle::None;
     }
+    write_motion(clip, a.out, o);
     std::printf("wrote %s: %d joints, %d frames at %g Hz\n", a.out.c_str(), clip.joint_count(), clip.frame_count(),
                 clip.rate);
 }
@@ -87,7 +78,7 @@ void add_convert_command(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand(
         "convert",
         "Convert by extension. Markers: .c3d/.trc/.csv -> .trc/.csv/.c3d. Motion: .bvh ->\n"
-        ".bvh/.gltf/.glb/.csv (world joint positions). Markers become motion only through\n"
+        ".bvh/.gltf/.glb/.fbx/.csv (world joint positions). Markers become motion only through\n"
         "`huecap solve`. The output is written under a temporary name and renamed at the end.");
     cmd->add_option("IN", args->in, "Input file")->required();
     cmd->add_option("OUT", args->out, "Output file (its extension picks the format)")->required();

@@ -1,4 +1,4 @@
-// huecap solve MARKERS -o OUT.bvh|.glb|.gltf: fits a skeleton to a marker take and writes the
+// huecap solve MARKERS -o OUT.bvh|.glb|.gltf|.fbx: fits a skeleton to a marker take and writes the
 // animation, bend angles and a fit report.
 #include <cstdio>
 #include <iostream>
@@ -8,8 +8,7 @@
 #include "onto_options.hpp"
 #include "rig_character.hpp"
 #include "huecap/error.hpp"
-#include "huecap/exporters/bvh_writer.hpp"
-#include "huecap/exporters/gltf_writer.hpp"
+#include "huecap/exporters/motion_writer.hpp"
 #include "huecap/io/read.hpp"
 #include "huecap/solve/solve.hpp"
 
@@ -52,9 +51,7 @@ std::string detect_marker_set(const MarkerSequence& markers) {
 
 void run(const SolveArgs& a) {
     for (const auto& out : a.outputs) {
-        const std::string ext = lower_extension(out);
-        if (ext != ".bvh" && ext != ".glb" && ext != ".gltf")
-            throw Error(out + ": solve writes .bvh, .glb or .gltf");
+        check_motion_path(out);
     }
     const MarkerSequence markers = read_markers(a.markers);
     if (markers.frame_count() == 0 || markers.marker_count() == 0)
@@ -99,14 +96,10 @@ void run(const SolveArgs& a) {
 
     const Clip animation = apply_onto(result.clip, a.onto, a.quiet);
     const auto character = rig_character_mesh(a.onto.rig);  // the --onto rig's own mesh, if it has one
-    GltfWriteOptions gltf;
-    gltf.character = character ? &*character : nullptr;
+    MotionWriteOptions write;
+    write.character = character ? &*character : nullptr;
     for (const auto& out : a.outputs) {
-        if (lower_extension(out) == ".bvh") {
-            write_bvh(animation, out);
-        } else {
-            write_gltf(animation, out, gltf);
-        }
+        write_motion(animation, out, write);
         if (!a.quiet) std::printf("wrote %s\n", out.c_str());
     }
     if (!a.angles.empty()) {
@@ -129,10 +122,10 @@ void add_solve_command(CLI::App& app) {
         "Fit a skeleton to a marker take (C3D, TRC, CSV) and write its animation.\n"
         "Joint centres come from the marker set (skeletons/*.json: paper15, cmu41, plugin-gait,\n"
         "opensim-gait2392, or your own); bone lengths are calibrated from the take (or --calibrate);\n"
-        "each frame is solved by inverse kinematics. Writes BVH / glTF / GLB, bend angles as CSV\n"
+        "each frame is solved by inverse kinematics. Writes BVH / glTF / GLB / FBX, bend angles as CSV\n"
         "and a fit report (residuals per marker, gaps, bone lengths).");
     cmd->add_option("markers", args->markers, "Marker file: .c3d, .trc or .csv")->required()->check(CLI::ExistingFile);
-    cmd->add_option("-o,--output", args->outputs, "Output animation: .bvh, .glb or .gltf (several allowed)")->required();
+    cmd->add_option("-o,--output", args->outputs, "Output animation: .bvh, .glb, .gltf or .fbx (several allowed)")->required();
     cmd->add_option("--markerset", args->marker_set,
                     "Marker set name (skeletons/NAME.json) or file; detected from the marker names when omitted");
     cmd->add_option("--skeleton", args->skeleton,

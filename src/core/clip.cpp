@@ -1,6 +1,30 @@
 #include "huecap/clip.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "huecap/error.hpp"
+
 namespace huecap {
+
+void Clip::validate() const {
+    skeleton.validate();
+    const std::size_t joints = skeleton.joints.size();
+    if (rotations.size() % joints != 0 || translations.size() != rotations.size())
+        throw Error("clip has " + std::to_string(rotations.size()) + " rotations and " +
+                    std::to_string(translations.size()) + " translations for " + std::to_string(joints) +
+                    " joints: expected frames x joints of each");
+    if (frame_count() > 0 && !(std::isfinite(rate) && rate > 0))
+        throw Error("clip has frames but no positive frame rate (" + std::to_string(rate) + ")");
+    for (int f = 0; f < frame_count(); ++f)
+        for (int j = 0; j < joint_count(); ++j) {
+            const Eigen::Quaterniond& q = rotation(f, j);
+            if (!translation(f, j).allFinite() || !q.coeffs().allFinite() || q.norm() < 1e-9)
+                throw Error("clip frame " + std::to_string(f) + ", joint " + skeleton.joints[j].name +
+                            ": non-finite translation or rotation (animation files cannot store missing values)");
+        }
+}
 
 void Clip::resize(int frames) {
     const std::size_t n = static_cast<std::size_t>(frames) * skeleton.joints.size();
@@ -8,6 +32,15 @@ void Clip::resize(int frames) {
     rotations.assign(n, Eigen::Quaterniond::Identity());
     for (int f = 0; f < frames; ++f)
         for (int j = 0; j < joint_count(); ++j) translation(f, j) = skeleton.joints[j].offset;
+}
+
+bool translation_moves(const Clip& clip, int joint) {
+    const Joint& j = clip.skeleton.joints[joint];
+    if (j.parent == kNoParent || j.has_position_channels()) return true;
+    const double tolerance = 1e-9 * std::max(1.0, j.offset.norm());
+    for (int f = 0; f < clip.frame_count(); ++f)
+        if ((clip.translation(f, joint) - j.offset).cwiseAbs().maxCoeff() > tolerance) return true;
+    return false;
 }
 
 void world_transforms(const Clip& clip, int frame, std::vector<Eigen::Isometry3d>& out) {

@@ -46,6 +46,16 @@ Eigen::Vector3d quaternion_to_euler(const RotationOrder& order, const Eigen::Qua
     return Eigen::Vector3d(a, b, c) / kDegToRad;
 }
 
+Eigen::Vector3d nearest_equivalent_euler(const Eigen::Vector3d& angles, const Eigen::Vector3d& previous) {
+    auto unwrap = [&](Eigen::Vector3d a) {
+        for (int k = 0; k < 3; ++k) a[k] += 360.0 * std::round((previous[k] - a[k]) / 360.0);
+        return a;
+    };
+    const Eigen::Vector3d first = unwrap(angles);
+    const Eigen::Vector3d second = unwrap(Eigen::Vector3d(angles[0] + 180.0, 180.0 - angles[1], angles[2] + 180.0));
+    return (second - previous).squaredNorm() < (first - previous).squaredNorm() ? second : first;
+}
+
 Eigen::Quaterniond same_hemisphere(const Eigen::Quaterniond& q, const Eigen::Quaterniond& previous) {
     if (q.dot(previous) < 0.0) return Eigen::Quaterniond(-q.w(), -q.x(), -q.y(), -q.z());
     return q;

@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+
 #include "huecap/clip.hpp"
 #include "huecap/error.hpp"
 #include "huecap/marker_sequence.hpp"
@@ -49,6 +52,51 @@ TEST(Clip, ForwardKinematicsComposesParentRotations) {
     EXPECT_TRUE(p[1].isApprox(Eigen::Vector3d(1, 2, 2.7), 1e-12));
     EXPECT_TRUE(p[2].isApprox(Eigen::Vector3d(1, 2.25, 2.7), 1e-12));
     EXPECT_EQ(clip.frame_count(), 2);
+}
+
+TEST(Clip, ValidateNamesWhatAWriterCannotStore) {
+    Clip clip;
+    clip.skeleton = arm();
+    clip.rate = 30;
+    clip.resize(4);
+    EXPECT_NO_THROW(clip.validate());
+    auto message = [](const Clip& c) {
+        try {
+            c.validate();
+        } catch (const Error& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    Clip bad = clip;
+    bad.rotation(2, 1).coeffs()(0) = std::nan("");
+    EXPECT_NE(message(bad).find("frame 2, joint elbow"), std::string::npos) << message(bad);
+    bad = clip;
+    bad.translation(3, 2).z() = INFINITY;
+    EXPECT_NE(message(bad).find("frame 3, joint wrist"), std::string::npos) << message(bad);
+    bad = clip;
+    bad.rotation(0, 0).coeffs().setZero();
+    EXPECT_NE(message(bad).find("frame 0, joint root"), std::string::npos) << message(bad);
+    bad = clip;
+    bad.translations.pop_back();
+    EXPECT_NE(message(bad).find("translations"), std::string::npos) << message(bad);
+    bad = clip;
+    bad.rotations.pop_back();
+    bad.translations.pop_back();
+    EXPECT_NE(message(bad).find("frames x joints"), std::string::npos) << message(bad);
+    for (double rate : {0.0, -30.0, std::nan("")}) {
+        bad = clip;
+        bad.rate = rate;
+        EXPECT_NE(message(bad).find("frame rate"), std::string::npos) << rate;
+    }
+    bad = clip;
+    bad.skeleton.joints[2].parent = 2;
+    EXPECT_NE(message(bad).find("depth-first"), std::string::npos) << message(bad);
+    // A rest pose without frames needs no rate.
+    Clip rest = clip;
+    rest.rate = 0;
+    rest.resize(0);
+    EXPECT_NO_THROW(rest.validate());
 }
 
 TEST(MarkerSequence, MissingIsNaNNotZero) {
