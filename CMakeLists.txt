@@ -59,8 +59,10 @@ huecap_library(huecap_solve     src/solve   huecap_io nlohmann_json::nlohmann_js
 # TinyGLTF before assimp: assimp pulls in libdraco, which carries another copy of tinygltf.
 huecap_library(huecap_exporters exporters   huecap_io TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 huecap_library(huecap_import    src/import  huecap_exporters assimp::assimp)
+huecap_library(huecap_batch     src/batch   huecap_core nlohmann_json::nlohmann_json)
+target_compile_definitions(huecap_batch PRIVATE HUECAP_VERSION="${PROJECT_VERSION}")
 set(HUECAP_CLI_LIBS huecap_core huecap_io huecap_colour huecap_detect huecap_stereo huecap_track
-    huecap_solve huecap_exporters huecap_import)
+    huecap_solve huecap_exporters huecap_import huecap_batch)
 if(HUECAP_BUILD_RENDER)
   huecap_library(huecap_render  render      huecap_solve huecap_exporters huecap_detect huecap_stereo glm::glm PkgConfig::OSMESA ${OpenCV_LIBS})
   list(APPEND HUECAP_CLI_LIBS huecap_render)

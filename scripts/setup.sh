@@ -11,6 +11,7 @@ packages=(
   ffmpeg blender
   clang libclang-rt-14-dev  # libFuzzer and the sanitizer runtimes (scripts/fuzz.sh, CI's fuzz smoke)
   python3-numpy  # Blender's glTF exporter imports numpy
+  slurm-wlm munge  # the Slurm job-array test starts a single-node cluster (scripts/slurm/local_cluster.sh)
 )
 
 missing=()

@@ -19,12 +19,13 @@ huecap_tests(track     huecap_track huecap_solve)
 huecap_tests(solve     huecap_solve huecap_exporters)
 huecap_tests(import    huecap_import)
 huecap_tests(cli       huecap_io huecap_exporters)
+huecap_tests(batch     huecap_batch)
 if(HUECAP_BUILD_RENDER)
   huecap_tests(render  huecap_render huecap_track huecap_import)
 endif()
 
 # The CLI tests (and the import tests' `huecap convert` checks) run the huecap executable.
-foreach(t ${HUECAP_TESTS_cli} ${HUECAP_TESTS_import} ${HUECAP_TESTS_render})
+foreach(t ${HUECAP_TESTS_cli} ${HUECAP_TESTS_import} ${HUECAP_TESTS_render} ${HUECAP_TESTS_batch})
   add_dependencies(${t} huecap)
 endforeach()
 # The glTF character tests run `huecap convert --onto`.

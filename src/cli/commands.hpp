@@ -14,5 +14,6 @@ void add_synth_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_demo_command(CLI::App& app);
 void add_solve_command(CLI::App& app);
+void add_batch_command(CLI::App& app);
 
 }  // namespace huecap::cli

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
     huecap::cli::add_render_command(app);
     huecap::cli::add_demo_command(app);
     huecap::cli::add_solve_command(app);
+    huecap::cli::add_batch_command(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
