@@ -9,3 +9,7 @@ huecap_bench(bench_text_io huecap_exporters huecap_io)
 huecap_bench(bench_frontend huecap_detect huecap_stereo)
 huecap_bench(bench_track huecap_track)
 huecap_bench(bench_render huecap_render)
+# Runs the huecap executable and ffmpeg: whole-process capture time against the decode bound.
+huecap_bench(bench_capture_video)
+target_compile_definitions(huecap_bench_capture_video PRIVATE HUECAP_EXE="$<TARGET_FILE:huecap>")
+add_dependencies(huecap_bench_capture_video huecap)

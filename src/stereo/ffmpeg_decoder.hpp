@@ -2,12 +2,19 @@
 // Video decoding through the ffmpeg command-line tool, with the colour planes interpolated to
 // full resolution. Camera video stores colour at half resolution (4:2:0); OpenCV's decoder
 // repeats each colour sample over 2 x 2 pixels, which turns a marker's round edge into steps and
-// moves its centre by tenths of a pixel, a different amount in each view. ffmpeg's accurate
-// chroma interpolation keeps the edge smooth (demo take: 3-D marker RMS 27 -> 20 mm).
+// moves its centre by tenths of a pixel, a different amount in each view. Interpolated colour
+// keeps the edge smooth (demo take: 3-D marker RMS 27 -> 20 mm). ffmpeg hands over the 4:2:0
+// planes as decoded and huecap interpolates and converts them (yuv420_to_bgr.hpp): ffmpeg's own
+// full-chroma conversion to BGR cost three times the decoding. Frames of odd width or height
+// still come from ffmpeg as BGR.
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/core/mat.hpp>
 #include <sys/types.h>
+#include <vector>
+
+#include "huecap/stereo/yuv420_to_bgr.hpp"
 
 namespace huecap {
 
@@ -30,6 +37,9 @@ private:
 
     std::filesystem::path file_;
     int width_, height_;
+    bool planar_;                      // 4:2:0 planes from ffmpeg (even sizes), else BGR
+    std::vector<std::uint8_t> planes_;  // one 4:2:0 frame as read
+    Yuv420Scratch scratch_;
     pid_t child_ = -1;
     std::FILE* pipe_ = nullptr;
 };

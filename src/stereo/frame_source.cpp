@@ -8,6 +8,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "ffmpeg_decoder.hpp"
+#include "prefetched_frames.hpp"
 #include "huecap/error.hpp"
 
 namespace huecap {
@@ -90,8 +91,14 @@ public:
         // frames with the colour interpolated (see ffmpeg_decoder.hpp).
         const int width = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_WIDTH));
         const int height = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_HEIGHT));
-        if (FfmpegDecoder::available() && width > 0 && height > 0)
+        const double n = capture_.get(cv::CAP_PROP_FRAME_COUNT);
+        frame_count_ = n > 0 ? static_cast<int>(n) : -1;
+        const double f = capture_.get(cv::CAP_PROP_FPS);
+        fps_ = f > 0 && f < 10000 ? f : 0.0;
+        if (FfmpegDecoder::available() && width > 0 && height > 0) {
             decoder_ = std::make_unique<FfmpegDecoder>(file, width, height);
+            capture_.release();  // its decoder would only hold memory
+        }
     }
     bool read(cv::Mat& bgr) override {
         if (decoder_) {
@@ -103,22 +110,18 @@ public:
         to_bgr(bgr);
         return true;
     }
-    int frame_count() const override {
-        const double n = capture_.get(cv::CAP_PROP_FRAME_COUNT);
-        return n > 0 ? static_cast<int>(n) : -1;
-    }
-    double fps() const override {
-        const double f = capture_.get(cv::CAP_PROP_FPS);
-        return f > 0 && f < 10000 ? f : 0.0;
-    }
+    int frame_count() const override { return frame_count_; }
+    double fps() const override { return fps_; }
     std::string last_frame_name() const override {
         return file_.filename().string() + " frame " + std::to_string(frames_read_ - 1);
     }
 
 private:
     fs::path file_;
-    mutable cv::VideoCapture capture_;
+    cv::VideoCapture capture_;
     std::unique_ptr<FfmpegDecoder> decoder_;
+    int frame_count_ = -1;
+    double fps_ = 0.0;
     int frames_read_ = 0;
 };
 
@@ -150,11 +153,12 @@ std::vector<fs::path> list_images(const std::string& spec) {
 
 std::unique_ptr<FrameSource> open_frame_source(const std::string& spec) {
     std::error_code ec;
+    // Frames are decoded ahead on a thread of their own, overlapping with the caller's work.
     if (!has_wildcard(spec) && fs::is_regular_file(spec, ec) && !is_image(spec))
-        return std::make_unique<VideoSource>(spec);
+        return std::make_unique<PrefetchedFrames>(std::make_unique<VideoSource>(spec));
     if (!has_wildcard(spec) && !fs::exists(spec, ec))
         throw Error("no such file or folder: " + spec);
-    return std::make_unique<ImageSequence>(list_images(spec));
+    return std::make_unique<PrefetchedFrames>(std::make_unique<ImageSequence>(list_images(spec)));
 }
 
 }  // namespace huecap

@@ -1,7 +1,8 @@
 #pragma once
 // Where camera frames come from: a video file (decoded by the ffmpeg tool with full-resolution
 // colour when it is installed, else by OpenCV's FFmpeg backend), a folder of images or a glob
-// of images. Frames are read one at a time, so memory does not grow with the take.
+// of images. Frames are decoded a few ahead on a thread of their own (overlapping with the
+// caller's work on the current one); memory does not grow with the take.
 #include <filesystem>
 #include <memory>
 #include <opencv2/core/mat.hpp>
