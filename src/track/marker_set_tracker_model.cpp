@@ -37,6 +37,7 @@ TrackerModel tracker_model_from_marker_set(const MarkerSet& set, const MarkerCol
     const SkeletonTemplate tmpl = find_skeleton_template(set.default_skeleton);
     const std::vector<Eigen::Vector3d> rest = arms_down_rest(tmpl);
     TrackerModel model;
+    std::vector<int> joint_of_marker;
     for (const MarkerDefinition& d : set.markers) {
         if (d.colour.empty())
             throw Error("marker set '" + set.name + "': marker '" + d.name + "' has no colour, so it cannot be captured");
@@ -53,6 +54,21 @@ TrackerModel tracker_model_from_marker_set(const MarkerSet& set, const MarkerCol
                         "', which skeleton '" + tmpl.name + "' does not have");
         m.rest_position = rest[static_cast<std::size_t>(joint)];
         model.markers.push_back(m);
+        joint_of_marker.push_back(joint);
+    }
+    // A marker's parent: the marker on the nearest joint above its own (two markers on one
+    // joint: the first one listed is the other's parent).
+    for (std::size_t m = 0; m < model.markers.size(); ++m) {
+        const auto marker_on = [&](int joint, std::size_t before) {
+            for (std::size_t k = 0; k < before; ++k)
+                if (joint_of_marker[k] == joint) return static_cast<int>(k);
+            return -1;
+        };
+        int parent = marker_on(joint_of_marker[m], m);
+        for (int j = tmpl.skeleton.joints[static_cast<std::size_t>(joint_of_marker[m])].parent; parent < 0 && j >= 0;
+             j = tmpl.skeleton.joints[static_cast<std::size_t>(j)].parent)
+            parent = marker_on(j, model.markers.size());
+        model.markers[m].parent = parent;
     }
     return model;
 }

@@ -54,6 +54,7 @@ TrackedFrame empty_frame(std::size_t markers) {
     f.positions.assign(markers, missing_position());
     f.confidence.assign(markers, kMissing);
     f.point_of_marker.assign(markers, -1);
+    f.repaired.assign(markers, 0);
     return f;
 }
 
@@ -66,7 +67,7 @@ void label(TrackedFrame& f, std::size_t marker, int point_index, const FramePoin
 }  // namespace
 
 MarkerTracker::MarkerTracker(TrackerModel model, TrackerOptions options)
-    : model_(std::move(model)), options_(options) {
+    : model_(std::move(model)), options_(options), body_check_(model_, options.body_check) {
     model_.validate();
     if (!(options_.rate > 0)) throw Error("tracker: the frame rate must be positive");
     tracks_.resize(model_.markers.size());
@@ -105,11 +106,45 @@ void MarkerTracker::check_rigid_pairs(TrackedFrame& frame, const std::vector<cha
         }
 }
 
+double MarkerTracker::track_gate(const Track& t) const {
+    const double dt = 1.0 / options_.rate, ahead = dt * (t.missing + 1);
+    return options_.gate_m + options_.growth_m_s * dt * t.missing + options_.speed_gate * t.velocity.norm() +
+           0.5 * options_.accel_m_s2 * ahead * ahead;
+}
+
+double MarkerTracker::reacquire_gate() const {
+    const double dt = 1.0 / options_.rate;
+    return options_.reacquire_gate_m + 0.5 * options_.accel_m_s2 * dt * dt;
+}
+
+void MarkerTracker::check_body(TrackedFrame& frame, const std::vector<FramePoint>& points,
+                               const std::vector<char>& steady) {
+    const std::vector<int> checked = body_check_.check(points, frame.point_of_marker, scale_, steady);
+    for (std::size_t m = 0; m < checked.size(); ++m) {
+        if (checked[m] == frame.point_of_marker[m]) continue;
+        frame.repaired[m] = 1;
+        if (checked[m] < 0) {
+            frame.positions[m] = missing_position();
+            frame.confidence[m] = kMissing;
+            frame.point_of_marker[m] = -1;
+            continue;
+        }
+        const FramePoint& pt = points[static_cast<std::size_t>(checked[m])];
+        label(frame, m, checked[m], pt, 0.5 * pt.confidence);
+    }
+    body_check_.learn(points, frame.point_of_marker, scale_);
+}
+
 TrackedFrame MarkerTracker::start(const std::vector<FramePoint>& points) {
     const std::size_t n = model_.markers.size();
     TrackedFrame frame = empty_frame(n);
-    const TemplateFit fit = align_template(model_, points, options_.alignment);
+    TemplateFit fit = align_template(model_, points, options_.alignment);
     if (fit.labelled < std::max(1.0, options_.min_start_fraction * static_cast<double>(n))) return frame;
+    // The rest pose stands with its arms down; a take may start in any pose, so the body check
+    // sorts out the same-colour markers the alignment placed by that pose alone.
+    scale_ = fit.scale;
+    body_check_.set_facing(fit.yaw_rad);
+    fit.point_of_marker = body_check_.check(points, fit.point_of_marker, scale_);
     for (std::size_t m = 0; m < n; ++m) {
         const int p = fit.point_of_marker[m];
         if (p < 0) {
@@ -173,10 +208,10 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
         if (!t.ever_seen) continue;
         if (t.missing <= options_.coast_frames) {
             rival[m] = t.position + t.velocity * (t.missing + 1);
-            rival_gate[m] = options_.gate_m + options_.growth_m_per_frame * t.missing + options_.speed_gate * t.velocity.norm();
+            rival_gate[m] = track_gate(t);
         } else if (t.missing <= long_gap) {
             rival[m] = t.position + (body_ + body_velocity_ - t.body_at_last_seen);
-            rival_gate[m] = options_.reacquire_gate_m;
+            rival_gate[m] = reacquire_gate();
         }
     }
 
@@ -225,7 +260,7 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
         c.markers.push_back(static_cast<int>(m));
         c.predicted.push_back(t.position + t.velocity * (t.missing + 1));
         // Fast markers (a foot in swing) change velocity the most between frames.
-        c.gate_base.push_back(options_.gate_m + options_.growth_m_per_frame * t.missing + options_.speed_gate * t.velocity.norm());
+        c.gate_base.push_back(track_gate(t));
     }
     run_stage(active, 1.0);
     std::vector<char> found_again(n, 0);  // labelled by stage 2 below
@@ -270,9 +305,14 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
         c.predicted.push_back(predicted);
         c.from_body.push_back(from_body);
         // A coasting marker is still near its last track: no wider gate than stage 1's.
-        c.gate_base.push_back(coasting ? options_.gate_m + options_.growth_m_per_frame * t.missing : options_.reacquire_gate_m);
+        c.gate_base.push_back(coasting ? track_gate(t) - options_.speed_gate * t.velocity.norm() : reacquire_gate());
     }
     run_stage(lost, 0.5);
+    std::vector<char> steady(n, 0);
+    for (std::size_t m = 0; m < n; ++m)
+        steady[m] = !found_again[m] && tracks_[m].ever_seen && tracks_[m].missing == 0;
+    check_body(frame, points, steady);
+    for (std::size_t m = 0; m < n; ++m) found_again[m] = found_again[m] || frame.repaired[m];
     check_rigid_pairs(frame, found_again);
 
     // Update the tracks.
@@ -283,7 +323,7 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
             continue;
         }
         const Eigen::Vector3d now = frame.positions[m].cast<double>();
-        if (t.ever_seen && t.missing == 0) {
+        if (t.ever_seen && t.missing == 0 && !frame.repaired[m]) {
             Eigen::Vector3d v = 0.6 * (now - t.position) + 0.4 * t.velocity;
             if (v.norm() > max_step) v *= max_step / v.norm();
             t.velocity = v;

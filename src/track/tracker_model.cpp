@@ -15,6 +15,17 @@ void TrackerModel::validate() const {
         if (m.colour_class < 0) throw Error("tracker model: marker '" + m.name + "' has no colour class");
         if (!m.rest_position.allFinite()) throw Error("tracker model: marker '" + m.name + "' has no rest position");
     }
+    const int n = static_cast<int>(markers.size());
+    for (int m = 0; m < n; ++m) {
+        int steps = 0;
+        for (int p = markers[static_cast<std::size_t>(m)].parent; p != -1; p = markers[static_cast<std::size_t>(p)].parent) {
+            if (p < 0 || p >= n)
+                throw Error("tracker model: marker '" + markers[static_cast<std::size_t>(m)].name + "' has parent " +
+                            std::to_string(p) + ", not a marker index");
+            if (p == m || ++steps > n)
+                throw Error("tracker model: marker '" + markers[static_cast<std::size_t>(m)].name + "' is its own ancestor");
+        }
+    }
 }
 
 }  // namespace huecap

@@ -7,93 +7,12 @@
 
 #include "huecap/error.hpp"
 #include "huecap/track/marker_tracker.hpp"
-#include "synthetic_walk.hpp"
+#include "labelled_scenario.hpp"
 
 using namespace huecap;
 using namespace huecap::test;
 
 namespace {
-
-struct Scenario {
-    std::vector<std::vector<Eigen::Vector3d>> truth;
-    std::vector<std::vector<char>> hidden;  // per frame, per marker
-    std::vector<std::vector<FramePoint>> points;
-};
-
-int index_of(const char* name) {
-    for (std::size_t i = 0; i < walk_markers().size(); ++i)
-        if (std::string(walk_markers()[i].name) == name) return static_cast<int>(i);
-    return -1;
-}
-
-// Noisy points (isotropic 8 mm plus 15 mm along the view axis, as a far stereo rig gives),
-// shuffled, with random 2% dropouts, one false point a frame near the actor, and the given
-// occlusions.
-Scenario make_scenario(const WalkSettings& s, int frames, const std::vector<std::tuple<const char*, int, int>>& occlusions,
-                       unsigned seed) {
-    Scenario sc;
-    sc.truth = synthetic_walk(frames, s);
-    std::mt19937 rng(seed);
-    std::normal_distribution<double> n8(0, 0.008), n15(0, 0.015);
-    std::uniform_real_distribution<double> u(0, 1);
-    std::uniform_int_distribution<int> colour(0, 5);
-    for (int f = 0; f < frames; ++f) {
-        std::vector<char> hidden(16, 0);
-        for (const auto& [name, from, to] : occlusions)
-            if (f >= from && f <= to) hidden[static_cast<std::size_t>(index_of(name))] = 1;
-        if (f > 0)
-            for (auto& h : hidden)
-                if (u(rng) < 0.02) h = 1;
-        std::vector<FramePoint> pts;
-        for (std::size_t m = 0; m < 16; ++m) {
-            if (hidden[m]) continue;
-            FramePoint p;
-            p.position = sc.truth[static_cast<std::size_t>(f)][m] + Eigen::Vector3d(n8(rng), n8(rng), n8(rng) + n15(rng));
-            p.colour_class = walk_markers()[m].colour;
-            p.depth_resolution_m = 0.10;
-            p.confidence = 0.9;
-            pts.push_back(p);
-        }
-        FramePoint ghost;
-        ghost.position = sc.truth[static_cast<std::size_t>(f)][0] +
-                         Eigen::Vector3d(u(rng) - 0.5, 2 * u(rng) - 1, u(rng) - 0.5).normalized() * (0.55 + 0.5 * u(rng));
-        ghost.colour_class = colour(rng);
-        ghost.depth_resolution_m = 0.10;
-        ghost.confidence = 0.5;
-        pts.push_back(ghost);
-        std::shuffle(pts.begin(), pts.end(), rng);
-        sc.points.push_back(pts);
-        sc.hidden.push_back(hidden);
-    }
-    return sc;
-}
-
-struct Score {
-    int visible = 0, labelled = 0, wrong = 0, hidden = 0, hidden_labelled = 0;
-};
-
-Score score(const Scenario& sc, const MarkerSequence& seq) {
-    Score s;
-    for (int f = 0; f < seq.frame_count(); ++f)
-        for (int m = 0; m < 16; ++m) {
-            const bool missing = seq.is_missing(f, m);
-            if (sc.hidden[static_cast<std::size_t>(f)][static_cast<std::size_t>(m)]) {
-                ++s.hidden;
-                if (!missing) ++s.hidden_labelled;
-                continue;
-            }
-            ++s.visible;
-            if (missing) continue;
-            ++s.labelled;
-            const double err = (seq.at(f, m).cast<double>() - sc.truth[static_cast<std::size_t>(f)][static_cast<std::size_t>(m)]).norm();
-            if (err > 0.08) {
-                ++s.wrong;
-                ADD_FAILURE() << "frame " << f << " marker " << walk_markers()[static_cast<std::size_t>(m)].name
-                              << " is " << err << " m from its truth";
-            }
-        }
-    return s;
-}
 
 }  // namespace
 
@@ -238,9 +157,11 @@ TEST(MarkerTracker, AMarkerFoundAgainMustKeepItsDistanceToItsBone) {
     for (int f = 95; f < 120; ++f) head_after += !seq.is_missing(f, head);
     EXPECT_GE(head_after, 20);
 
-    // Without the learnt distances the hand is taken for the head.
+    // Without the learnt distances and the body check (the head's bone to the neck) the hand
+    // is taken for the head.
     TrackerOptions no_rigid;
     no_rigid.rigid_min_frames = 0;
+    no_rigid.body_check.enabled = false;
     const MarkerSequence loose = track_take(walk_tracker_model(), sc.points, no_rigid);
     int hand_as_head = 0;
     for (int f = 62; f <= 90; ++f) hand_as_head += !loose.is_missing(f, head);

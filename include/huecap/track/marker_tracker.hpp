@@ -8,7 +8,10 @@
 //    carried along by the body's motion since then (or, never seen, from the rest pose placed
 //    on the labelled markers), and matched to the points step 1 left over, with a wider gate;
 // 3. with no marker tracked at all (the first frame, or after losing everyone) the rest pose
-//    is aligned to the cloud (align_template).
+//    is aligned to the cloud (align_template);
+// 4. every frame, the labels are checked against the body (BodyCheck: bone lengths, order
+//    along each chain, left and right): a clearly better assignment of same-colour points
+//    replaces the tracked one, so a swap lasts only until the body shows it.
 // A marker with no point inside its gate is a gap (NaN) for that frame: occlusions become gaps,
 // never another marker's point; a point two same-colour markers could claim about equally well
 // is given to neither; a marker found again at the wrong distance from a marker on the same
@@ -19,6 +22,7 @@
 #include <vector>
 
 #include "huecap/marker_sequence.hpp"
+#include "huecap/track/body_check.hpp"
 #include "huecap/track/template_alignment.hpp"
 #include "huecap/track/tracker_model.hpp"
 
@@ -27,14 +31,17 @@ namespace huecap {
 struct TrackerOptions {
     double rate = 30.0;  // frames per second of the take
     // Gate around a constant-velocity prediction: gate_m plus depth_sigma_px eq. 11 steps (the
-    // measurement's own depth uncertainty) plus growth_m_per_frame per frame since last seen
-    // plus speed_gate times the marker's speed (m per frame).
+    // measurement's own depth uncertainty) plus growth_m_s per second since last seen plus
+    // speed_gate times the marker's speed (per frame interval) plus how far accel_m_s2 moves a
+    // marker off its straight line over the time predicted (half a t^2): the gates scale with
+    // the frame interval, so 3 frames per second and 30 work alike.
     double gate_m = 0.10;
     double depth_sigma_px = 0.5;
-    double growth_m_per_frame = 0.03;
-    double speed_gate = 0.5;  // plus this times the marker's speed in m per frame
+    double growth_m_s = 0.9;
+    double speed_gate = 0.5;
+    double accel_m_s2 = 20.0;        // a limb swung hard; the body check sorts out what it lets in
     int coast_frames = 3;            // frames a track is predicted by its velocity before it counts as lost
-    double reacquire_gate_m = 0.30;  // gate for lost markers
+    double reacquire_gate_m = 0.30;  // gate for lost markers (plus the acceleration term)
     double max_speed_m_s = 8.0;      // velocities are clamped to this
     // A point matched to one marker is dropped (both get a gap) when an unmatched marker of
     // the same colour has it within twice its gate and the matched marker's prediction is not at
@@ -49,6 +56,7 @@ struct TrackerOptions {
     int rigid_min_frames = 15;
     double rigid_tolerance_m = 0.12;
     AlignmentOptions alignment;
+    BodyCheckOptions body_check;  // body_check.enabled false: frame-to-frame labels only
     // Start (or restart) needs this fraction of the model's markers labelled by the alignment.
     double min_start_fraction = 0.6;
 };
@@ -57,6 +65,7 @@ struct TrackedFrame {
     std::vector<Eigen::Vector3f> positions;  // per marker; NaN for a gap
     std::vector<float> confidence;           // per marker; NaN for a gap
     std::vector<int> point_of_marker;        // per marker: index into the frame's points, or -1
+    std::vector<char> repaired;              // per marker: label changed by the body check
 };
 
 class MarkerTracker {
@@ -87,12 +96,22 @@ private:
     };
 
     TrackedFrame start(const std::vector<FramePoint>& points);
+    // The stage-1 gate (before the point's depth term) of a marker tracked until `missing`
+    // frames ago, and the wider gate of a lost one.
+    double track_gate(const Track& t) const;
+    double reacquire_gate() const;
+    // Runs the body check on `frame`'s labels and applies what it changes (a moved label gets
+    // the confidence of a re-acquired one); learns the bone lengths from the result.
+    // `steady`: per marker, labelled in stage 1 and seen in the last frame too.
+    void check_body(TrackedFrame& frame, const std::vector<FramePoint>& points, const std::vector<char>& steady);
     // Drops the labels of markers found again (`found_again`) that break a rigid pair's
     // distance, then learns the pair distances from the labels kept.
     void check_rigid_pairs(TrackedFrame& frame, const std::vector<char>& found_again);
 
     TrackerModel model_;
     TrackerOptions options_;
+    BodyCheck body_check_;
+    double scale_ = 1.0;  // the body's size over the rest pose's (from the start alignment)
     std::vector<Track> tracks_;
     std::vector<PairDistance> pairs_;  // n x n, [a * n + b] with a < b
     Eigen::Vector3d body_ = Eigen::Vector3d::Zero();  // accumulated body translation

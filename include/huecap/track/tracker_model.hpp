@@ -15,11 +15,16 @@ struct TrackerMarker {
     // facing). Used to tell same-colour markers apart when tracking starts or a marker is
     // found again; a rough pose (arms down, legs straight) is enough.
     Eigen::Vector3d rest_position = Eigen::Vector3d::Zero();
+    // The next marker towards the body's root along the skeleton (the shoulder for an elbow,
+    // the elbow for a wrist, the pelvis for a hip), or -1: the bones whose lengths the
+    // per-frame body check holds labels to. The order along a chain follows from it.
+    int parent = -1;
 };
 
 struct TrackerModel {
     std::vector<TrackerMarker> markers;
-    // Throws Error when empty, names repeat or a colour class is negative.
+    // Throws Error when empty, names repeat, a colour class is negative or the parents do not
+    // form a forest (a parent out of range or a marker its own ancestor).
     void validate() const;
 };
 

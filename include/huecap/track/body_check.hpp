@@ -1,0 +1,99 @@
+#pragma once
+// The per-frame check of a frame's labels against the body, as Vicon's labeller and Qualisys
+// AIM re-identify markers: among the points of one colour, the assignment to that colour's
+// markers that best fits the body replaces the tracker's when it fits clearly better. Fit is
+// judged by
+// - bone lengths: each marker's distance to its parent (TrackerMarker::parent), from the rest
+//   pose times the body's scale until the take has taught the real length;
+// - the order along a chain: the end of a chain (a wrist) is farther from the chain's start
+//   (the shoulder) than the middle (the elbow);
+// - left and right from the body's facing: a marker within two bones of the body's midline
+//   (shoulder, elbow, hip, knee) sits on its side of the midline marker it hangs from (the
+//   chest, the pelvis); the ends of the limbs may cross over.
+// Because none of these depend on where the markers were a frame ago, a swap made by the
+// frame-to-frame tracker (fast motion, a low frame rate, a take starting in any pose) is
+// repaired as soon as the body shows it.
+#include <cmath>
+#include <vector>
+
+#include "huecap/track/tracker_model.hpp"
+
+namespace huecap {
+
+struct BodyCheckOptions {
+    bool enabled = true;
+    // A bone's tolerance: before it is learnt, bone_tolerance_m plus depth_sigma_px eq. 11 steps
+    // of each end plus prior_fraction of its length; once learnt (learn_min_frames samples),
+    // the larger of bone_tolerance_m and 3 standard deviations of the learnt length.
+    double bone_tolerance_m = 0.04;
+    double depth_sigma_px = 0.25;
+    double prior_fraction = 0.10;
+    int learn_min_frames = 10;
+    // Costs, in units of (bone error / tolerance)^2, capped at max_bone_cost per bone.
+    double max_bone_cost = 9.0;
+    double order_cost = 0.5;      // a chain's end nearer its start than its middle
+    double side_cost = 2.0;       // a sided marker on the wrong side of the midline
+    // A marker given another point than the tracker's: how much better the body must fit for
+    // the check to overrule the tracker (a swap of two markers costs twice this).
+    double change_cost = 1.0;
+    // No point for a marker the tracker labelled: one it tracked steadily (in the last frame
+    // too), one it just found again or kept by prediction alone.
+    double steady_gap_cost = 6.0;
+    double gap_cost = 3.0;
+    double lost_gap_cost = 1.6;   // no point for a marker the tracker could not find
+};
+
+class BodyCheck {
+public:
+    // Throws Error when the model is invalid.
+    BodyCheck(TrackerModel model, BodyCheckOptions options = {});
+
+    // `point_of_marker`: the tracker's labels (per marker an index into `points`, or -1).
+    // `scale`: the body's size over the rest pose's. Returns the labels of least cost (see
+    // BodyCheckOptions): the tracker's unless the body fits another assignment clearly better.
+    // A marker the tracker left a gap (lost, or a point two markers could claim) may take a
+    // point that fits its bones.
+    // `steady` (per marker, may be empty): the tracker followed the marker from the last frame,
+    // so taking its label away costs more.
+    std::vector<int> check(const std::vector<FramePoint>& points, const std::vector<int>& point_of_marker,
+                           double scale, const std::vector<char>& steady = {}) const;
+
+    // Learns bone lengths from a frame's final labels (bones within twice their tolerance) and
+    // the body's facing from its trunk (the markers hanging off the midline: shoulders, hips).
+    void learn(const std::vector<FramePoint>& points, const std::vector<int>& point_of_marker, double scale);
+    // The facing when there is no history yet: the rest pose turned by yaw_rad about +Y (as the
+    // start alignment found it).
+    void set_facing(double yaw_rad);
+
+    // The cost of labels under the body model (what check minimises; for tests and reports).
+    double cost(const std::vector<FramePoint>& points, const std::vector<int>& point_of_marker,
+                const std::vector<int>& tracker_labels, double scale) const;
+
+    const BodyCheckOptions& options() const { return options_; }
+
+private:
+    struct BoneLength {
+        int frames = 0;
+        double mean = 0.0, m2 = 0.0;
+        double std_dev() const { return frames > 1 ? std::sqrt(m2 / (frames - 1)) : 0.0; }
+    };
+    // Length and tolerance of marker m's bone to its parent for points a and b.
+    void bone(std::size_t m, const FramePoint& a, const FramePoint& b, double scale, double& length,
+              double& tolerance) const;
+    double bone_cost(std::size_t m, const FramePoint& a, const FramePoint& b, double scale) const;
+    // Marker m on `point` (-1: none): agreement with the tracker, side and chain order, judged
+    // against the `reference` labels of its midline marker, parent and grandparent.
+    double unary_cost(std::size_t m, int point, const std::vector<FramePoint>& points, const std::vector<int>& tracker,
+                      const std::vector<int>& reference, const std::vector<char>& steady) const;
+
+    TrackerModel model_;
+    BodyCheckOptions options_;
+    std::vector<int> grandparent_;     // per marker, or -1
+    std::vector<int> side_;            // per marker: +1 left, -1 right, 0 not sided
+    std::vector<int> midline_anchor_;  // per sided marker: the midline marker it hangs from
+    std::vector<double> rest_length_;  // per marker: rest distance to its parent (NaN without one)
+    std::vector<BoneLength> learnt_;   // per marker: its bone to its parent
+    Eigen::Vector3d lateral_ = Eigen::Vector3d::UnitX();  // the body's left, horizontal, unit
+};
+
+}  // namespace huecap

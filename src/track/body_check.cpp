@@ -1,0 +1,249 @@
+#include "huecap/track/body_check.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <limits>
+#include <map>
+
+#include "huecap/error.hpp"
+
+namespace huecap {
+
+namespace {
+
+// A marker hangs off the trunk when its parent sits on the body's midline (|x| below this in
+// the rest pose, x the actor's left) and it sits clearly to one side.
+constexpr double kMidline_m = 0.05;
+constexpr double kSideOffset_m = 0.07;
+constexpr double kWrongSide_m = 0.03;  // how far across its midline marker a sided marker may be
+
+Eigen::Vector3d at(const std::vector<FramePoint>& points, int p) { return points[static_cast<std::size_t>(p)].position; }
+
+}  // namespace
+
+BodyCheck::BodyCheck(TrackerModel model, BodyCheckOptions options) : model_(std::move(model)), options_(options) {
+    model_.validate();
+    const std::size_t n = model_.markers.size();
+    grandparent_.assign(n, -1);
+    side_.assign(n, 0);
+    midline_anchor_.assign(n, -1);
+    rest_length_.assign(n, std::numeric_limits<double>::quiet_NaN());
+    learnt_.resize(n);
+    for (std::size_t m = 0; m < n; ++m) {
+        const int p = model_.markers[m].parent;
+        if (p < 0) continue;
+        const TrackerMarker& parent = model_.markers[static_cast<std::size_t>(p)];
+        grandparent_[m] = parent.parent;
+        rest_length_[m] = (model_.markers[m].rest_position - parent.rest_position).norm();
+    }
+    // Markers within two bones of a midline marker (shoulders, elbows, hips, knees) keep to their
+    // side of it; the ends of the limbs (wrists, ankles) may cross over.
+    for (std::size_t m = 0; m < n; ++m) {
+        int anchor = model_.markers[m].parent;
+        if (anchor >= 0 && std::abs(model_.markers[static_cast<std::size_t>(anchor)].rest_position.x()) >= kMidline_m)
+            anchor = model_.markers[static_cast<std::size_t>(anchor)].parent;
+        if (anchor < 0 || std::abs(model_.markers[static_cast<std::size_t>(anchor)].rest_position.x()) >= kMidline_m) continue;
+        const double offset = model_.markers[m].rest_position.x() - model_.markers[static_cast<std::size_t>(anchor)].rest_position.x();
+        if (std::abs(offset) < kSideOffset_m) continue;
+        side_[m] = offset > 0 ? 1 : -1;
+        midline_anchor_[m] = anchor;
+    }
+}
+
+void BodyCheck::bone(std::size_t m, const FramePoint& a, const FramePoint& b, double scale, double& length,
+                     double& tolerance) const {
+    const BoneLength& l = learnt_[m];
+    if (l.frames >= options_.learn_min_frames) {
+        length = l.mean;
+        tolerance = std::max(options_.bone_tolerance_m, 3.0 * l.std_dev());
+    } else {
+        length = scale * rest_length_[m];
+        tolerance = options_.bone_tolerance_m + options_.prior_fraction * length +
+                    options_.depth_sigma_px * (a.depth_resolution_m + b.depth_resolution_m);
+    }
+}
+
+double BodyCheck::bone_cost(std::size_t m, const FramePoint& a, const FramePoint& b, double scale) const {
+    double length = 0, tolerance = 1;
+    bone(m, a, b, scale, length, tolerance);
+    const double r = ((a.position - b.position).norm() - length) / tolerance;
+    return std::min(r * r, options_.max_bone_cost);
+}
+
+double BodyCheck::unary_cost(std::size_t m, int point, const std::vector<FramePoint>& points,
+                             const std::vector<int>& tracker, const std::vector<int>& reference,
+                             const std::vector<char>& steady) const {
+    if (point < 0) {
+        if (tracker[m] < 0) return options_.lost_gap_cost;
+        return m < steady.size() && steady[m] ? options_.steady_gap_cost : options_.gap_cost;
+    }
+    double c = point == tracker[m] ? 0.0 : options_.change_cost;
+    const auto placed = [&](int k) { return k >= 0 && reference[static_cast<std::size_t>(k)] >= 0; };
+    const Eigen::Vector3d x = at(points, point);
+    const int a = midline_anchor_[m];
+    if (side_[m] != 0 && placed(a) && side_[m] * (x - at(points, reference[static_cast<std::size_t>(a)])).dot(lateral_) < -kWrongSide_m)
+        c += options_.side_cost;
+    const int p = model_.markers[m].parent, g = grandparent_[m];
+    if (placed(p) && placed(g)) {
+        const Eigen::Vector3d xg = at(points, reference[static_cast<std::size_t>(g)]);
+        if ((xg - x).norm() < (xg - at(points, reference[static_cast<std::size_t>(p)])).norm() - options_.bone_tolerance_m)
+            c += options_.order_cost;
+    }
+    return c;
+}
+
+double BodyCheck::cost(const std::vector<FramePoint>& points, const std::vector<int>& labels,
+                       const std::vector<int>& tracker, double scale) const {
+    double c = 0.0;
+    for (std::size_t m = 0; m < model_.markers.size(); ++m) {
+        c += unary_cost(m, labels[m], points, tracker, labels, {});
+        const int p = model_.markers[m].parent;
+        if (p >= 0 && labels[m] >= 0 && labels[static_cast<std::size_t>(p)] >= 0)
+            c += bone_cost(m, points[static_cast<std::size_t>(labels[m])], points[static_cast<std::size_t>(labels[static_cast<std::size_t>(p)])], scale);
+    }
+    return c;
+}
+
+void BodyCheck::set_facing(double yaw_rad) {
+    lateral_ = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitX();
+}
+
+std::vector<int> BodyCheck::check(const std::vector<FramePoint>& points, const std::vector<int>& tracker,
+                                  double scale, const std::vector<char>& steady) const {
+    const std::size_t n = model_.markers.size();
+    if (tracker.size() != n)
+        throw Error("body check: labels for " + std::to_string(tracker.size()) + " markers, the model has " + std::to_string(n));
+    if (!options_.enabled) return tracker;
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    // Candidates per marker: no point, or any point of its colour.
+    std::vector<std::vector<int>> candidates(n);
+    for (std::size_t m = 0; m < n; ++m) {
+        candidates[m].push_back(-1);
+        for (std::size_t p = 0; p < points.size(); ++p)
+            if (points[p].colour_class == model_.markers[m].colour_class) candidates[m].push_back(static_cast<int>(p));
+    }
+    std::vector<int> depth(n, 0), order(n);
+    for (std::size_t m = 0; m < n; ++m) {
+        order[m] = static_cast<int>(m);
+        for (int p = model_.markers[m].parent; p >= 0; p = model_.markers[static_cast<std::size_t>(p)].parent) ++depth[m];
+    }
+    // Leaves first.
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return depth[static_cast<std::size_t>(a)] > depth[static_cast<std::size_t>(b)]; });
+
+    // The skeleton is a tree, so the labels that minimise the bone costs (edges) plus the
+    // per-marker costs (agreeing with the tracker, side, chain order) are found exactly by
+    // dynamic programming from the leaves up. When two markers of one colour take one point,
+    // the point goes to the one that costs less with it and the others solve again without it.
+    std::vector<int> reference = tracker, labels = tracker;
+    std::vector<std::vector<char>> forbidden(n);
+    for (std::size_t m = 0; m < n; ++m) forbidden[m].assign(candidates[m].size(), 0);
+    std::vector<std::vector<double>> subtree(n);  // [m][k]: best cost of m's subtree, m on candidate k
+    std::vector<std::vector<int>> choice(n);      // [m][kp]: m's candidate when its parent is on kp
+    for (int round = 0; round < static_cast<int>(n) + 2; ++round) {
+        for (std::size_t m = 0; m < n; ++m) {
+            subtree[m].resize(candidates[m].size());
+            for (std::size_t k = 0; k < candidates[m].size(); ++k)
+                subtree[m][k] = forbidden[m][k] ? kInf : unary_cost(m, candidates[m][k], points, tracker, reference, steady);
+        }
+        for (int mi : order) {
+            const auto m = static_cast<std::size_t>(mi);
+            const int p = model_.markers[m].parent;
+            if (p < 0) continue;
+            const auto pi = static_cast<std::size_t>(p);
+            choice[m].assign(candidates[pi].size(), 0);
+            for (std::size_t kp = 0; kp < candidates[pi].size(); ++kp) {
+                const int b = candidates[pi][kp];
+                double best = kInf;
+                for (std::size_t k = 0; k < candidates[m].size(); ++k) {
+                    const int a = candidates[m][k];
+                    if (a >= 0 && a == b) continue;  // a parent and child of one colour on one point
+                    double c = subtree[m][k];
+                    if (a >= 0 && b >= 0)
+                        c += bone_cost(m, points[static_cast<std::size_t>(a)], points[static_cast<std::size_t>(b)], scale);
+                    if (c < best) {
+                        best = c;
+                        choice[m][kp] = static_cast<int>(k);
+                    }
+                }
+                subtree[pi][kp] += best;
+            }
+        }
+        // Roots take their best candidate; each child the one its parent's choice implies.
+        std::vector<int> pick(n, 0);
+        for (auto it = order.rbegin(); it != order.rend(); ++it) {
+            const auto m = static_cast<std::size_t>(*it);
+            const int p = model_.markers[m].parent;
+            if (p < 0) {
+                pick[m] = static_cast<int>(std::min_element(subtree[m].begin(), subtree[m].end()) - subtree[m].begin());
+            } else {
+                pick[m] = choice[m][static_cast<std::size_t>(pick[static_cast<std::size_t>(p)])];
+            }
+            labels[m] = candidates[m][static_cast<std::size_t>(pick[m])];
+        }
+        // One point, several markers: it stays with the marker that takes it at least extra cost
+        // (the tracker's, else the one whose own costs are lowest); the others lose it.
+        std::map<int, std::vector<std::size_t>> takers;
+        for (std::size_t m = 0; m < n; ++m)
+            if (labels[m] >= 0) takers[labels[m]].push_back(m);
+        bool conflict = false;
+        for (const auto& [point, ms] : takers) {
+            if (ms.size() < 2) continue;
+            conflict = true;
+            std::size_t keep = ms[0];
+            double keep_cost = kInf;
+            for (std::size_t m : ms) {
+                const double c = unary_cost(m, point, points, tracker, reference, steady);
+                if (c < keep_cost) {
+                    keep_cost = c;
+                    keep = m;
+                }
+            }
+            for (std::size_t m : ms)
+                if (m != keep)
+                    for (std::size_t k = 0; k < candidates[m].size(); ++k)
+                        if (candidates[m][k] == point) forbidden[m][k] = 1;
+        }
+        if (!conflict) {
+            if (labels == reference) break;
+            reference = labels;  // side and chain order judged against the new labels, once more
+        }
+    }
+    // Still conflicting after every round (should not happen): the tracker's labels stand.
+    std::vector<char> taken(points.size(), 0);
+    for (int l : labels)
+        if (l >= 0) {
+            if (taken[static_cast<std::size_t>(l)]) return tracker;
+            taken[static_cast<std::size_t>(l)] = 1;
+        }
+    return labels;
+}
+
+void BodyCheck::learn(const std::vector<FramePoint>& points, const std::vector<int>& labels, double scale) {
+    // Facing from the trunk alone: swinging limbs say nothing about where the body faces.
+    Eigen::Vector3d left = Eigen::Vector3d::Zero();
+    for (std::size_t m = 0; m < model_.markers.size(); ++m) {
+        const int a = midline_anchor_[m];
+        if (side_[m] == 0 || a != model_.markers[m].parent || labels[m] < 0 || labels[static_cast<std::size_t>(a)] < 0) continue;
+        left += side_[m] * (at(points, labels[m]) - at(points, labels[static_cast<std::size_t>(a)]));
+    }
+    left.y() = 0;
+    if (left.norm() > 0.05) lateral_ = left.normalized();
+    for (std::size_t m = 0; m < model_.markers.size(); ++m) {
+        const int p = model_.markers[m].parent;
+        if (p < 0 || labels[m] < 0 || labels[static_cast<std::size_t>(p)] < 0) continue;
+        const FramePoint& a = points[static_cast<std::size_t>(labels[m])];
+        const FramePoint& b = points[static_cast<std::size_t>(labels[static_cast<std::size_t>(p)])];
+        double length = 0, tolerance = 1;
+        bone(m, a, b, scale, length, tolerance);
+        const double d = (a.position - b.position).norm();
+        if (std::abs(d - length) > 2 * tolerance) continue;
+        BoneLength& l = learnt_[m];
+        ++l.frames;
+        const double delta = d - l.mean;
+        l.mean += delta / l.frames;
+        l.m2 += delta * (d - l.mean);
+    }
+}
+
+}  // namespace huecap

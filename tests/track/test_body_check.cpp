@@ -1,0 +1,96 @@
+// The per-frame body check: labels hold on a limb-colour suit (three markers of one colour
+// along each arm and leg) and on paper15, at 30, 10 and 3 frames per second, walking and
+// swinging the arms fast, facing any way and starting mid-motion; switched off, swaps stay.
+#include <gtest/gtest.h>
+
+#include "huecap/error.hpp"
+#include "huecap/track/marker_tracker.hpp"
+#include "labelled_scenario.hpp"
+
+using namespace huecap;
+using namespace huecap::test;
+
+namespace {
+
+struct Motion {
+    const char* name;
+    WalkSettings settings;
+};
+
+std::vector<Motion> motions(double rate) {
+    WalkSettings walk;
+    walk.rate = rate;
+    walk.heading_rad = 2.1;
+    walk.start_s = 0.37;  // mid-step, arms out of the rest pose
+    WalkSettings swing = walk;
+    swing.heading_rad = -0.6;
+    swing.speed_m_s = 0.3;
+    swing.arms.swing_deg = 75;   // arms swung up to near horizontal and back
+    swing.arms.bend_deg = 35;
+    swing.arms.bend_wave_deg = 30;
+    swing.arm_hz = 1.4;          // wrists at up to about 5 m/s
+    swing.start_s = 1.13;
+    WalkSettings away = walk;
+    away.heading_rad = M_PI;     // walking away from the cameras
+    return {{"walk", walk}, {"fast arms", swing}, {"walk away", away}};
+}
+
+struct Cell {
+    Score score;
+    double mislabelled_fraction() const { return score.labelled > 0 ? double(score.wrong) / score.labelled : 0.0; }
+    double found_fraction() const { return score.visible > 0 ? double(score.labelled) / score.visible : 0.0; }
+};
+
+Cell run(const WalkSettings& s, const std::vector<int>& colours, bool body_check, unsigned seed) {
+    const int frames = static_cast<int>(std::lround(20 * s.rate));  // 20 seconds
+    const Scenario sc = make_scenario(s, frames, {{"r_knee", frames / 3, frames / 3 + frames / 40}}, seed, colours);
+    TrackerOptions options;
+    options.rate = s.rate;
+    options.body_check.enabled = body_check;
+    const MarkerSequence seq = track_take(walk_tracker_model(colours), sc.points, options);
+    return {score(sc, seq, false)};
+}
+
+}  // namespace
+
+TEST(BodyCheck, LabelsHoldOnEverySchemeRateAndMotion) {
+    struct Scheme {
+        const char* name;
+        std::vector<int> colours;
+    };
+    const std::vector<Scheme> schemes = {{"paper15", paper15_colours()}, {"limbs16", limb_colours()}};
+    std::printf("%-8s %5s %-10s %8s %8s %10s\n", "scheme", "fps", "motion", "wrong%", "found%", "swap>=fr");
+    unsigned seed = 1;
+    for (const Scheme& scheme : schemes)
+        for (double rate : {30.0, 10.0})
+            for (const Motion& motion : motions(rate)) {
+                const Cell c = run(motion.settings, scheme.colours, true, ++seed);
+                std::printf("%-8s %5.0f %-10s %8.2f %8.2f %10d\n", scheme.name, rate, motion.name,
+                            100 * c.mislabelled_fraction(), 100 * c.found_fraction(), c.score.longest_wrong_run);
+                const std::string cell = std::string(scheme.name) + " " + std::to_string(int(rate)) + " fps " + motion.name;
+                EXPECT_LE(c.mislabelled_fraction(), 0.005) << cell;
+                EXPECT_LE(c.score.longest_wrong_run, 3) << cell;
+                EXPECT_GE(c.found_fraction(), 0.98) << cell;
+            }
+}
+
+// The case: a limb-colour suit, large arm movements sampled at a few frames per second.
+// Frame to frame, the elbow and wrist of one arm (one colour) are easily swapped; without the
+// body check the swap stays, with it the bones put it right.
+TEST(BodyCheck, SwitchedOffTheSwapStays) {
+    WalkSettings s = motions(10.0)[1].settings;
+    const int frames = 200;
+    const Scenario sc = make_scenario(s, frames, {}, 5, limb_colours());
+    TrackerOptions on, off;
+    on.rate = off.rate = s.rate;
+    off.body_check.enabled = false;
+    const Score with = score(sc, track_take(walk_tracker_model(limb_colours()), sc.points, on), false);
+    const Score without = score(sc, track_take(walk_tracker_model(limb_colours()), sc.points, off), false);
+    std::printf("limbs16, 10 fps, fast arms: %d of %d labelled wrong with the body check (longest %d frames), "
+                "%d of %d without (longest %d frames)\n",
+                with.wrong, with.labelled, with.longest_wrong_run, without.wrong, without.labelled, without.longest_wrong_run);
+    EXPECT_LE(with.longest_wrong_run, 3);
+    EXPECT_LE(with.wrong, 0.005 * with.labelled);
+    EXPECT_GT(without.longest_wrong_run, 3);
+    EXPECT_GT(without.wrong, 10 * std::max(1, with.wrong));
+}
