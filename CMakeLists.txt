@@ -47,34 +47,76 @@ if(HUECAP_BUILD_RENDER)
 endif()
 
 include(cmake/HuecapTargets.cmake)
+include(cmake/HuecapPrograms.cmake)
 
-# Libraries, one per stage; dependencies run one way (core <- stages <- exporters, render <- cli).
+# Dependencies run one way: a target includes and links only targets listed before it
+#   core <- io, colour <- detect, stereo, solve, exporters, import_core <- track, import
+#   <- render <- the programs (src/cli/).
+# The maths never includes an exporter or the renderer; the renderer only draws; OpenCV, OSMesa,
+# assimp and ffmpeg are linked only by the programs whose subcommands use them, never by the
+# front (bin/huecap).
 huecap_library(huecap_core      src/core    Eigen3::Eigen Threads::Threads)
 huecap_library(huecap_io        src/io      huecap_core)
 huecap_library(huecap_colour    src/colour  huecap_core)
 huecap_library(huecap_detect    src/detect  huecap_colour nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-huecap_library(huecap_stereo    src/stereo  huecap_core nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+huecap_library(huecap_stereo    src/stereo  huecap_io nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 huecap_library(huecap_track     src/track   huecap_stereo huecap_detect huecap_solve)
 huecap_library(huecap_solve     src/solve   huecap_io nlohmann_json::nlohmann_json)
 # TinyGLTF before assimp: assimp pulls in libdraco, which carries another copy of tinygltf.
 huecap_library(huecap_exporters exporters   huecap_io TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
-huecap_library(huecap_import    src/import  huecap_exporters assimp::assimp)
-set(HUECAP_CLI_LIBS huecap_core huecap_io huecap_colour huecap_detect huecap_stereo huecap_track
-    huecap_solve huecap_exporters huecap_import)
+# src/import: name maps and retargeting need no assimp (huecap_import_core); the readers that
+# do are huecap_import. The front links their stand-ins instead (huecap_import_handoff), which
+# hand a command naming an FBX, Collada, glTF... file over to huecap-import.
+set(HUECAP_ASSIMP_READERS src/import/assimp_scene.cpp src/import/animation.cpp src/import/character.cpp
+    src/import/node_skeleton.cpp)
+huecap_library(huecap_import_core src/import huecap_io nlohmann_json::nlohmann_json
+  EXCLUDE ${HUECAP_ASSIMP_READERS} src/import/onto.cpp src/import/assimp_handoff.cpp)
+# TinyGLTF is named only to come before assimp wherever assimp is linked (the draco clash above).
+huecap_library_of(huecap_import SOURCES ${HUECAP_ASSIMP_READERS} src/import/onto.cpp
+  DEPS huecap_import_core TinyGLTF::TinyGLTF assimp::assimp)
+huecap_library_of(huecap_import_handoff SOURCES src/import/assimp_handoff.cpp src/import/onto.cpp
+  DEPS huecap_import_core)
 if(HUECAP_BUILD_RENDER)
   huecap_library(huecap_render  render      huecap_solve huecap_exporters huecap_detect huecap_stereo glm::glm PkgConfig::OSMESA ${OpenCV_LIBS})
-  list(APPEND HUECAP_CLI_LIBS huecap_render)
 endif()
 
 # Data shipped with the project (skeleton templates, marker sets) is found by one function,
 # huecap::skeletons_dir() (src/core/data_folder.cpp): $HUECAP_SKELETONS, the install prefix's
 # share/huecap, else the source tree, whose path only that file is compiled with.
-set_source_files_properties(${PROJECT_SOURCE_DIR}/src/core/data_folder.cpp PROPERTIES
-  COMPILE_DEFINITIONS HUECAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# An installed library also looks in the data folder of the prefix it was configured for.
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/core/data_folder.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  HUECAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HUECAP_CONFIGURED_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/huecap")
 
-file(GLOB HUECAP_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
-add_executable(huecap ${HUECAP_CLI_SOURCES})
-target_link_libraries(huecap PRIVATE ${HUECAP_CLI_LIBS} CLI11::CLI11)
+# The colour-table cache (src/colour/marker_class_lut_cache.cpp) is keyed by the table code's
+# version: a hash of src/colour and its headers, taken again whenever one of them changes.
+file(GLOB HUECAP_COLOUR_CODE ${PROJECT_SOURCE_DIR}/src/colour/*.cpp ${PROJECT_SOURCE_DIR}/include/huecap/colour/*.hpp)
+list(SORT HUECAP_COLOUR_CODE)
+set(colour_hashes "")
+foreach(f ${HUECAP_COLOUR_CODE})
+  file(SHA256 ${f} h)
+  string(APPEND colour_hashes ${h})
+endforeach()
+string(SHA256 HUECAP_COLOUR_TABLE_CODE "${colour_hashes}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${HUECAP_COLOUR_CODE})
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/colour/marker_class_lut_cache.cpp APPEND PROPERTY
+  COMPILE_DEFINITIONS HUECAP_COLOUR_TABLE_CODE="${HUECAP_COLOUR_TABLE_CODE}")
+
+# The programs (src/cli/program.hpp). `huecap` is the front: it runs --help, --version, info,
+# convert and solve itself, linking none of OpenCV, OSMesa, assimp or ffmpeg, and hands every
+# other subcommand (and a file only assimp reads) to the program below that carries it. A new
+# subcommand src/cli/NAME.cpp joins the COMMANDS of the program whose libraries it needs.
+huecap_program(huecap-vision COMMANDS calibrate rig capture
+  LIBS huecap_track huecap_stereo huecap_detect huecap_solve huecap_exporters huecap_io)
+huecap_program(huecap-import COMMANDS info convert solve
+  LIBS huecap_solve huecap_exporters huecap_import)
+if(HUECAP_BUILD_RENDER)
+  huecap_program(huecap-render COMMANDS synth render demo
+    LIBS huecap_render huecap_track huecap_stereo huecap_detect huecap_solve huecap_exporters huecap_import)
+endif()
+huecap_front(huecap COMMANDS info convert solve
+  LIBS huecap_solve huecap_exporters huecap_import_handoff)
+
+include(cmake/HuecapInstall.cmake)
 
 if(HUECAP_BUILD_TESTS)
   enable_testing()

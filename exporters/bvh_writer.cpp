@@ -4,6 +4,7 @@
 
 #include "huecap/atomic_file.hpp"
 #include "huecap/error.hpp"
+#include "huecap/io/units.hpp"
 #include "huecap/rotation.hpp"
 #include "text_number.hpp"
 
@@ -12,10 +13,11 @@ namespace huecap {
 using export_detail::append_number;
 
 LengthUnit parse_length_unit(const std::string& text) {
-    if (text == "m") return LengthUnit::Metre;
-    if (text == "cm") return LengthUnit::Centimetre;
-    if (text == "mm") return LengthUnit::Millimetre;
-    throw Error("unknown length unit '" + text + "' (expected m, cm or mm)");
+    const std::string_view unit = canonical_unit_name(text);  // the one unit-name reader (io/units.hpp)
+    if (unit == "m") return LengthUnit::Metre;
+    if (unit == "cm") return LengthUnit::Centimetre;
+    if (unit == "mm") return LengthUnit::Millimetre;
+    throw Error("BVH length unit '" + text + "': expected m, cm or mm");
 }
 
 double metres_to(LengthUnit unit) {

@@ -11,3 +11,5 @@ for b in "$top"/build/bench/huecap_bench_*; do
   echo "=== $(basename "$b")"
   "$b"
 done
+echo "=== startup"
+"$top/bench/startup.sh"

@@ -11,6 +11,7 @@ packages=(
   ffmpeg blender
   clang libclang-rt-14-dev  # libFuzzer and the sanitizer runtimes (scripts/fuzz.sh, CI's fuzz smoke)
   python3-numpy  # Blender's glTF exporter imports numpy
+  assimp-utils   # `assimp info`, the start-up benchmark's reference (bench/startup.sh)
 )
 
 missing=()

@@ -17,14 +17,19 @@ huecap_tests(detect    huecap_detect huecap_stereo)
 huecap_tests(stereo    huecap_stereo huecap_detect)
 huecap_tests(track     huecap_track huecap_solve)
 huecap_tests(solve     huecap_solve huecap_exporters)
-huecap_tests(import    huecap_import)
+huecap_tests(import    huecap_exporters huecap_import)
 huecap_tests(cli       huecap_io huecap_exporters)
 if(HUECAP_BUILD_RENDER)
   huecap_tests(render  huecap_render huecap_track huecap_import)
 endif()
 
+huecap_tests(install   huecap_core)
+foreach(t ${HUECAP_TESTS_install})
+  target_compile_definitions(${t} PRIVATE HUECAP_CMAKE="${CMAKE_COMMAND}" HUECAP_BUILD_TREE="${PROJECT_BINARY_DIR}")
+endforeach()
+
 # The CLI tests (and the import tests' `huecap convert` checks) run the huecap executable.
-foreach(t ${HUECAP_TESTS_cli} ${HUECAP_TESTS_import} ${HUECAP_TESTS_render})
+foreach(t ${HUECAP_TESTS_cli} ${HUECAP_TESTS_import} ${HUECAP_TESTS_render} ${HUECAP_TESTS_install})
   add_dependencies(${t} huecap)
 endforeach()
 # The glTF character tests run `huecap convert --onto`.

@@ -6,8 +6,10 @@
 namespace huecap {
 
 // The skeletons folder, first of: $HUECAP_SKELETONS; <prefix>/share/huecap/skeletons for an
-// installed huecap (prefix = the folder above the running executable's bin/); the source tree's
-// skeletons/ for a build tree. Never throws; the caller reports a missing file.
+// installed huecap (install_prefix(): above bin/ or libexec/huecap/); the source tree's
+// skeletons/ (a build tree); once that is gone, the configured install prefix's
+// share/huecap/skeletons (a user's program linked against the installed library). Never throws;
+// the caller reports a missing file.
 std::filesystem::path skeletons_dir();
 
 }  // namespace huecap

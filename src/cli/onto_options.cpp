@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "huecap/error.hpp"
+#include "huecap/import/assimp_scene.hpp"
 #include "huecap/import/onto.hpp"
 
 namespace huecap::cli {
@@ -12,7 +13,12 @@ void add_onto_options(CLI::App& command, OntoOptions& o) {
                                     "Retarget the motion onto this rig (FBX, DAE, glTF/GLB, X, MD5, BVH): joints\n"
                                     "paired by name maps (skeletons/maps), rotations relative to each rest pose,\n"
                                     "root translation scaled by leg length, unpaired joints at rest")
-                     ->check(CLI::ExistingFile);
+                     ->check(CLI::ExistingFile)
+                     ->each([](const std::string& rig) {
+                         // Asked while parsing, before anything runs: in the huecap front an FBX,
+                         // Collada... rig hands the command to huecap-import (src/import/assimp_handoff.cpp).
+                         (void)is_assimp_file(rig);
+                     });
     command
         .add_option("--map", o.map,
                     "With --onto: a joint name map (JSON: a naming scheme, or {\"pairs\": {source: target}};\n"

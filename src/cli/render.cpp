@@ -7,6 +7,7 @@
 #include "huecap/import/character.hpp"
 #include "onto_options.hpp"
 #include "huecap/io/read.hpp"
+#include "huecap/io/size_text.hpp"
 #include "huecap/render/frame_output.hpp"
 #include "huecap/render/take_render.hpp"
 
@@ -38,14 +39,9 @@ std::shared_ptr<const Character> preview_character(const RenderArgs& a) {
     return character;
 }
 
-void parse_size(const std::string& text, int& w, int& h) {
-    if (std::sscanf(text.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0 || w > 8192 || h > 8192)
-        throw Error("--size '" + text + "': expected WIDTHxHEIGHT, for example 1280x720");
-}
-
 void run(RenderArgs& a) {
     if (a.frames.empty() && a.video.empty()) throw Error("render: give -o FOLDER for PNG frames and/or --video FILE.mp4");
-    parse_size(a.size, a.options.width, a.options.height);
+    parse_whole_size(a.size, "--size", "1280x720 (at most 8192 each)", 8192, a.options.width, a.options.height);
     a.options.quality.supersample = a.supersample;
     std::unique_ptr<render::TakeRenderer> take;
     if (is_marker_file(a.input)) {

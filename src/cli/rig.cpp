@@ -8,6 +8,8 @@
 
 #include "commands.hpp"
 #include "huecap/error.hpp"
+#include "huecap/io/size_text.hpp"
+#include "huecap/io/units.hpp"
 #include "huecap/stereo/calibrate.hpp"
 #include "huecap/stereo/rig.hpp"
 #include "huecap/stereo/triangulate.hpp"
@@ -87,23 +89,6 @@ void add_show(CLI::App& rig_cmd) {
     });
 }
 
-std::pair<double, double> pair_of(const std::string& text, const char* option, const char* example) {
-    const std::size_t x = text.find_first_of("xX");
-    try {
-        if (x == std::string::npos) throw std::invalid_argument("no x");
-        std::size_t used = 0;
-        const double a = std::stod(text.substr(0, x), &used);
-        if (used != x) throw std::invalid_argument("junk");
-        std::string rest = text.substr(x + 1);
-        if (rest.size() > 2 && rest.compare(rest.size() - 2, 2, "mm") == 0) rest.resize(rest.size() - 2);
-        const double b = std::stod(rest, &used);
-        if (used != rest.size() || !(a > 0) || !(b > 0)) throw std::invalid_argument("junk");
-        return {a, b};
-    } catch (const std::exception&) {
-        throw Error(std::string(option) + " '" + text + "': expected two positive numbers such as " + example);
-    }
-}
-
 struct PoseArgs {
     double height_m = 1.1;
     double tilt_deg = 0.0;
@@ -145,14 +130,12 @@ void add_new(CLI::App& rig_cmd) {
         if (!a->paper) {
             m.baseline_mm = 1000.0 * parse_length_m(a->baseline, "--baseline");
             m.focal_mm = 1000.0 * parse_length_m(a->focal, "--focal");
-            const auto sensor = pair_of(a->sensor, "--sensor", "4.8x3.6mm");
-            m.sensor_width_mm = sensor.first;
-            m.sensor_height_mm = sensor.second;
-            const auto size = pair_of(a->size, "--size", "640x480");
-            m.width = static_cast<int>(size.first);
-            m.height = static_cast<int>(size.second);
-            if (m.width != size.first || m.height != size.second)
-                throw Error("--size '" + a->size + "': expected whole pixels such as 640x480");
+            const SizeText sensor = parse_size(a->sensor, "--sensor", "4.8x3.6mm");
+            const std::optional<double> per_unit = metres_per_unit(sensor.unit.empty() ? "mm" : sensor.unit);
+            if (!per_unit) throw Error("--sensor '" + a->sensor + "': unknown unit '" + sensor.unit + "' (mm, cm, m)");
+            m.sensor_width_mm = 1000.0 * sensor.width * *per_unit;
+            m.sensor_height_mm = 1000.0 * sensor.height * *per_unit;
+            parse_whole_size(a->size, "--size", "640x480 (whole pixels)", 65535, m.width, m.height);
         }
         const StereoRig rig = StereoRig::parallel(m, pose_from(a->pose));
         save_rig(rig, a->output);

@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
+#include "huecap/colour/marker_class_lut_cache.hpp"
 #include "huecap/error.hpp"
 
 namespace huecap {
@@ -48,8 +49,7 @@ double paper_distance_threshold(double marker_spacing_mm, double distance_mm, do
 }
 
 MarkerDetector::MarkerDetector(const MarkerColourSet& colours, DetectorOptions options)
-    : MarkerDetector(std::make_shared<const MarkerClassLut>(colours.classes, colours.model,
-                                                            options.centres == CentreMethod::paper),
+    : MarkerDetector(cached_marker_class_lut(colours.classes, colours.model, options.centres == CentreMethod::paper).lut,
                      options) {}
 
 MarkerDetector::MarkerDetector(std::shared_ptr<const MarkerClassLut> lut, DetectorOptions options)

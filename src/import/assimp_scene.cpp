@@ -5,11 +5,10 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
-#include <algorithm>
-#include <cctype>
 #include <optional>
 
 #include "huecap/error.hpp"
+#include "huecap/import/assimp_formats.hpp"
 #include "huecap/io/read.hpp"
 
 namespace huecap {
@@ -39,15 +38,12 @@ std::optional<double> metadata_number(const aiMetadata* meta, const char* key) {
 }  // namespace
 
 bool is_assimp_file(const fs::path& path) {
-    const std::string ext = lower_extension(path);
-    if (ext.empty() || ext == ".bvh" || ext == ".c3d" || ext == ".trc" || ext == ".csv" ||
-        ext == ".json")
-        return false;
-    static const char* const known[] = {".fbx", ".dae", ".gltf", ".glb", ".x", ".md5mesh",
-                                        ".md5anim", ".ms3d", ".smd", ".ogex", ".3ds", ".obj",
-                                        ".blend", ".md2", ".md3", ".mdl", ".ply", ".stl"};
-    if (std::find(std::begin(known), std::end(known), ext) != std::end(known)) return true;
-    return Assimp::Importer().IsExtensionSupported(ext.c_str());
+    switch (assimp_format_by_extension(path)) {
+        case AssimpFormat::no: return false;
+        case AssimpFormat::yes: return true;
+        case AssimpFormat::ask_assimp: break;
+    }
+    return Assimp::Importer().IsExtensionSupported(lower_extension(path).c_str());
 }
 
 Eigen::Affine3d local_transform(const aiNode& node) {

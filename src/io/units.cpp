@@ -1,5 +1,9 @@
 #include "huecap/io/units.hpp"
 
+#include <cctype>
+#include <cmath>
+
+#include "huecap/error.hpp"
 #include "text_scan.hpp"
 
 namespace huecap {
@@ -35,6 +39,20 @@ std::optional<double> metres_per_unit(std::string_view name) {
 std::string_view canonical_unit_name(std::string_view name) {
     if (const UnitName* u = lookup(name)) return u->canonical;
     return {};
+}
+
+double parse_length_m(std::string_view text, std::string_view what, std::string_view bare_unit) {
+    const std::string_view s = io_detail::trim(text);
+    std::size_t split = s.size();  // the unit is the trailing run of letters
+    while (split > 0 && std::isalpha(static_cast<unsigned char>(s[split - 1]))) --split;
+    const std::string_view unit = split == s.size() ? bare_unit : s.substr(split);
+    double value = 0;
+    const std::optional<double> per_unit = metres_per_unit(unit);
+    if (!io_detail::parse_double(io_detail::trim(s.substr(0, split)), value) || !per_unit || !(value > 0) ||
+        !std::isfinite(value))
+        throw Error(std::string(what) + " '" + std::string(text) +
+                    "': expected a positive length such as 25mm, 2.5cm or 0.025m");
+    return value * *per_unit;
 }
 
 std::string_view guess_body_unit(double height) {

@@ -5,17 +5,12 @@
 #include <opencv2/imgproc.hpp>
 
 #include "huecap/error.hpp"
+#include "huecap/io/size_text.hpp"
+#include "huecap/io/units.hpp"
 
 namespace huecap {
 
 namespace {
-
-std::string trim(std::string s) {
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
-    std::size_t i = 0;
-    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-    return s.substr(i);
-}
 
 Eigen::Matrix3d to_eigen(const cv::Mat& m) {
     Eigen::Matrix3d out;
@@ -32,41 +27,12 @@ std::vector<double> to_vector(const cv::Mat& m) {
 
 }  // namespace
 
-double parse_length_m(const std::string& text, const std::string& option) {
-    const std::string s = trim(text);
-    std::size_t used = 0;
-    double value = 0;
-    try {
-        value = std::stod(s, &used);
-    } catch (const std::exception&) {
-        used = 0;
-    }
-    const std::string unit = trim(s.substr(used));
-    double scale = 0;
-    if (unit.empty() || unit == "mm") scale = 0.001;
-    else if (unit == "cm") scale = 0.01;
-    else if (unit == "m") scale = 1.0;
-    if (used == 0 || scale == 0 || !(value > 0) || !std::isfinite(value))
-        throw Error(option + " '" + text + "': expected a positive length such as 25mm, 2.5cm or 0.025m");
-    return value * scale;
-}
-
 ChessboardSpec parse_board(const std::string& board, const std::string& square) {
     ChessboardSpec spec;
-    const std::string b = trim(board);
-    const std::size_t x = b.find_first_of("xX");
-    try {
-        if (x == std::string::npos) throw std::invalid_argument("no x");
-        std::size_t used1 = 0, used2 = 0;
-        spec.columns = std::stoi(b.substr(0, x), &used1);
-        spec.rows = std::stoi(b.substr(x + 1), &used2);
-        if (used1 != x || used2 != b.size() - x - 1) throw std::invalid_argument("junk");
-    } catch (const std::exception&) {
-        throw Error("--board '" + board + "': expected inner corners as COLUMNSxROWS, e.g. 9x6");
-    }
+    parse_whole_size(board, "--board", "9x6 (inner corners, COLUMNSxROWS)", 1000, spec.columns, spec.rows);
     if (spec.columns < 2 || spec.rows < 2)
         throw Error("--board '" + board + "': a board needs at least 2x2 inner corners");
-    spec.square_m = parse_length_m(square, "--square");
+    spec.square_m = parse_length_m(square, "--square", "mm");
     return spec;
 }
 

@@ -3,6 +3,9 @@
 // entries, 16 MB) giving the marker class, built once per colour model and class set. For the
 // paper's detector a second table gives a coarse wavelength code per triple.
 //
+// Building one takes about a second; cached_marker_class_lut() (marker_class_lut_cache.hpp) keeps
+// each on disk, so a capture builds it once per colour file.
+//
 // The index is the pixel's three bytes in OpenCV's BGR order read as a little-endian number:
 // index = b | g << 8 | r << 16.
 #include <cstdint>
@@ -76,6 +79,9 @@ public:
     const ColourModel& model() const { return model_; }
 
 private:
+    friend struct MarkerClassLutStore;  // reads and writes the cached tables (marker_class_lut_cache.cpp)
+    MarkerClassLut() = default;
+
     std::vector<MarkerColourClass> classes_;
     ColourModel model_;
     std::vector<std::uint8_t> class_;

@@ -63,8 +63,9 @@ double paper_distance_threshold(double marker_spacing_mm, double distance_mm, do
 
 class MarkerDetector {
 public:
-    // Builds the class table for the colour set (about a second on two cores); with the paper
-    // method it also holds the wavelength codes.
+    // The class table for the colour set from the colour-table cache, built there the first
+    // time (about a second on two cores; marker_class_lut_cache.hpp); with the paper method it
+    // also holds the wavelength codes.
     explicit MarkerDetector(const MarkerColourSet& colours, DetectorOptions options = {});
     // Shares an existing table (it must have wavelength codes for the paper method).
     MarkerDetector(std::shared_ptr<const MarkerClassLut> lut, DetectorOptions options = {});

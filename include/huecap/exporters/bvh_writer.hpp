@@ -9,7 +9,7 @@
 namespace huecap {
 
 enum class LengthUnit { Metre, Centimetre, Millimetre };
-// "m", "cm", "mm"; throws Error for anything else.
+// "m", "cm", "mm" (or their long names, io/units.hpp); throws Error for any other unit.
 LengthUnit parse_length_unit(const std::string& text);
 double metres_to(LengthUnit unit);  // factor: 1, 100, 1000
 

@@ -16,12 +16,8 @@ struct ChessboardSpec {
     double square_m = 0.025;
 };
 
-// "25mm", "2.5cm", "0.025m" or a bare number (mm) -> metres. Throws Error naming `option` and
-// the text unless it is a positive length.
-double parse_length_m(const std::string& text, const std::string& option);
-
-// "9x6" -> columns 9, rows 6; "25mm", "2.5cm", "0.025m" -> metres (a bare number is mm).
-// Throw Error with the text and what was expected.
+// "9x6" -> columns 9, rows 6 (parse_whole_size); "25mm", "2.5cm", "0.025m" -> metres, a bare
+// number is mm (parse_length_m). Throw Error with the text and what was expected.
 ChessboardSpec parse_board(const std::string& board, const std::string& square);
 
 // Inner corners of the board in one grey image, refined to sub-pixel, or nullopt.
