@@ -49,9 +49,10 @@ endif()
 include(cmake/HuecapTargets.cmake)
 include(cmake/HuecapPrograms.cmake)
 
-# Dependencies run one way: a target includes and links only targets listed before it
-#   core <- io, colour <- detect, stereo, solve, exporters, import_core <- track, import
-#   <- render <- the programs (src/cli/).
+# Dependencies run one way: a target includes and links only targets defined above it here,
+#   core <- io, colour <- detect, stereo, solve, exporters, import_core
+#   <- track (stereo, detect; the solver's marker sets until the capture layer adapts them),
+#      import (the assimp readers) <- render <- the programs (src/cli/).
 # The maths never includes an exporter or the renderer; the renderer only draws; OpenCV, OSMesa,
 # assimp and ffmpeg are linked only by the programs whose subcommands use them, never by the
 # front (bin/huecap).
@@ -60,8 +61,8 @@ huecap_library(huecap_io        src/io      huecap_core)
 huecap_library(huecap_colour    src/colour  huecap_core)
 huecap_library(huecap_detect    src/detect  huecap_colour nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 huecap_library(huecap_stereo    src/stereo  huecap_io nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-huecap_library(huecap_track     src/track   huecap_stereo huecap_detect huecap_solve)
 huecap_library(huecap_solve     src/solve   huecap_io nlohmann_json::nlohmann_json)
+huecap_library(huecap_track     src/track   huecap_stereo huecap_detect huecap_solve)
 # TinyGLTF before assimp: assimp pulls in libdraco, which carries another copy of tinygltf.
 huecap_library(huecap_exporters exporters   huecap_io TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
 # src/import: name maps and retargeting need no assimp (huecap_import_core); the readers that
