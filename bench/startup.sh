@@ -14,6 +14,7 @@ bvh="$data/bvh/cmu_131_01.bvh"
 
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
+export XDG_CACHE_HOME="$scratch/cache"  # never the user's own colour-table cache
 
 # Wall time of one run in microseconds; the run's output is discarded, its failure is fatal.
 micros() {
