@@ -60,12 +60,15 @@ huecap_library(huecap_solve     src/solve   huecap_io nlohmann_json::nlohmann_js
 huecap_library(huecap_capture   src/capture huecap_track huecap_solve)
 # TinyGLTF before assimp: assimp pulls in libdraco, which carries another copy of tinygltf.
 huecap_library(huecap_exporters exporters   huecap_io TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
-huecap_library(huecap_import    src/import  huecap_exporters assimp::assimp)
+huecap_library(huecap_import    src/import  huecap_io nlohmann_json::nlohmann_json assimp::assimp)
 set(HUECAP_CLI_LIBS huecap_core huecap_io huecap_colour huecap_detect huecap_stereo huecap_track
     huecap_solve huecap_capture huecap_exporters huecap_import)
 if(HUECAP_BUILD_RENDER)
-  huecap_library(huecap_render  render      huecap_solve huecap_exporters huecap_detect huecap_stereo glm::glm PkgConfig::OSMESA ${OpenCV_LIBS})
-  list(APPEND HUECAP_CLI_LIBS huecap_render)
+  # render/ only draws; synthetic takes (filmed with a rig, written with their truth) and their
+  # scoring are src/synth.
+  huecap_library(huecap_render  render      huecap_solve huecap_detect glm::glm PkgConfig::OSMESA ${OpenCV_LIBS})
+  huecap_library(huecap_synth   src/synth   huecap_render huecap_capture huecap_exporters)
+  list(APPEND HUECAP_CLI_LIBS huecap_render huecap_synth)
 endif()
 
 # Data shipped with the project (skeleton templates, marker sets) is found by one function,

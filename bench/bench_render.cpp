@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "huecap/io/builtin_motions.hpp"
-#include "huecap/render/synth.hpp"
+#include "huecap/synth/synth.hpp"
 #include "huecap/render/take_render.hpp"
 
 namespace {
@@ -56,9 +56,9 @@ int main(int argc, char** argv) {
         std::printf("%-40s %12.1f %12.1f\n", (std::to_string(w) + "x" + std::to_string(h) + " render + PNG").c_str(),
                     encoded.wall_fps, encoded.cpu_fps);
     }
-    render::SynthOptions options;
-    const render::SynthPlan plan = render::plan_synth(walk, options);
-    render::SynthRenderer synth(plan, options);
+    synth::SynthOptions options;
+    const synth::SynthPlan plan = synth::plan_synth(walk, options);
+    synth::SynthRenderer synth(plan, options);
     std::vector<render::MarkerVisibility> lv, rv;
     synth.render(0, &lv, &rv);
     const Timing pairs = measure(frames, [&](int i) { synth.render(i % synth.frame_count(), &lv, &rv); });

@@ -21,7 +21,8 @@ huecap_tests(solve     huecap_solve huecap_exporters)
 huecap_tests(import    huecap_import)
 huecap_tests(cli       huecap_io huecap_exporters)
 if(HUECAP_BUILD_RENDER)
-  huecap_tests(render  huecap_render huecap_capture huecap_import)
+  huecap_tests(render  huecap_render huecap_synth huecap_capture huecap_import)
+  huecap_tests(synth   huecap_synth)
 endif()
 
 # The CLI tests (and the import tests' `huecap convert` checks) run the huecap executable.

@@ -4,7 +4,7 @@
 #include "commands.hpp"
 #include "huecap/error.hpp"
 #include "huecap/io/read.hpp"
-#include "huecap/render/synth.hpp"
+#include "huecap/synth/synth.hpp"
 #include "huecap/stereo/rig.hpp"
 
 namespace huecap::cli {
@@ -13,7 +13,7 @@ namespace {
 
 struct SynthArgs {
     std::string motion, output, rig;
-    render::SynthOptions options;
+    synth::SynthOptions options;
     bool png = false;
     int crf = 12;
     int supersample = 1;
@@ -33,12 +33,12 @@ void run(SynthArgs& a) {
         a.options.place_rig = false;
     }
     a.options.quality.supersample = a.supersample;
-    const render::SynthPlan plan = render::plan_synth(motion, a.options);
-    render::SynthOutput out;
+    const synth::SynthPlan plan = synth::plan_synth(motion, a.options);
+    synth::SynthOutput out;
     out.video = !a.png;
     out.crf = a.crf;
     out.progress = progress_bar;
-    const auto s = render::write_synth_take(plan, a.options, out, a.output);
+    const auto s = synth::write_synth_take(plan, a.options, out, a.output);
     std::printf("wrote %s: %d stereo frames at %.4g fps (%s), rig.json, truth_markers.trc, truth.bvh, "
                 "truth_visibility.csv\n",
                 a.output.c_str(), s.frames, plan.truth.rate, a.png ? "left/, right/ PNG" : "left.mp4, right.mp4");

@@ -6,55 +6,30 @@
 
 #include "huecap/capture/stereo_capture.hpp"
 #include "huecap/detect/marker_colours_file.hpp"
-#include "huecap/render/accuracy.hpp"
-#include "huecap/render/synth.hpp"
+#include "huecap/synth/accuracy.hpp"
+#include "huecap/synth/synth.hpp"
 #include "huecap/solve/solve.hpp"
+#include "huecap/synth/visibility.hpp"
 
 namespace huecap::test {
 
 struct SynthCapture {
     MarkerSequence captured;
-    // Per output frame, per truth marker: the fraction of its ball each camera saw.
-    std::vector<std::vector<double>> left_seen, right_seen;
-
-    // Truth samples whose ball both cameras saw at least `fraction` of.
-    bool seen_by_both(int frame, int marker, double fraction) const {
-        return left_seen[frame][marker] >= fraction && right_seen[frame][marker] >= fraction;
-    }
-
-    struct Visible {
-        long visible = 0, found = 0;  // truth samples both cameras saw, and those captured
-    };
-    // Over the truth samples both cameras saw at least `fraction` of: how many were captured
-    // under their own name.
-    Visible count_visible(const MarkerSequence& truth, double fraction) const {
-        Visible v;
-        for (int f = 0; f < truth.frame_count(); ++f)
-            for (int m = 0; m < truth.marker_count(); ++m) {
-                if (!seen_by_both(f, m, fraction)) continue;
-                ++v.visible;
-                const int c = captured.find(truth.names[m]);
-                if (c >= 0 && !captured.is_missing(f, c)) ++v.found;
-            }
-        return v;
-    }
+    synth::TakeVisibility seen;  // how much of each truth marker each camera saw
 };
 
-inline SynthCapture capture_synth_take(const render::SynthPlan& plan, const render::SynthOptions& options,
+inline SynthCapture capture_synth_take(const synth::SynthPlan& plan, const synth::SynthOptions& options,
                                        const MarkerSet& set) {
-    render::SynthRenderer synth(plan, options);
+    synth::SynthRenderer renderer(plan, options);
     StereoCaptureOptions capture_options;
     capture_options.session.tracker.rate = plan.truth.rate;
     StereoCapture capture(plan.rig, set, default_marker_colours(), capture_options);
     SynthCapture out;
     std::vector<render::MarkerVisibility> lv, rv;
-    for (int i = 0; i < synth.frame_count(); ++i) {
-        const render::SynthFrame frame = synth.render(i, &lv, &rv);
+    for (int i = 0; i < renderer.frame_count(); ++i) {
+        const synth::SynthFrame frame = renderer.render(i, &lv, &rv);
         capture.add_frame(frame.left, frame.right);
-        out.left_seen.emplace_back();
-        out.right_seen.emplace_back();
-        for (const auto& v : lv) out.left_seen.back().push_back(v.fraction());
-        for (const auto& v : rv) out.right_seen.back().push_back(v.fraction());
+        out.seen.add_frame(lv, rv);
     }
     out.captured = capture.result().markers;
     return out;
@@ -64,24 +39,24 @@ inline SynthCapture capture_synth_take(const render::SynthPlan& plan, const rend
 struct SynthChain {
     SynthCapture capture;
     long visible = 0, found = 0;  // truth samples wholly (95 %) seen by both cameras, and those captured
-    render::MarkerAccuracy markers;
-    render::MotionAccuracy motion;
+    synth::MarkerAccuracy markers;
+    synth::MotionAccuracy motion;
     double depth_m = 0.0;              // mean actor depth
     double depth_resolution_mm = 0.0;  // eq. 11 there
 };
 
-inline SynthChain run_synth_chain(const render::SynthPlan& plan, const render::SynthOptions& options) {
+inline SynthChain run_synth_chain(const synth::SynthPlan& plan, const synth::SynthOptions& options) {
     SynthChain out;
     const MarkerSet set = find_marker_set("paper15");
     out.capture = capture_synth_take(plan, options, set);
-    const SynthCapture::Visible seen = out.capture.count_visible(plan.truth, 0.95);
-    out.visible = seen.visible;
-    out.found = seen.found;
-    out.depth_m = render::mean_marker_depth_m(plan);
-    out.depth_resolution_mm = 1000 * render::depth_resolution_m(plan.rig.disparity_constant(), out.depth_m);
-    out.markers = render::compare_markers(out.capture.captured, plan.truth);
     const SolveResult solved = solve_markers(out.capture.captured, set, find_skeleton_template("paper15"));
-    out.motion = render::compare_with_synth_truth(solved.clip, plan);
+    const synth::ChainAccuracy judged = synth::judge_synth_take(plan, out.capture.seen, out.capture.captured, solved.clip, 0.95);
+    out.visible = judged.visible.visible;
+    out.found = judged.visible.found;
+    out.markers = judged.markers;
+    out.motion = judged.motion;
+    out.depth_m = judged.depth_m;
+    out.depth_resolution_mm = 1000 * judged.depth_resolution_m;
     return out;
 }
 

@@ -10,8 +10,8 @@
 
 #include "huecap/io/builtin_motions.hpp"
 #include "huecap/io/read.hpp"
-#include "huecap/render/accuracy.hpp"
-#include "huecap/render/synth.hpp"
+#include "huecap/synth/accuracy.hpp"
+#include "huecap/synth/synth.hpp"
 #include "huecap/solve/solve.hpp"
 #include "support/test_support.hpp"
 #include "synth_capture.hpp"
@@ -21,27 +21,27 @@ namespace {
 using namespace huecap;
 
 struct Outcome {
-    render::SynthPlan plan;
+    synth::SynthPlan plan;
     test::SynthChain chain;
     // The same comparison for a solve that never bends (paper15 in its rest pose): how much knee
     // and elbow flexion the take has to get right.
-    render::MotionAccuracy unbent;
+    synth::MotionAccuracy unbent;
 };
 
 // Runs the chain once for all tests of this file: the first 4 s of the take at 30 frames/s.
 const Outcome& outcome(const std::filesystem::path& bvh) {
     static const Outcome result = [&] {
         Outcome o;
-        render::SynthOptions options;
+        synth::SynthOptions options;
         options.max_seconds = 4.0;
         options.noise_sigma = 1.5;
-        o.plan = render::plan_synth(read_motion(bvh), options);
-        const render::SynthPlan& plan = o.plan;
+        o.plan = synth::plan_synth(read_motion(bvh), options);
+        const synth::SynthPlan& plan = o.plan;
         o.chain = test::run_synth_chain(plan, options);
         Clip rest;
         rest.skeleton = paper15_skeleton();
         rest.resize(plan.truth.frame_count());
-        o.unbent = render::compare_with_synth_truth(rest, plan);
+        o.unbent = synth::compare_with_synth_truth(rest, plan);
         const test::SynthChain& out = o.chain;
 
         std::cout << "cmu_131_01 chain: " << plan.truth.frame_count() << " frames; " << out.found << "/" << out.visible
@@ -60,7 +60,7 @@ const Outcome& outcome(const std::filesystem::path& bvh) {
 // synth put every paper15 marker on the CMU joint playing its role, by the CMU names.
 TEST(CmuChain, MarkersSitOnTheCmuJointsOfTheirRoles) {
     HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
-    const render::SynthPlan& plan = outcome(bvh).plan;
+    const synth::SynthPlan& plan = outcome(bvh).plan;
     const auto joint_of = [&](const std::string& marker) {
         for (std::size_t m = 0; m < plan.truth.names.size(); ++m)
             if (plan.truth.names[m] == marker)
@@ -95,7 +95,7 @@ TEST(CmuChain, MarkersAreFoundAndWithinTheDepthResolution) {
 TEST(CmuChain, SolvedPaper15FollowsTheCmuJoints) {
     HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
     const Outcome& o = outcome(bvh);
-    const render::MotionAccuracy& motion = o.chain.motion;
+    const synth::MotionAccuracy& motion = o.chain.motion;
     EXPECT_EQ(motion.joint_names.size(), 16u);
     EXPECT_EQ(motion.frames, 121);
     EXPECT_LT(motion.joint_rms_mm, 50.0);

@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "huecap/io/builtin_motions.hpp"
-#include "huecap/render/synth.hpp"
+#include "huecap/synth/synth.hpp"
 #include "synth_capture.hpp"
 
 namespace {
@@ -16,11 +16,11 @@ using namespace huecap;
 // Runs the chain once for all tests of this file: 2 s of the walk at 30 frames/s.
 const test::SynthChain& outcome() {
     static const test::SynthChain result = [] {
-        render::SynthOptions options;
+        synth::SynthOptions options;
         options.max_seconds = 2.0;
         options.rate = 30.0;
         options.noise_sigma = 1.5;
-        test::SynthChain out = test::run_synth_chain(render::plan_synth(builtin_walk(), options), options);
+        test::SynthChain out = test::run_synth_chain(synth::plan_synth(builtin_walk(), options), options);
         std::cout << "end to end: " << out.found << "/" << out.visible << " visible samples found, "
                   << out.markers.mislabelled << " mislabelled of " << out.markers.samples << "; marker RMS "
                   << out.markers.rms_mm << " mm (max " << out.markers.max_mm << ", depth resolution "

@@ -6,9 +6,10 @@
 
 #include "huecap/clip.hpp"
 #include "huecap/marker_sequence.hpp"
-#include "huecap/render/synth.hpp"
+#include "huecap/synth/synth.hpp"
+#include "huecap/synth/visibility.hpp"
 
-namespace huecap::render {
+namespace huecap::synth {
 
 struct MarkerAccuracy {
     long samples = 0;          // captured samples compared (both present)
@@ -69,9 +70,17 @@ MotionAccuracy compare_joint_tracks(const JointTracks& solved, const JointTracks
 // skeleton the source motion has.
 MotionAccuracy compare_with_synth_truth(const Clip& solved, const SynthPlan& plan);
 
-// The paper's eq. 11: depth change for one pixel of disparity at depth z, K = f_px b.
-inline double depth_resolution_m(double disparity_constant_px_m, double depth_m) {
-    return depth_m * depth_m / (disparity_constant_px_m + depth_m);
-}
+// A synthetic take through capture and solve, judged against its truth: what `huecap demo`
+// prints and the end-to-end tests assert on.
+struct ChainAccuracy {
+    MarkerAccuracy markers;       // captured markers against the truth markers
+    MotionAccuracy motion;        // compare_with_synth_truth of the solved clip
+    VisibleCount visible;         // truth samples both cameras saw (at the asked fraction), and those found
+    double depth_m = 0.0;         // mean actor depth along the rig's axis
+    double depth_resolution_m = 0.0;  // eq. 11 at that depth
+};
 
-}  // namespace huecap::render
+ChainAccuracy judge_synth_take(const SynthPlan& plan, const TakeVisibility& seen, const MarkerSequence& captured,
+                               const Clip& solved, double visible_fraction);
+
+}  // namespace huecap::synth

@@ -16,8 +16,9 @@
 #include "huecap/marker_sequence.hpp"
 #include "huecap/render/renderer.hpp"
 #include "huecap/stereo/rig.hpp"
+#include "huecap/synth/visibility.hpp"
 
-namespace huecap::render {
+namespace huecap::synth {
 
 struct SynthOptions {
     // The rig; when `place_rig` is set its pose is replaced by one at camera_height looking at
@@ -37,7 +38,7 @@ struct SynthOptions {
     double rate = 30.0;          // output frames per second (source frames are picked, not blended)
     double max_seconds = 0.0;    // 0: the whole motion
     // Image formation.
-    RenderQuality quality{4, 1, 32};
+    render::RenderQuality quality{4, 1, 32};
     double noise_sigma = 0.0;    // sensor noise, 8-bit levels (Gaussian, per channel)
     double blur_sigma_px = 0.0;  // optical blur
     bool clutter = false;        // boxes of random colours behind the actor
@@ -74,13 +75,13 @@ public:
     ~SynthRenderer();
     int frame_count() const { return static_cast<int>(plan_.source_frames.size()); }
     // Both views of output frame i, with the visible fraction of each truth marker in each view.
-    SynthFrame render(int i, std::vector<MarkerVisibility>* left_visibility = nullptr,
-                      std::vector<MarkerVisibility>* right_visibility = nullptr);
+    SynthFrame render(int i, std::vector<render::MarkerVisibility>* left_visibility = nullptr,
+                      std::vector<render::MarkerVisibility>* right_visibility = nullptr);
 
 private:
     const SynthPlan& plan_;
     SynthOptions options_;
-    Renderer renderer_;
+    render::Renderer renderer_;
     struct Extras;
     std::unique_ptr<Extras> extras_;
 };
@@ -96,8 +97,7 @@ struct SynthSummary {
     double seconds = 0.0;
     double mean_depth_m = 0.0;         // of the truth markers, along the rig's axis
     double visible_fraction = 0.0;     // of marker samples seen (>= 90 %) in both views
-    // Per output frame and truth marker (frame-major): the fraction of the ball each camera sees.
-    std::vector<double> left_visible, right_visible;
+    TakeVisibility visibility;         // how much of each truth marker each camera saw
 };
 
 // Writes left.mp4, right.mp4 (or PNG folders), rig.json, truth_markers.trc, truth.bvh and
@@ -105,4 +105,4 @@ struct SynthSummary {
 SynthSummary write_synth_take(const SynthPlan& plan, const SynthOptions& options,
                               const SynthOutput& output, const std::filesystem::path& folder);
 
-}  // namespace huecap::render
+}  // namespace huecap::synth

@@ -1,4 +1,4 @@
-#include "huecap/render/synth.hpp"
+#include "huecap/synth/synth.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -16,9 +16,10 @@
 #include "huecap/solve/skeleton_template.hpp"
 #include "sensor_noise.hpp"
 
-namespace huecap::render {
+namespace huecap::synth {
 
 namespace fs = std::filesystem;
+using namespace render;  // synthetic takes are drawn with the renderer's scenes and cameras
 
 namespace {
 
@@ -257,7 +258,6 @@ SynthSummary write_synth_take(const SynthPlan& plan, const SynthOptions& options
     csv << "frame,marker,left_visible,right_visible\n";
     SynthSummary summary;
     summary.frames = renderer.frame_count();
-    long seen = 0, samples = 0;
     std::vector<MarkerVisibility> lv, rv;
     for (int i = 0; i < renderer.frame_count(); ++i) {
         const SynthFrame frame = renderer.render(i, &lv, &rv);
@@ -268,15 +268,12 @@ SynthSummary write_synth_take(const SynthPlan& plan, const SynthOptions& options
             write_image(frame.left, folder / "left" / numbered_name("", i + 1, 6, ".png"));
             write_image(frame.right, folder / "right" / numbered_name("", i + 1, 6, ".png"));
         }
+        summary.visibility.add_frame(lv, rv);
         for (int m = 0; m < plan.truth.marker_count(); ++m) {
             char line[160];
             std::snprintf(line, sizeof line, "%d,%s,%.4f,%.4f\n", plan.truth.first_frame + i,
                           plan.truth.names[m].c_str(), lv[m].fraction(), rv[m].fraction());
             csv << line;
-            ++samples;
-            summary.left_visible.push_back(lv[m].fraction());
-            summary.right_visible.push_back(rv[m].fraction());
-            if (lv[m].fraction() >= 0.9 && rv[m].fraction() >= 0.9) ++seen;
         }
         if (output.progress) output.progress(i + 1, renderer.frame_count());
     }
@@ -290,8 +287,8 @@ SynthSummary write_synth_take(const SynthPlan& plan, const SynthOptions& options
     write_file_atomically(folder / "truth_visibility.csv", csv.str());
     summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     summary.mean_depth_m = mean_marker_depth_m(plan);
-    summary.visible_fraction = samples ? static_cast<double>(seen) / samples : 0.0;
+    summary.visible_fraction = summary.visibility.share_seen_by_both(0.9);
     return summary;
 }
 
-}  // namespace huecap::render
+}  // namespace huecap::synth

@@ -4,7 +4,7 @@
 
 #include "huecap/error.hpp"
 
-namespace huecap::render::detail {
+namespace huecap::synth::detail {
 
 // For each 16-bit uniform number u, the whole number k whose probability mass under the
 // rounded Gaussian, P(round(N(0, sigma)) = k) = Phi((k + 1/2) / sigma) - Phi((k - 1/2) / sigma),
@@ -38,4 +38,4 @@ void SensorNoise::add(cv::Mat& image, cv::RNG& rng) const {
     }
 }
 
-}  // namespace huecap::render::detail
+}  // namespace huecap::synth::detail

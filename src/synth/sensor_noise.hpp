@@ -4,7 +4,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
-namespace huecap::render::detail {
+namespace huecap::synth::detail {
 
 // Since an image's levels are whole numbers, rounding the noisy value is adding the noise
 // rounded to a whole number; that rounded noise is drawn from its exact distribution by table
@@ -20,4 +20,4 @@ private:
     std::vector<short> rounded_;  // per 16-bit uniform number: the rounded noise value
 };
 
-}  // namespace huecap::render::detail
+}  // namespace huecap::synth::detail

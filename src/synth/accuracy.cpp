@@ -1,4 +1,4 @@
-#include "huecap/render/accuracy.hpp"
+#include "huecap/synth/accuracy.hpp"
 
 #include <algorithm>
 #include <array>
@@ -6,10 +6,11 @@
 #include <limits>
 
 #include "huecap/error.hpp"
+#include "huecap/stereo/triangulate.hpp"
 #include "huecap/solve/bend_angles.hpp"
 #include "huecap/solve/skeleton_template.hpp"
 
-namespace huecap::render {
+namespace huecap::synth {
 
 MarkerAccuracy compare_markers(const MarkerSequence& captured, const MarkerSequence& truth) {
     MarkerAccuracy a;
@@ -203,4 +204,15 @@ MotionAccuracy compare_with_synth_truth(const Clip& solved, const SynthPlan& pla
     return compare_joint_tracks(joint_tracks(solved, truth.names), truth);
 }
 
-}  // namespace huecap::render
+ChainAccuracy judge_synth_take(const SynthPlan& plan, const TakeVisibility& seen, const MarkerSequence& captured,
+                               const Clip& solved, double visible_fraction) {
+    ChainAccuracy out;
+    out.markers = compare_markers(captured, plan.truth);
+    out.motion = compare_with_synth_truth(solved, plan);
+    out.visible = count_visible(captured, plan.truth, seen, visible_fraction);
+    out.depth_m = mean_marker_depth_m(plan);
+    out.depth_resolution_m = depth_resolution(plan.rig, out.depth_m);
+    return out;
+}
+
+}  // namespace huecap::synth

@@ -8,13 +8,14 @@
 #include "huecap/io/builtin_motions.hpp"
 #include "huecap/io/read.hpp"
 #include "huecap/render/body_scene.hpp"
-#include "huecap/render/synth.hpp"
+#include "huecap/synth/synth.hpp"
 #include "support/test_support.hpp"
 
 namespace {
 
 using namespace huecap;
 using namespace huecap::render;
+using namespace huecap::synth;
 
 // Centroid of the saturated pixels near `at` whose chromaticity matches `colour`.
 bool centroid_of(const cv::Mat& bgr, const Eigen::Vector2d& at, const Colour& colour, Eigen::Vector2d& c) {

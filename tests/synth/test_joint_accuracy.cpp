@@ -7,13 +7,13 @@
 
 #include "huecap/error.hpp"
 #include "huecap/io/builtin_motions.hpp"
-#include "huecap/render/accuracy.hpp"
-#include "huecap/render/synth.hpp"
+#include "huecap/synth/accuracy.hpp"
+#include "huecap/synth/synth.hpp"
 
 namespace {
 
 using namespace huecap;
-using render::JointTracks;
+using synth::JointTracks;
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -86,10 +86,10 @@ const std::vector<std::string> kJoints = {"pelvis", "chest",   "neck",    "head"
                                           "l_ankle", "r_hip",   "r_knee",  "r_ankle"};
 
 TEST(JointAccuracy, IdenticalJointsGiveZeroErrors) {
-    const JointTracks t = render::joint_tracks(paper15_clip(5), kJoints);
+    const JointTracks t = synth::joint_tracks(paper15_clip(5), kJoints);
     ASSERT_EQ(t.names, kJoints);
     ASSERT_EQ(t.frames, 5);
-    const render::MotionAccuracy a = render::compare_joint_tracks(t, t);
+    const synth::MotionAccuracy a = synth::compare_joint_tracks(t, t);
     EXPECT_EQ(a.frames, 5);
     EXPECT_DOUBLE_EQ(a.joint_rms_mm, 0.0);
     EXPECT_DOUBLE_EQ(a.knee_rms_deg, 0.0);
@@ -99,10 +99,10 @@ TEST(JointAccuracy, IdenticalJointsGiveZeroErrors) {
 }
 
 TEST(JointAccuracy, CmuNamedSkeletonInTheSamePoseMatchesPaper15) {
-    const JointTracks paper = render::joint_tracks(paper15_clip(4), kJoints);
-    const JointTracks cmu = render::joint_tracks(cmu_named_clip(4), kJoints);
+    const JointTracks paper = synth::joint_tracks(paper15_clip(4), kJoints);
+    const JointTracks cmu = synth::joint_tracks(cmu_named_clip(4), kJoints);
     ASSERT_EQ(cmu.names, kJoints) << "every role found on the CMU names";
-    const render::MotionAccuracy a = render::compare_joint_tracks(paper, cmu);
+    const synth::MotionAccuracy a = synth::compare_joint_tracks(paper, cmu);
     EXPECT_NEAR(a.joint_rms_mm, 0.0, 1e-9);
     EXPECT_NEAR(a.knee_rms_deg, 0.0, 1e-6);
     EXPECT_NEAR(a.elbow_rms_deg, 0.0, 1e-6);
@@ -120,8 +120,8 @@ TEST(JointAccuracy, KnownKneeBendGivesItsAngleOnEitherSkeleton) {
     const double shank = p.joints[static_cast<std::size_t>(p.find("l_ankle"))].offset.norm();
     const double chord_mm = 1000 * 2 * shank * std::sin(bend * kDeg / 2);
 
-    const render::MotionAccuracy a =
-        render::compare_joint_tracks(render::joint_tracks(paper15_clip(3), kJoints), render::joint_tracks(truth, kJoints));
+    const synth::MotionAccuracy a =
+        synth::compare_joint_tracks(synth::joint_tracks(paper15_clip(3), kJoints), synth::joint_tracks(truth, kJoints));
     EXPECT_NEAR(a.knee_rms_deg, bend / std::sqrt(2.0), 1e-6);
     EXPECT_NEAR(a.elbow_rms_deg, 0.0, 1e-6);
     EXPECT_NEAR(a.joint_rms_mm, chord_mm / std::sqrt(static_cast<double>(kJoints.size())), 1e-6);
@@ -133,8 +133,8 @@ TEST(JointAccuracy, KnownKneeBendGivesItsAngleOnEitherSkeleton) {
     const int l_knee = solved.skeleton.find("l_knee");
     for (int f = 0; f < solved.frame_count(); ++f)
         solved.rotation(f, l_knee) = Eigen::Quaterniond(Eigen::AngleAxisd(bend * kDeg, Eigen::Vector3d::UnitX()));
-    const render::MotionAccuracy b =
-        render::compare_joint_tracks(render::joint_tracks(solved, kJoints), render::joint_tracks(cmu_named_clip(3), kJoints));
+    const synth::MotionAccuracy b =
+        synth::compare_joint_tracks(synth::joint_tracks(solved, kJoints), synth::joint_tracks(cmu_named_clip(3), kJoints));
     EXPECT_NEAR(b.knee_rms_deg, a.knee_rms_deg, 1e-6);
     EXPECT_NEAR(b.joint_rms_mm, a.joint_rms_mm, 1e-6);
 }
@@ -148,51 +148,51 @@ TEST(JointAccuracy, ElbowBendOnBothArms) {
         for (int f = 0; f < solved.frame_count(); ++f)
             solved.rotation(f, e) = Eigen::Quaterniond(Eigen::AngleAxisd(90.0 * kDeg, Eigen::Vector3d::UnitY()));
     }
-    const render::MotionAccuracy a = render::compare_joint_tracks(render::joint_tracks(solved, kJoints),
-                                                                  render::joint_tracks(paper15_clip(2), kJoints));
+    const synth::MotionAccuracy a = synth::compare_joint_tracks(synth::joint_tracks(solved, kJoints),
+                                                                  synth::joint_tracks(paper15_clip(2), kJoints));
     EXPECT_NEAR(a.elbow_rms_deg, 90.0, 1e-6);
     EXPECT_NEAR(a.knee_rms_deg, 0.0, 1e-6);
 }
 
 TEST(JointAccuracy, MissingSamplesAreLeftOutAndAbsentFiguresAreNaN) {
-    JointTracks truth = render::joint_tracks(paper15_clip(3), kJoints);
+    JointTracks truth = synth::joint_tracks(paper15_clip(3), kJoints);
     JointTracks solved = truth;
     const int ankle = solved.find("l_ankle");
     solved.positions[static_cast<std::size_t>(1) * solved.names.size() + static_cast<std::size_t>(ankle)] =
         Eigen::Vector3d::Constant(std::nan(""));
-    const render::MotionAccuracy a = render::compare_joint_tracks(solved, truth);
+    const synth::MotionAccuracy a = synth::compare_joint_tracks(solved, truth);
     EXPECT_DOUBLE_EQ(a.joint_rms_mm, 0.0);
     EXPECT_DOUBLE_EQ(a.knee_rms_deg, 0.0);
 
     // Only the trunk: no limb to bend.
     const std::vector<std::string> trunk = {"pelvis", "chest", "neck", "head"};
-    const JointTracks t = render::joint_tracks(paper15_clip(2), trunk);
-    const render::MotionAccuracy b = render::compare_joint_tracks(t, t);
+    const JointTracks t = synth::joint_tracks(paper15_clip(2), trunk);
+    const synth::MotionAccuracy b = synth::compare_joint_tracks(t, t);
     EXPECT_TRUE(std::isnan(b.knee_rms_deg));
     EXPECT_TRUE(std::isnan(b.elbow_rms_deg));
 
     // Names with no joint are left out; no joint in common is an error.
-    EXPECT_EQ(render::joint_tracks(paper15_clip(1), {"l_knee", "tail"}).names, std::vector<std::string>{"l_knee"});
-    EXPECT_THROW(render::compare_joint_tracks(render::joint_tracks(paper15_clip(1), {"l_knee"}),
-                                              render::joint_tracks(paper15_clip(1), {"r_knee"})),
+    EXPECT_EQ(synth::joint_tracks(paper15_clip(1), {"l_knee", "tail"}).names, std::vector<std::string>{"l_knee"});
+    EXPECT_THROW(synth::compare_joint_tracks(synth::joint_tracks(paper15_clip(1), {"l_knee"}),
+                                              synth::joint_tracks(paper15_clip(1), {"r_knee"})),
                  Error);
 }
 
 // A synthetic take's truth for the paper15 joints is where synth put the markers; for a paper15
 // motion the comparison gives what comparing the clips by joint name gives.
 TEST(JointAccuracy, SynthTruthIsWhereTheMarkersAre) {
-    render::SynthOptions options;
+    synth::SynthOptions options;
     options.max_seconds = 1.0;
-    const render::SynthPlan plan = render::plan_synth(builtin_walk(), options);
-    const JointTracks truth = render::truth_joint_tracks(plan);
+    const synth::SynthPlan plan = synth::plan_synth(builtin_walk(), options);
+    const JointTracks truth = synth::truth_joint_tracks(plan);
     ASSERT_EQ(truth.names, plan.truth.names);
     ASSERT_EQ(truth.frames, plan.truth.frame_count());
     for (int f = 0; f < truth.frames; ++f)
         for (int m = 0; m < plan.truth.marker_count(); ++m)
             EXPECT_LT((truth.at(f, m) - plan.truth.at(f, m).cast<double>()).norm(), 1e-5);
 
-    const Clip exact = render::truth_clip(plan);
-    const render::MotionAccuracy zero = render::compare_with_synth_truth(exact, plan);
+    const Clip exact = synth::truth_clip(plan);
+    const synth::MotionAccuracy zero = synth::compare_with_synth_truth(exact, plan);
     EXPECT_NEAR(zero.joint_rms_mm, 0.0, 1e-9);
     EXPECT_NEAR(zero.knee_rms_deg, 0.0, 1e-6);
     EXPECT_NEAR(zero.elbow_rms_deg, 0.0, 1e-6);
@@ -204,8 +204,8 @@ TEST(JointAccuracy, SynthTruthIsWhereTheMarkersAre) {
             const int k = off.skeleton.find(j);
             off.rotation(f, k) = off.rotation(f, k) * Eigen::AngleAxisd((5.0 + f) * kDeg, Eigen::Vector3d::UnitX());
         }
-    const render::MotionAccuracy by_role = render::compare_with_synth_truth(off, plan);
-    const render::MotionAccuracy by_name = render::compare_motions(off, exact, plan.truth.names);
+    const synth::MotionAccuracy by_role = synth::compare_with_synth_truth(off, plan);
+    const synth::MotionAccuracy by_name = synth::compare_motions(off, exact, plan.truth.names);
     EXPECT_GT(by_role.knee_rms_deg, 5.0);
     EXPECT_NEAR(by_role.joint_rms_mm, by_name.joint_rms_mm, 1e-6);
     EXPECT_NEAR(by_role.knee_rms_deg, by_name.knee_rms_deg, 1e-6);

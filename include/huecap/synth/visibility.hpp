@@ -1,0 +1,36 @@
+#pragma once
+// How much of each truth marker's ball each camera of a synthetic take saw, frame by frame, and
+// the one count of how many of the samples both cameras saw a capture found: what the demo, the
+// synth summary and the end-to-end tests report.
+#include <vector>
+
+#include "huecap/marker_sequence.hpp"
+#include "huecap/render/renderer.hpp"
+
+namespace huecap::synth {
+
+struct TakeVisibility {
+    int markers = 0;                  // truth markers per frame
+    std::vector<double> left, right;  // frame-major (frame * markers + marker): fraction seen, 0..1
+
+    // Appends one frame (one entry per truth marker in each view; Error when the counts differ).
+    void add_frame(const std::vector<render::MarkerVisibility>& left_view,
+                   const std::vector<render::MarkerVisibility>& right_view);
+    int frame_count() const { return markers > 0 ? static_cast<int>(left.size()) / markers : 0; }
+    bool seen_by_both(int frame, int marker, double fraction) const;
+    // Of all samples, the share both cameras saw at least `fraction` of.
+    double share_seen_by_both(double fraction) const;
+};
+
+struct VisibleCount {
+    long visible = 0;  // truth samples both cameras saw at least the asked fraction of
+    long found = 0;    // of those, captured under their own name
+    double found_fraction() const { return visible > 0 ? double(found) / visible : 0.0; }
+};
+
+// Frames matched by index, markers by name; truth markers the capture does not name count as
+// not found.
+VisibleCount count_visible(const MarkerSequence& captured, const MarkerSequence& truth, const TakeVisibility& seen,
+                           double fraction);
+
+}  // namespace huecap::synth
