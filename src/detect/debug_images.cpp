@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "huecap/detect/class_runs.hpp"
 #include "huecap/error.hpp"
 
 namespace huecap {

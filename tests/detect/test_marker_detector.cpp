@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "detector_fixture.hpp"
+#include "huecap/detect/class_runs.hpp"
 #include "huecap/error.hpp"
 
 // Counts heap allocations while armed, to show that a per-frame call allocates nothing.

@@ -18,15 +18,12 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include <array>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "huecap/colour/marker_class_lut.hpp"
 #include "huecap/detect/blob.hpp"
-#include "huecap/detect/disc_fit.hpp"
-#include "huecap/detect/class_runs.hpp"
 #include "huecap/detect/marker_colours_file.hpp"
 
 namespace huecap {
@@ -79,49 +76,22 @@ public:
     const std::vector<MarkerColourClass>& classes() const { return lut_->classes(); }
     const DetectorOptions& options() const { return options_; }
 
+    // A detector's scratch space is its own (not shared): a copy starts with empty buffers.
+    MarkerDetector(const MarkerDetector& other);
+    MarkerDetector& operator=(const MarkerDetector& other);
+    MarkerDetector(MarkerDetector&&) noexcept;
+    MarkerDetector& operator=(MarkerDetector&&) noexcept;
+    ~MarkerDetector();
+
 private:
-    struct Component {
-        int root = 0, colour_class = 0;
-        long count = 0;
-        int x0 = 0, x1 = 0, y0 = 0, y1 = 0;  // inclusive bounding box
-        int first_run = 0;                   // into runs_by_component_
-        int run_count = 0;
-    };
+    struct Workspace;  // per-frame buffers, reused (marker_detector.cpp)
 
     void detect_components(const cv::Mat& bgr, std::vector<Blob>& blobs);
     void detect_paper(const cv::Mat& bgr, std::vector<Blob>& blobs);
-    void label_runs();
-    bool measure(const cv::Mat& bgr, const Component& c, Blob& blob);
 
     std::shared_ptr<const MarkerClassLut> lut_;
     DetectorOptions options_;
-
-    // Per-frame buffers, reused.
-    std::vector<ClassRun> runs_;
-    std::vector<int> row_first_run_;
-    std::vector<int> parent_;
-    std::vector<int> component_of_root_;
-    std::vector<Component> components_;
-    std::vector<int> runs_by_component_;
-    std::vector<int> fill_;
-    std::vector<std::uint8_t> local_mask_;      // 0 outside, 1 blob, 2 deep interior
-    std::vector<std::uint8_t> local_distance_;  // chessboard distance to the blob
-    std::vector<int> fringe_list_;              // window pixels within the fringe, not deep
-    std::vector<Eigen::Vector2f> local_ref_;    // reference marker colour (opponent plane)
-    std::vector<std::uint8_t> local_known_;     // pass at which local_ref_ became known, 0 not yet
-    std::vector<float> local_coverage_;         // per window pixel: its weight in the centroid
-    std::vector<OutlinePoint> outline_;           // sub-pixel outline, for the partial-disc fit
-    std::vector<std::array<float, 4>> ring_;    // background ring: x, y, q
-    std::vector<float> scratch_;
-    std::vector<Eigen::Vector3f> bin_q_;        // background per direction: q, filled flag
-    // Paper method.
-    cv::Mat codes_;
-    std::vector<std::uint8_t> row_has_code_;
-    struct TableEntry {
-        double h, v;
-        long pixels;
-    };
-    std::vector<std::vector<TableEntry>> tables_;
+    std::unique_ptr<Workspace> work_;
 };
 
 }  // namespace huecap

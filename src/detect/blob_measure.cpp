@@ -1,0 +1,268 @@
+#include "huecap/detect/blob_measure.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace huecap {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kOutlineRays = 48;  // for the partial-disc fit
+
+}  // namespace
+
+BlobWindow blob_window(const ClassComponent& c, int fringe_px, int image_width, int image_height) {
+    const int margin = fringe_px + 2;  // the fringe, then two rings of background
+    BlobWindow win;
+    win.x0 = std::max(0, c.x0 - margin);
+    win.y0 = std::max(0, c.y0 - margin);
+    win.w = std::min(image_width - 1, c.x1 + margin) - win.x0 + 1;
+    win.h = std::min(image_height - 1, c.y1 + margin) - win.y0 + 1;
+    return win;
+}
+
+void paint_component_mask(const std::vector<ClassRun>& runs, const std::vector<int>& run_order, const ClassComponent& c,
+                          const BlobWindow& window, std::vector<std::uint8_t>& mask) {
+    mask.assign(static_cast<std::size_t>(window.size()), 0);
+    for (int k = 0; k < c.run_count; ++k) {
+        const ClassRun& run = runs[static_cast<std::size_t>(run_order[static_cast<std::size_t>(c.first_run + k)])];
+        std::fill_n(mask.begin() + (run.y - window.y0) * window.w + (run.x0 - window.x0), run.x1 - run.x0, std::uint8_t{1});
+    }
+}
+
+void chessboard_distance(const std::vector<std::uint8_t>& mask, int w, int h, std::vector<std::uint8_t>& distance) {
+    const int n = w * h;
+    distance.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) distance[i] = mask[i] ? 0 : 255;
+    const auto relax = [&](int i, int j) {
+        if (distance[j] + 1 < distance[i]) distance[i] = static_cast<std::uint8_t>(distance[j] + 1);
+    };
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const int i = y * w + x;
+            if (x > 0) relax(i, i - 1);
+            if (y > 0) {
+                relax(i, i - w);
+                if (x > 0) relax(i, i - w - 1);
+                if (x + 1 < w) relax(i, i - w + 1);
+            }
+        }
+    for (int y = h - 1; y >= 0; --y)
+        for (int x = w - 1; x >= 0; --x) {
+            const int i = y * w + x;
+            if (x + 1 < w) relax(i, i + 1);
+            if (y + 1 < h) {
+                relax(i, i + w);
+                if (x + 1 < w) relax(i, i + w + 1);
+                if (x > 0) relax(i, i + w - 1);
+            }
+        }
+}
+
+long split_window(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindow& window, int fringe_px,
+                  MeasureWorkspace& ws, CoverageSums& sums) {
+    const int w = window.w, h = window.h;
+    std::vector<std::uint8_t>& mask = ws.mask;
+    ws.fringe.clear();
+    ws.ring.clear();
+    ws.coverage.assign(static_cast<std::size_t>(window.size()), 0.0f);
+    long deep = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const int i = y * w + x;
+            const int d = ws.distance[i];
+            if (d == 0 && x > 0 && y > 0 && x + 1 < w && y + 1 < h && mask[i - 1] && mask[i + 1] && mask[i - w - 1] &&
+                mask[i - w] && mask[i - w + 1] && mask[i + w - 1] && mask[i + w] && mask[i + w + 1]) {
+                mask[i] = 2;
+                ++deep;
+                ws.coverage[static_cast<std::size_t>(i)] = 1.0f;
+                sums.add(window.x0 + i % w, window.y0 + i / w, 1.0);
+            } else if (d <= fringe_px) {
+                ws.fringe.push_back(i);
+            } else if (d <= fringe_px + 2) {
+                const std::uint8_t* p = window.pixel(bgr, i);
+                if (lut.fast_class_of(p[2], p[1], p[0]) != MarkerClassLut::kNoClass) continue;
+                const Eigen::Vector2f q = opponent_chroma(p);
+                ws.ring.push_back({float(x), float(y), q.x(), q.y()});
+            }
+        }
+    return deep;
+}
+
+void estimate_background(const ClassComponent& c, const BlobWindow& window, int fringe_px, MeasureWorkspace& ws) {
+    // Per direction from the blob the mean of the ring pixels there, so a background that
+    // changes around the marker (a gradient, a body's edge, a neighbouring object) is taken from
+    // the side each fringe pixel is on.
+    LocalBackground& bg = ws.background;
+    bg.usable = fringe_px > 0 && ws.ring.size() >= 8;
+    bg.bins.cx = c.x0 - window.x0 + 0.5f * (c.x1 - c.x0);
+    bg.bins.cy = c.y0 - window.y0 + 0.5f * (c.y1 - c.y0);
+    bg.bins.count = std::clamp(static_cast<int>(ws.ring.size() / 3), 8, 64);
+    bg.median = Eigen::Vector2f::Zero();
+    bg.noise = 0.0f;
+    bg.bin_q.assign(static_cast<std::size_t>(bg.bins.count), Eigen::Vector3f::Zero());
+    if (!bg.usable) return;
+    for (int k = 0; k < 2; ++k) {
+        ws.scratch.clear();
+        for (const auto& r : ws.ring) ws.scratch.push_back(r[2 + k]);
+        std::nth_element(ws.scratch.begin(), ws.scratch.begin() + static_cast<long>(ws.scratch.size() / 2), ws.scratch.end());
+        bg.median[k] = ws.scratch[ws.scratch.size() / 2];
+    }
+    for (const auto& r : ws.ring) {
+        bg.noise += std::abs(r[2] - bg.median.x()) + std::abs(r[3] - bg.median.y());
+        bg.bin_q[static_cast<std::size_t>(bg.bins.of(r[0], r[1]))] += Eigen::Vector3f(r[2], r[3], 1.0f);
+    }
+    bg.noise /= static_cast<float>(ws.ring.size());
+    // Empty bins borrow from the nearest filled neighbour (z counts the hops + 1 once filled).
+    const int bins = bg.bins.count;
+    int filled = 0;
+    for (auto& b : bg.bin_q)
+        if (b.z() > 0) {
+            b = Eigen::Vector3f(b.x() / b.z(), b.y() / b.z(), 1.0f);
+            ++filled;
+        }
+    for (int step = 1; filled < bins && step <= bins; ++step)
+        for (int i = 0; i < bins; ++i) {
+            if (bg.bin_q[i].z() > 0) continue;
+            for (const int j : {(i + bins - 1) % bins, (i + 1) % bins})
+                if (bg.bin_q[j].z() > 0 && bg.bin_q[j].z() <= step) {
+                    bg.bin_q[i] = Eigen::Vector3f(bg.bin_q[j].x(), bg.bin_q[j].y(), float(step + 1));
+                    ++filled;
+                    break;
+                }
+        }
+}
+
+bool stands_out(const cv::Mat& bgr, const BlobWindow& window, const MeasureWorkspace& ws, double min_contrast) {
+    const LocalBackground& bg = ws.background;
+    if (!bg.usable) return true;
+    Eigen::Vector2f contrast = Eigen::Vector2f::Zero();
+    long count = 0;
+    for (int i = 0; i < window.size(); ++i) {
+        if (!ws.mask[i]) continue;
+        contrast += opponent_chroma(window.pixel(bgr, i)) - bg.at(i, window.w);
+        ++count;
+    }
+    return !(contrast.norm() / static_cast<float>(count) < std::max(float(min_contrast), 2.0f * bg.noise));
+}
+
+void spread_reference_colour(const cv::Mat& bgr, const BlobWindow& window, int fringe_px, long deep, MeasureWorkspace& ws) {
+    const int n = window.size(), w = window.w, h = window.h;
+    ws.reference.resize(static_cast<std::size_t>(n));
+    ws.known.assign(static_cast<std::size_t>(n), 0);
+    if (!ws.background.usable) return;
+    if (deep > 0) {
+        for (int i = 0; i < n; ++i)
+            if (ws.mask[i] == 2) {
+                ws.reference[i] = opponent_chroma(window.pixel(bgr, i));
+                ws.known[i] = 1;
+            }
+        for (int pass = 1; pass <= fringe_px + 2; ++pass)
+            for (const int i : ws.fringe) {
+                if (ws.known[i]) continue;
+                const int x = i % w, y = i / w;
+                Eigen::Vector2f sum = Eigen::Vector2f::Zero();
+                int known = 0;
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx) {
+                        const int nx = x + dx, ny = y + dy;
+                        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+                        const int j = ny * w + nx;
+                        if (ws.known[j] == 0 || ws.known[j] > pass) continue;
+                        sum += ws.reference[j];
+                        ++known;
+                    }
+                if (known == 0) continue;
+                ws.reference[i] = sum / float(known);
+                ws.known[i] = static_cast<std::uint8_t>(pass + 1);
+            }
+        return;
+    }
+    // Too small for a deep pixel: the blob pixel farthest from the background stands for all.
+    float best = -1.0f;
+    Eigen::Vector2f ref = Eigen::Vector2f::Zero();
+    for (int i = 0; i < n; ++i) {
+        if (!ws.mask[i]) continue;
+        const Eigen::Vector2f q = opponent_chroma(window.pixel(bgr, i));
+        const float d = (q - ws.background.median).squaredNorm();
+        if (d > best) {
+            best = d;
+            ref = q;
+        }
+    }
+    for (const int i : ws.fringe) {
+        ws.reference[i] = ref;
+        ws.known[i] = 1;
+    }
+}
+
+void weigh_fringe(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindow& window, MeasureWorkspace& ws,
+                  CoverageSums& sums) {
+    const LocalBackground& bg = ws.background;
+    for (const int i : ws.fringe) {
+        const bool in_blob = ws.mask[i] != 0;
+        const std::uint8_t* p = window.pixel(bgr, i);
+        if (!in_blob && lut.fast_class_of(p[2], p[1], p[0]) != MarkerClassLut::kNoClass) continue;  // another marker
+        double weight = in_blob ? 1.0 : 0.0;
+        if (bg.usable && ws.known[i]) {
+            const Eigen::Vector2f q = opponent_chroma(p);
+            float best_residual = 1e30f;
+            for (const Eigen::Vector2f& b : {bg.at(i, window.w), bg.median}) {
+                const Eigen::Vector2f e = ws.reference[i] - b;
+                const float den = e.squaredNorm();
+                if (den <= 1.0f) continue;
+                const float a = (q - b).dot(e) / den;
+                const float residual = (q - b - a * e).squaredNorm();
+                if (residual < best_residual) {
+                    best_residual = residual;
+                    weight = std::clamp(a, 0.0f, 1.0f);
+                }
+            }
+        }
+        if (weight > 0.0) {
+            ws.coverage[static_cast<std::size_t>(i)] = static_cast<float>(weight);
+            sums.add(window.x0 + i % window.w, window.y0 + i / window.w, weight);
+        }
+    }
+}
+
+CoverageShape coverage_shape(const CoverageSums& s) {
+    CoverageShape shape;
+    shape.weight = s.sw;
+    if (!(s.sw > 0.0)) return shape;
+    const double cx = s.sx / s.sw, cy = s.sy / s.sw;
+    // Second moments (+1/12 per axis: a pixel is a unit square, not a point).
+    const double vxx = s.sxx / s.sw - cx * cx + 1.0 / 12, vyy = s.syy / s.sw - cy * cy + 1.0 / 12,
+                 vxy = s.sxy / s.sw - cx * cy;
+    const double mean = 0.5 * (vxx + vyy), dev = std::sqrt(0.25 * (vxx - vyy) * (vxx - vyy) + vxy * vxy);
+    const double major = mean + dev, minor = std::max(0.0, mean - dev);
+    shape.centre = {cx, cy};
+    shape.roundness = major > 0 ? std::sqrt(minor / major) : 0.0;
+    // A filled ellipse with these moments has area 4 pi sqrt(major minor).
+    shape.fill = major > 0 ? s.sw / (4.0 * kPi * std::sqrt(major * minor) + 1e-12) : 0.0;
+    return shape;
+}
+
+PartialDisc recover_partial_disc(const BlobWindow& window, const CoverageShape& shape, int min_hidden_rays,
+                                 MeasureWorkspace& ws) {
+    PartialDisc out;
+    ws.outline.clear();
+    ray_outline(ws.coverage, window.w, window.h, Eigen::Vector2d(window.x0, window.y0), shape.centre, kOutlineRays,
+                ws.outline);
+    const DiscFit disc = fit_visible_disc(ws.outline);
+    if (!disc.ok || disc.hidden < min_hidden_rays) return out;
+    out.ok = true;
+    out.centre = disc.centre;
+    out.radius = disc.radius;
+    out.visible_fraction = std::min(1.0, shape.weight / (kPi * disc.radius * disc.radius));
+    return out;
+}
+
+double marker_confidence(const CoverageShape& shape, long pixels, double min_area, bool clipped) {
+    const double size_score = std::min(1.0, static_cast<double>(pixels) / (4.0 * std::max(1.0, min_area)));
+    const double fill_score = std::clamp(1.0 - 2.0 * std::abs(shape.fill - 1.0), 0.0, 1.0);
+    return std::clamp(shape.roundness, 0.0, 1.0) * (0.5 + 0.5 * fill_score) * size_score * (clipped ? 0.5 : 1.0);
+}
+
+}  // namespace huecap
