@@ -38,6 +38,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(assimp REQUIRED)
+find_package(ZLIB REQUIRED)  # compressed arrays in FBX files
 if(HUECAP_BUILD_RENDER)
   find_package(glm REQUIRED)
   find_package(PkgConfig REQUIRED)
@@ -59,10 +60,12 @@ huecap_library(huecap_solve     src/solve   huecap_io nlohmann_json::nlohmann_js
 # The capture chain (frame sources -> detect -> link -> track) and marker sets as tracker models.
 huecap_library(huecap_capture   src/capture huecap_track huecap_solve)
 # TinyGLTF before assimp: assimp pulls in libdraco, which carries another copy of tinygltf.
-huecap_library(huecap_exporters exporters   huecap_io TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json)
+huecap_library(huecap_exporters exporters   huecap_io TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ZLIB::ZLIB)
 huecap_library(huecap_import    src/import  huecap_io nlohmann_json::nlohmann_json assimp::assimp)
+huecap_library(huecap_batch     src/batch   huecap_core nlohmann_json::nlohmann_json)
+target_compile_definitions(huecap_batch PRIVATE HUECAP_VERSION="${PROJECT_VERSION}")
 set(HUECAP_CLI_LIBS huecap_core huecap_io huecap_colour huecap_detect huecap_stereo huecap_track
-    huecap_solve huecap_capture huecap_exporters huecap_import)
+    huecap_solve huecap_capture huecap_exporters huecap_import huecap_batch)
 if(HUECAP_BUILD_RENDER)
   # render/ only draws; synthetic takes (filmed with a rig, written with their truth) and their
   # scoring are src/synth.

@@ -20,17 +20,19 @@ huecap_tests(capture   huecap_capture)
 huecap_tests(solve     huecap_solve huecap_exporters)
 huecap_tests(import    huecap_import)
 huecap_tests(cli       huecap_io huecap_exporters)
+huecap_tests(batch     huecap_batch)
 if(HUECAP_BUILD_RENDER)
   huecap_tests(render  huecap_render huecap_synth huecap_capture huecap_import)
   huecap_tests(synth   huecap_synth)
 endif()
 
 # The CLI tests (and the import tests' `huecap convert` checks) run the huecap executable.
-foreach(t ${HUECAP_TESTS_cli} ${HUECAP_TESTS_import} ${HUECAP_TESTS_render})
+foreach(t ${HUECAP_TESTS_cli} ${HUECAP_TESTS_import} ${HUECAP_TESTS_render} ${HUECAP_TESTS_batch})
   add_dependencies(${t} huecap)
 endforeach()
-# The glTF character tests run `huecap convert --onto`.
+# The glTF character tests run `huecap convert --onto`; the FBX tests `huecap convert` and `solve`.
 add_dependencies(test_exporters_gltf_character huecap)
+add_dependencies(test_exporters_fbx_writer huecap)
 # The solver's real-data tests run `huecap solve`.
 foreach(t ${HUECAP_TESTS_solve})
   add_dependencies(${t} huecap)
