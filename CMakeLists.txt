@@ -83,7 +83,10 @@ huecap_library_of(huecap_import_handoff SOURCES src/import/assimp_handoff.cpp sr
 huecap_library(huecap_batch     src/batch   huecap_core nlohmann_json::nlohmann_json)
 target_compile_definitions(huecap_batch PRIVATE HUECAP_VERSION="${PROJECT_VERSION}")
 if(HUECAP_BUILD_RENDER)
-  huecap_library(huecap_render  render      huecap_solve huecap_exporters huecap_detect huecap_stereo glm::glm PkgConfig::OSMESA ${OpenCV_LIBS})
+  # render/ only draws; synthetic takes (filmed with a rig, written with their truth) and their
+  # scoring are src/synth.
+  huecap_library(huecap_render  render      huecap_solve huecap_detect glm::glm PkgConfig::OSMESA ${OpenCV_LIBS})
+  huecap_library(huecap_synth   src/synth   huecap_render huecap_capture huecap_exporters)
 endif()
 
 # Data shipped with the project (skeleton templates, marker sets) is found by one function,
@@ -117,7 +120,7 @@ huecap_program(huecap-import COMMANDS info convert solve
   LIBS huecap_solve huecap_exporters huecap_import)
 if(HUECAP_BUILD_RENDER)
   huecap_program(huecap-render COMMANDS synth render demo
-    LIBS huecap_render huecap_capture huecap_track huecap_stereo huecap_detect huecap_solve huecap_exporters huecap_import)
+    LIBS huecap_synth huecap_render huecap_capture huecap_track huecap_stereo huecap_detect huecap_solve huecap_exporters huecap_import)
 endif()
 huecap_front(huecap COMMANDS info convert solve batch
   LIBS huecap_solve huecap_exporters huecap_import_handoff huecap_batch)
