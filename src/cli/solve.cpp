@@ -11,6 +11,8 @@
 #include "huecap/exporters/gltf_writer.hpp"
 #include "huecap/io/read.hpp"
 #include "huecap/solve/marker_set_choice.hpp"
+#include "huecap/solve/marker_set_writer.hpp"
+#include "huecap/solve/skeleton_inference.hpp"
 #include "huecap/solve/solve.hpp"
 
 namespace huecap::cli {
@@ -20,7 +22,7 @@ namespace {
 struct SolveArgs {
     std::string markers;
     std::vector<std::string> outputs;
-    std::string marker_set, skeleton, static_trial, angles, report;
+    std::string marker_set, skeleton, static_trial, angles, report, save_marker_set;
     OntoOptions onto;
     double lowpass_hz = 0;
     double max_gap_seconds = 0.5;
@@ -43,15 +45,31 @@ void run(const SolveArgs& a) {
     SkeletonTemplate skeleton;
     std::string set_name = a.marker_set;
     std::string choice = set_name.empty() ? "" : "given";
+    std::optional<InferredSkeleton> inferred;
+    std::optional<MarkerSetFit> fit;
     if (set_name.empty() && a.skeleton.empty()) {
-        const auto fit = choose_marker_set(markers.names);
+        fit = choose_marker_set(markers.names);
         if (!fit) {
-            std::string names;
-            for (const auto& n : shipped_marker_sets()) names += (names.empty() ? "" : ", ") + n;
-            throw Error(a.markers + ": no shipped marker set (" + names +
-                        ") defines enough joints from this file's markers; give --markerset FILE.json or --skeleton FILE.bvh "
-                        "(markers named after its joints)");
+            try {
+                inferred = infer_skeleton(markers);
+            } catch (const Error& e) {
+                std::string names;
+                for (const auto& n : shipped_marker_sets()) names += (names.empty() ? "" : ", ") + n;
+                throw Error(a.markers + ": no shipped marker set (" + names +
+                            ") defines enough joints from this file's markers, and " + e.what() +
+                            "; give --markerset FILE.json or --skeleton FILE.bvh (markers named after its joints)");
+            }
+            choice = "inferred from the markers' motion: " + inferred->summary;
+            set = inferred->set;
+            skeleton = inferred->skeleton;
+            if (!a.quiet) std::printf("no shipped marker set fits: skeleton %s\n", choice.c_str());
+            if (!a.save_marker_set.empty()) {
+                write_marker_set_files(set, skeleton, a.save_marker_set);
+                if (!a.quiet) std::printf("wrote %s (and its .skeleton.json)\n", a.save_marker_set.c_str());
+            }
         }
+    }
+    if (fit) {
         set_name = fit->name;
         choice = "matched: defines " + std::to_string(fit->joints_defined) + " of its " + std::to_string(fit->joints_total) +
                  " joints, " + std::to_string(fit->markers_found) + " of its " + std::to_string(fit->markers_total) +
@@ -63,7 +81,7 @@ void run(const SolveArgs& a) {
         const std::string sk = a.skeleton.empty() ? set.default_skeleton : a.skeleton;
         if (sk.empty()) throw Error("marker set " + set.name + " names no skeleton: give --skeleton");
         skeleton = find_skeleton_template(sk);
-    } else {
+    } else if (!inferred) {
         skeleton = find_skeleton_template(a.skeleton);
         set = marker_set_from_joint_names(skeleton.skeleton, markers.names);
         if (!a.quiet)
@@ -126,6 +144,9 @@ void add_solve_command(CLI::App& app) {
                     "markers are named after (then no --markerset is needed)");
     cmd->add_option("--calibrate", args->static_trial, "Static trial: bone lengths from it, and where joints that follow a marker cluster sit (opensim-gait2392 knees, ankles)")
         ->check(CLI::ExistingFile);
+    cmd->add_option("--save-markerset", args->save_marker_set,
+                    "When no shipped set fits and the skeleton is inferred from the markers' motion: write the "
+                    "inferred marker set here (and its skeleton beside it as NAME.skeleton.json) to edit and reuse");
     cmd->add_flag("--keep-lengths", args->keep_lengths, "Keep the template's bone lengths (no calibration)");
     cmd->add_option("--angles", args->angles, "Write bend angles (degrees) and root position per frame as CSV");
     cmd->add_option("--report", args->report, "Write the fit report as JSON");

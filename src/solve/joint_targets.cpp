@@ -166,8 +166,8 @@ static Eigen::Vector3d mean_of(const MarkerSequence& m, int frame, const std::ve
 }
 
 // Frame of a marker cluster: origin its mean, x to the second marker, y towards the third.
-static bool cluster_frame(const MarkerSequence& m, int frame, const std::vector<int>& cols, Eigen::Vector3d& origin,
-                          Eigen::Matrix3d& axes) {
+bool cluster_frame(const MarkerSequence& m, int frame, const std::vector<int>& cols, Eigen::Vector3d& origin,
+                   Eigen::Matrix3d& axes) {
     origin = mean_of(m, frame, cols);
     const Eigen::Vector3d a = m.at(frame, cols[0]).cast<double>();
     const Eigen::Vector3d x = (m.at(frame, cols[1]).cast<double>() - a).normalized();

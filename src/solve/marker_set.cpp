@@ -176,7 +176,13 @@ MarkerSet parse_marker_set(const std::string& text, const std::string& source) {
 }
 
 MarkerSet load_marker_set(const fs::path& file) {
-    return parse_marker_set(read_file(file), file.string());
+    MarkerSet set = parse_marker_set(read_file(file), file.string());
+    // A skeleton file named relative to the set is looked for beside it first.
+    std::error_code ec;
+    const fs::path beside = file.parent_path() / set.default_skeleton;
+    if (!set.default_skeleton.empty() && fs::path(set.default_skeleton).is_relative() && fs::is_regular_file(beside, ec))
+        set.default_skeleton = beside.string();
+    return set;
 }
 
 static std::vector<std::string> shipped(const std::string& suffix, bool exclude_skeletons) {

@@ -50,6 +50,12 @@ MarkerBinding bind_marker_set(const MarkerSet& set, const Skeleton& skeleton,
 std::map<std::string, Eigen::Vector3d> learn_cluster_offsets(const MarkerSet& set, const Skeleton& skeleton,
                                                              const MarkerSequence& static_trial);
 
+// The frame of a marker cluster in one frame of a take: origin the mean of `cols`, x towards the
+// second marker from the first, y towards the third. False when a marker is missing or the
+// three are (nearly) collinear. Cluster offsets (`cluster_offset`, --calibrate) live in it.
+bool cluster_frame(const MarkerSequence& markers, int frame, const std::vector<int>& cols, Eigen::Vector3d& origin,
+                   Eigen::Matrix3d& axes);
+
 // A marker set for a skeleton whose joints the file's markers are named after (case-insensitive,
 // prefixes removed): one marker per joint. Throws Error when no label matches any joint.
 MarkerSet marker_set_from_joint_names(const Skeleton& skeleton, const std::vector<std::string>& file_labels);
