@@ -36,7 +36,7 @@ JointCentreFit fit_joint_centre(const std::vector<Eigen::Isometry3d>& a, const s
     m_a /= n, m_b /= n;
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(H);
     fit.hinge_ratio = eig.eigenvalues()(0) / std::max(eig.eigenvalues()(5), 1e-12);
-    const double lambda = 1e-3 * n;
+    const double lambda = 1e-4 * n;
     Eigen::Matrix<double, 6, 1> prior;
     prior << m_a, m_b;
     const Eigen::Matrix<double, 6, 6> A = H + lambda * Eigen::Matrix<double, 6, 6>::Identity();

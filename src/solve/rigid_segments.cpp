@@ -72,6 +72,11 @@ RigidSegments find_rigid_segments(const MarkerSequence& m, const RigidSegmentOpt
     // does not dominate), merging while it stays under max_spread.
     std::vector<std::vector<int>> groups;
     for (int a = 0; a < n; ++a) groups.push_back({a});
+    struct Merge {
+        double height;
+        std::vector<std::vector<int>> before;  // the groups just before it
+    };
+    std::vector<Merge> merges;
     auto linkage = [&](const std::vector<int>& g, const std::vector<int>& h) {
         double sum = 0;
         for (int a : g)
@@ -87,11 +92,19 @@ RigidSegments find_rigid_segments(const MarkerSequence& m, const RigidSegmentOpt
                 if (l < best) best = l, bi = i, bj = j;
             }
         if (!(best < kInf) || best > o.max_spread_m) break;
+        merges.push_back({best, groups});
         groups[bi].insert(groups[bi].end(), groups[bj].begin(), groups[bj].end());
         groups.erase(groups.begin() + static_cast<std::ptrdiff_t>(bj));
     }
+    // Clean takes (little noise, stiff joints) part more finely than max_spread: a merge whose
+    // spread jumps well above the one before it joins two segments, so the grouping stops there.
     std::vector<std::vector<int>> cut = groups;
     out.cut_m = o.max_spread_m;
+    double widest = o.strong_gap;
+    for (std::size_t i = 1; i < merges.size(); ++i) {
+        const double ratio = merges[i].height / std::max(merges[i - 1].height, o.noise_floor_m);
+        if (ratio >= widest) widest = ratio, cut = merges[i].before, out.cut_m = merges[i].height;
+    }
     std::sort(cut.begin(), cut.end(), [](const auto& a, const auto& b) { return a.front() < b.front(); });
     for (auto& g : cut) {
         std::sort(g.begin(), g.end());

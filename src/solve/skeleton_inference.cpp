@@ -98,8 +98,19 @@ InferredSkeleton infer_skeleton(const MarkerSequence& markers, const RigidSegmen
     }
     // Root: the segment that parts the most floor-reaching limbs (the pelvis between two legs),
     // then the tree's centre (fewest hops to the farthest segment), then the higher one.
+    // Geometry for the roles is read in one reference frame (the first seeing the most segments):
+    // means over a take that turns would blur every direction.
+    int reference = 0, reference_seen = -1;
+    for (int f = 0; f < markers.frame_count(); ++f) {
+        int seen = 0;
+        for (int s = 0; s < S; ++s) seen += pose_valid(poses[s][f]);
+        if (seen > reference_seen) reference_seen = seen, reference = f;
+    }
+    auto at_reference = [&](const std::vector<Eigen::Vector3d>& track) {
+        return track[reference].allFinite() ? track[reference] : mean_of(track);
+    };
     std::vector<Eigen::Vector3d> centre(S);
-    for (int s = 0; s < S; ++s) centre[s] = mean_of(track_point(poses[s], Eigen::Vector3d::Zero()));
+    for (int s = 0; s < S; ++s) centre[s] = at_reference(track_point(poses[s], Eigen::Vector3d::Zero()));
     double floor_height = kInf;
     for (int s = 0; s < S; ++s)
         if (in_tree[s]) floor_height = std::min(floor_height, centre[s].dot(kUp));
@@ -176,7 +187,7 @@ InferredSkeleton infer_skeleton(const MarkerSequence& markers, const RigidSegmen
         joint_track[root] = track_point(poses[root], local);
     }
     std::vector<Eigen::Vector3d> joint_mean(S);
-    for (int s : order) joint_mean[s] = mean_of(joint_track[s]);
+    for (int s : order) joint_mean[s] = at_reference(joint_track[s]);
 
     // Body roles. Legs: chains from the root whose farthest segment lies well below it.
     auto subtree_low = [&](int s) {
@@ -232,18 +243,22 @@ InferredSkeleton infer_skeleton(const MarkerSequence& markers, const RigidSegmen
             const std::string side = legs.size() == 2 ? side_of(leg, root) : side_of(leg, root);
             name_chain(leg, side, {"hip", "knee", "ankle"}, "toe");
         }
-    auto name_upper = [&](int base) {  // arms (lateral chains) and the head (the chain going up)
-        std::vector<int> lateral, up;
-        for (int c : children[base]) {
-            if (!name[c].empty()) continue;  // a leg
-            const Eigen::Vector3d d = joint_mean[c] - joint_mean[base];
-            (std::abs(d.dot(left)) > 0.12 ? lateral : up).push_back(c);
+    auto name_upper = [&](int base) {
+        // Arms: the chain farthest to the left and the one farthest to the right; the head: one
+        // remaining chain going up.
+        std::vector<int> rest;
+        for (int c : children[base])
+            if (name[c].empty()) rest.push_back(c);  // not a leg
+        auto lateral = [&](int c) { return (joint_mean[c] - joint_mean[base]).dot(left); };
+        std::sort(rest.begin(), rest.end(), [&](int x, int y) { return lateral(x) > lateral(y); });
+        if (rest.size() >= 2 && lateral(rest.front()) > 0.05 && lateral(rest.back()) < -0.05) {
+            name_chain(rest.front(), "l_", {"shoulder", "elbow", "wrist"}, "hand");
+            name_chain(rest.back(), "r_", {"shoulder", "elbow", "wrist"}, "hand");
+            rest = std::vector<int>(rest.begin() + 1, rest.end() - 1);
         }
-        if (lateral.size() <= 2)
-            for (int arm : lateral) name_chain(arm, side_of(arm, base), {"shoulder", "elbow", "wrist"}, "hand");
-        if (up.size() == 1 && children[up[0]].empty()) {
-            name[up[0]] = "neck";
-            end_name[up[0]] = "head";
+        if (rest.size() == 1 && children[rest[0]].empty() && (joint_mean[rest[0]] - joint_mean[base]).dot(kUp) > 0) {
+            name[rest[0]] = "neck";
+            end_name[rest[0]] = "head";
         }
     };
     if (!legs.empty() && ups.size() == 1 && !children[ups[0]].empty()) {
@@ -272,7 +287,7 @@ InferredSkeleton infer_skeleton(const MarkerSequence& markers, const RigidSegmen
         nodes.push_back(n);
         if (children[s].empty()) {
             const auto end = track_point(poses[s], Eigen::Vector3d::Zero());  // the markers' centre
-            if ((mean_of(end) - joint_mean[s]).norm() > 0.03) {
+            if ((at_reference(end) - joint_mean[s]).norm() > 0.03) {
                 std::string e = end_name[s].empty() ? name[s] + "_end" : end_name[s];
                 if (taken.count(e)) e = name[s] + "_end";
                 taken.insert(e);

@@ -5,7 +5,8 @@
 // over the take (a pair's "spread"), merging while the mean spread between two groups stays under
 // max_spread (8 mm: skin and soft tissue move markers a few millimetres against each other, a
 // joint that bends by a few degrees moves them more); groups of fewer than three markers span no
-// frame and are left unused. A joint that never moves in the take leaves its two segments one.
+// frame and are left unused. In a clean take the grouping stops earlier, at the first merge whose
+// spread jumps to strong_gap times the one before (noise, then a joint). A joint that never moves in the take leaves its two segments one.
 // Each segment's pose per frame is the rigid fit (Kabsch) of its mean shape to the markers seen.
 #include <Eigen/Geometry>
 #include <vector>
@@ -17,6 +18,8 @@ namespace huecap {
 struct RigidSegmentOptions {
     int max_frames = 600;             // frames sampled (evenly) for the statistics
     double max_spread_m = 0.008;      // groups whose markers' mean spread exceeds this stay apart
+    double strong_gap = 2.5;          // a merge this many times the spread of the one before parts
+    double noise_floor_m = 0.0005;    // ... counted from at least this spread
     double min_valid_share = 0.3;     // markers seen in fewer frames are left out
 };
 
