@@ -12,7 +12,6 @@
 #include "huecap/io/read.hpp"
 #include "huecap/solve/marker_set_choice.hpp"
 #include "huecap/solve/marker_set_writer.hpp"
-#include "huecap/solve/skeleton_inference.hpp"
 #include "huecap/solve/solve.hpp"
 
 namespace huecap::cli {
@@ -45,43 +44,28 @@ void run(const SolveArgs& a) {
     SkeletonTemplate skeleton;
     std::string set_name = a.marker_set;
     std::string choice = set_name.empty() ? "" : "given";
-    std::optional<InferredSkeleton> inferred;
-    std::optional<MarkerSetFit> fit;
+    bool automatic = false, save_inferred = false;
     if (set_name.empty() && a.skeleton.empty()) {
-        fit = choose_marker_set(markers.names);
-        if (!fit) {
-            try {
-                inferred = infer_skeleton(markers);
-            } catch (const Error& e) {
-                std::string names;
-                for (const auto& n : shipped_marker_sets()) names += (names.empty() ? "" : ", ") + n;
-                throw Error(a.markers + ": no shipped marker set (" + names +
-                            ") defines enough joints from this file's markers, and " + e.what() +
-                            "; give --markerset FILE.json or --skeleton FILE.bvh (markers named after its joints)");
-            }
-            choice = "inferred from the markers' motion: " + inferred->summary;
-            set = inferred->set;
-            skeleton = inferred->skeleton;
-            if (!a.quiet) std::printf("no shipped marker set fits: skeleton %s\n", choice.c_str());
-            if (!a.save_marker_set.empty()) {
-                write_marker_set_files(set, skeleton, a.save_marker_set);
-                if (!a.quiet) std::printf("wrote %s (and its .skeleton.json)\n", a.save_marker_set.c_str());
-            }
+        AutomaticMarkerSet chosen;
+        try {
+            chosen = choose_or_infer_marker_set(markers);
+        } catch (const Error& e) {
+            throw Error(a.markers + ": " + e.what() + "; give --markerset FILE.json or --skeleton FILE.bvh (markers named after its joints)");
         }
-    }
-    if (fit) {
-        set_name = fit->name;
-        choice = "matched: defines " + std::to_string(fit->joints_defined) + " of its " + std::to_string(fit->joints_total) +
-                 " joints, " + std::to_string(fit->markers_found) + " of its " + std::to_string(fit->markers_total) +
-                 " markers found";
-        if (!a.quiet) std::printf("marker set: %s (detected; %s)\n", set_name.c_str(), choice.c_str());
+        automatic = true;
+        set = chosen.set;
+        skeleton = chosen.skeleton;
+        choice = chosen.choice;
+        if (!a.quiet && chosen.fit) std::printf("marker set: %s (detected; %s)\n", set.name.c_str(), choice.c_str());
+        if (!a.quiet && chosen.inferred) std::printf("no shipped marker set fits: skeleton %s\n", choice.c_str());
+        save_inferred = chosen.inferred.has_value() && !a.save_marker_set.empty();
     }
     if (!set_name.empty()) {
         set = find_marker_set(set_name);
         const std::string sk = a.skeleton.empty() ? set.default_skeleton : a.skeleton;
         if (sk.empty()) throw Error("marker set " + set.name + " names no skeleton: give --skeleton");
         skeleton = find_skeleton_template(sk);
-    } else if (!inferred) {
+    } else if (!automatic) {
         skeleton = find_skeleton_template(a.skeleton);
         set = marker_set_from_joint_names(skeleton.skeleton, markers.names);
         if (!a.quiet)
@@ -112,6 +96,10 @@ void run(const SolveArgs& a) {
             write_gltf(animation, out, gltf);
         }
         if (!a.quiet) std::printf("wrote %s\n", out.c_str());
+    }
+    if (save_inferred) {  // after the solve: a take that fails to solve leaves no set behind
+        write_marker_set_files(set, skeleton, a.save_marker_set);
+        if (!a.quiet) std::printf("wrote %s (and its .skeleton.json)\n", a.save_marker_set.c_str());
     }
     if (!a.angles.empty()) {
         write_bend_angles_csv(result.angles, result.clip.rate, result.clip.first_frame, a.angles);

@@ -41,4 +41,29 @@ std::optional<MarkerSetFit> choose_marker_set(const std::vector<std::string>& la
     return ranked.front();
 }
 
+AutomaticMarkerSet choose_or_infer_marker_set(const MarkerSequence& markers) {
+    AutomaticMarkerSet out;
+    out.fit = choose_marker_set(markers.names);
+    if (out.fit) {
+        const MarkerSetFit& f = *out.fit;
+        out.set = find_marker_set(f.name);
+        out.skeleton = find_skeleton_template(out.set.default_skeleton);
+        out.choice = "matched: defines " + std::to_string(f.joints_defined) + " of its " + std::to_string(f.joints_total) +
+                     " joints, " + std::to_string(f.markers_found) + " of its " + std::to_string(f.markers_total) +
+                     " markers found";
+        return out;
+    }
+    try {
+        out.inferred = infer_skeleton(markers);
+    } catch (const Error& e) {
+        std::string names;
+        for (const auto& n : shipped_marker_sets()) names += (names.empty() ? "" : ", ") + n;
+        throw Error("no shipped marker set (" + names + ") defines enough joints from this file's markers, and " + e.what());
+    }
+    out.set = out.inferred->set;
+    out.skeleton = out.inferred->skeleton;
+    out.choice = "inferred from the markers' motion: " + out.inferred->summary;
+    return out;
+}
+
 }  // namespace huecap
