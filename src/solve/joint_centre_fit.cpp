@@ -36,6 +36,8 @@ JointCentreFit fit_joint_centre(const std::vector<Eigen::Isometry3d>& a, const s
     m_a /= n, m_b /= n;
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(H);
     fit.hinge_ratio = eig.eigenvalues()(0) / std::max(eig.eigenvalues()(5), 1e-12);
+    const Eigen::Vector3d axis = eig.eigenvectors().col(0).head<3>();
+    if (axis.norm() > 1e-9) fit.axis_in_a = axis.normalized();
     const double lambda = 1e-4 * n;
     Eigen::Matrix<double, 6, 1> prior;
     prior << m_a, m_b;

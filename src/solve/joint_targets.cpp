@@ -42,6 +42,14 @@ private:
     std::map<std::string, int> by_key_;
 };
 
+std::vector<int> marker_columns(const MarkerSet& set, const std::vector<std::string>& labels,
+                                const std::vector<std::string>& markers) {
+    const ColumnLookup columns(set, labels);
+    std::vector<int> out;
+    for (const auto& m : markers) out.push_back(columns.find(m));
+    return out;
+}
+
 MarkerBinding bind_marker_set(const MarkerSet& set, const Skeleton& skeleton,
                               const std::vector<std::string>& file_labels,
                               const std::map<std::string, Eigen::Vector3d>& cluster_offsets) {

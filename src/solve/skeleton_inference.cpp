@@ -76,7 +76,7 @@ InferredSkeleton infer_skeleton(const MarkerSequence& markers, const RigidSegmen
         for (int b = a + 1; b < S; ++b) {
             fits[a][b] = fit_joint_centre(poses[a], poses[b]);
             JointCentreFit& f = fits[a][b];
-            fits[b][a] = {f.in_b, f.in_a, f.rms_m, f.frames, f.hinge_ratio};
+            fits[b][a] = {f.in_b, f.in_a, f.rms_m, f.frames, f.hinge_ratio, f.in_b.normalized()};
             // A centre far outside both segments is no joint of theirs.
             const bool near = f.in_a.norm() < 0.6 && f.in_b.norm() < 0.6;
             if (f.frames >= 10 && near) cost[static_cast<std::size_t>(a) * S + b] = cost[static_cast<std::size_t>(b) * S + a] = f.rms_m;

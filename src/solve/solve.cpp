@@ -6,6 +6,7 @@
 #include "huecap/error.hpp"
 #include "huecap/solve/butterworth.hpp"
 #include "huecap/solve/calibration.hpp"
+#include "huecap/solve/cluster_offsets_from_motion.hpp"
 #include "huecap/solve/posed_joints.hpp"
 
 namespace huecap {
@@ -28,7 +29,14 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
     SolveResult out;
     MarkerBinding binding;
     std::map<std::string, Eigen::Vector3d> clusters;
-    if (static_trial) clusters = learn_cluster_offsets(set, skeleton.skeleton, *static_trial);
+    if (static_trial) {
+        clusters = learn_cluster_offsets(set, skeleton.skeleton, *static_trial);
+    } else {
+        clusters = cluster_offsets_from_motion(set, skeleton.skeleton, markers);
+        for (const auto& [joint, local] : clusters)
+            out.report.warnings.push_back(joint + ": its markers are absent and no static trial was given (--calibrate); "
+                                          "placed in its cluster at the centre of rotation the take's motion shows");
+    }
     out.targets = targets_for(markers, set, skeleton.skeleton, &binding, clusters);
     JointTargets& targets = out.targets;
     std::vector<char> measured(targets.positions.size());

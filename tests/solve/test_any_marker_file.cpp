@@ -81,3 +81,30 @@ TEST(AnyMarkerFile, InferredSetIsSavedAndReused) {
     EXPECT_NE(first.find("\"marker_set_choice\": \"inferred from the markers' motion"), std::string::npos);
     EXPECT_NE(first.find("\"posed_joints\""), std::string::npos);
 }
+
+// OpenSim's walk lacks the knee and ankle markers its static trial had: without the static trial
+// the knees and ankles come from the take's motion (the centre of rotation between the thigh,
+// shank and foot clusters), close to where the static trial puts them.
+TEST(AnyMarkerFile, KneesAndAnklesFromMotionWithoutAStaticTrial) {
+    HUECAP_REQUIRE_DATA(walk_file, "trc/subject01_walk1.trc");
+    const fs::path static_file = walk_file.parent_path() / "subject01_static.trc";
+    const MarkerSequence walk = read_markers(walk_file), still = read_markers(static_file);
+    const MarkerSet set = find_marker_set("opensim-gait2392");
+    const SkeletonTemplate skeleton = find_skeleton_template(set.default_skeleton);
+    const SolveResult from_motion = solve_markers(walk, set, skeleton);
+    const SolveResult from_static = solve_markers(walk, set, skeleton, {}, &still);
+    EXPECT_TRUE(from_motion.report.undefined_joints.empty());
+    EXPECT_LT(from_motion.report.mean_residual_mm, 20.0);
+    for (const char* name : {"l_knee", "r_knee", "l_ankle", "r_ankle"}) {
+        const int j = skeleton.skeleton.find(name);
+        ASSERT_TRUE(from_motion.targets.targeted(j)) << name;
+        double sum = 0;
+        int n = 0;
+        for (int f = 0; f < walk.frame_count(); ++f)
+            if (from_motion.targets.has(f, j) && from_static.targets.has(f, j))
+                sum += (from_motion.targets.at(f, j) - from_static.targets.at(f, j)).norm(), ++n;
+        ASSERT_GT(n, walk.frame_count() / 2);
+        std::printf("%s from the motion: %.1f mm from where the static trial puts it\n", name, 1000 * sum / n);
+        EXPECT_LT(1000 * sum / n, 45.0) << name;  // measured 22-41 mm: a functional centre is not the epicondyles' midpoint
+    }
+}

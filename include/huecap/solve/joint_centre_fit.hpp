@@ -20,6 +20,8 @@ struct JointCentreFit {
     double rms_m = 0.0;        // rms distance between the two predictions of the centre
     int frames = 0;            // frames that saw both segments
     double hinge_ratio = 0.0;
+    // The least determined direction of c_a (the hinge axis, in segment a's frame, for a hinge).
+    Eigen::Vector3d axis_in_a = Eigen::Vector3d::UnitX();
 };
 
 // Poses per frame (invalid frames have a NaN translation). At most `max_frames` frames, evenly

@@ -44,6 +44,11 @@ MarkerBinding bind_marker_set(const MarkerSet& set, const Skeleton& skeleton,
                               const std::vector<std::string>& file_labels,
                               const std::map<std::string, Eigen::Vector3d>& cluster_offsets = {});
 
+// The file columns of a set's markers (by key and aliases, as bind_marker_set matches them), -1
+// for each one the file lacks.
+std::vector<int> marker_columns(const MarkerSet& set, const std::vector<std::string>& labels,
+                                const std::vector<std::string>& markers);
+
 // For every formula with a cluster whose markers and own markers the static trial carries: the
 // joint's place in the cluster frame (origin the cluster mean, x to the second marker, y towards
 // the third), median over the trial's frames. Keyed by joint name.
