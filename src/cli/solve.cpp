@@ -120,7 +120,10 @@ void add_solve_command(CLI::App& app) {
         "solve",
         "Fit a skeleton to a marker take (C3D, TRC, CSV) and write its animation.\n"
         "Joint centres come from the marker set (skeletons/*.json: paper15, cmu41, plugin-gait,\n"
-        "opensim-gait2392, or your own); bone lengths are calibrated from the take (or --calibrate);\n"
+        "helen-hayes, isb-qualisys, optitrack-skeleton, optitrack-baseline, keypoints,\n"
+        "opensim-gait2392, or your own; chosen by the file's marker names when not given, or a\n"
+        "skeleton inferred from the markers' motion when none fits); bone lengths are calibrated\n"
+        "from the take (or --calibrate);\n"
         "each frame is solved by inverse kinematics. Writes BVH / glTF / GLB, bend angles as CSV\n"
         "and a fit report (residuals per marker, gaps, bone lengths).");
     cmd->add_option("markers", args->markers, "Marker file: .c3d, .trc or .csv")->required()->check(CLI::ExistingFile);

@@ -95,6 +95,10 @@ std::string fit_report_summary(const FitReport& r) {
         for (const auto& j : joints) s += " " + j;
         s += "\n";
     };
+    std::string renamed;  // the matches that normalising made (LASI <- L_ASIS)
+    for (const auto& [marker, label] : r.name_mapping)
+        if (marker != label) renamed += " " + marker + "<-" + label;
+    if (!renamed.empty()) s += "  markers matched by spelling:" + renamed + "\n";
     list("  joints posed from the markers:", r.posed_joints);
     list("  joints placed between their neighbours:", r.placed_joints);
     list("  joints not posed (template rest pose):", r.rest_joints);
