@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "huecap/error.hpp"
 #include "huecap/solve/joint_centre_fit.hpp"
@@ -80,21 +81,11 @@ std::map<std::string, Eigen::Vector3d> cluster_offsets_from_motion(const MarkerS
                 chosen.in_a += axis * std::clamp(axis.dot(anchor_local - chosen.in_a), -0.08, 0.08);
             }
         }
-        std::vector<double> local[3];
-        for (int fr = 0; fr < m.frame_count(); ++fr) {
-            Eigen::Vector3d origin;
-            Eigen::Matrix3d axes;
-            if (!pose_valid(poses[home][fr]) || !cluster_frame(m, fr, cols, origin, axes)) continue;
-            const Eigen::Vector3d l = axes.transpose() * (poses[home][fr] * chosen.in_a - origin);
-            for (int k = 0; k < 3; ++k) local[k].push_back(l[k]);
-        }
-        if (local[0].empty()) continue;
-        Eigen::Vector3d median;
-        for (int k = 0; k < 3; ++k) {
-            std::nth_element(local[k].begin(), local[k].begin() + local[k].size() / 2, local[k].end());
-            median[k] = local[k][local[k].size() / 2];
-        }
-        out[f->joint] = median;
+        const auto place = place_in_cluster(m, cols, [&](int fr) {
+            return pose_valid(poses[home][fr]) ? Eigen::Vector3d(poses[home][fr] * chosen.in_a)
+                                               : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+        });
+        if (place) out[f->joint] = *place;
     }
     return out;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <functional>
 #include <limits>
 #include <map>
 
@@ -186,6 +187,26 @@ bool cluster_frame(const MarkerSequence& m, int frame, const std::vector<int>& c
     return origin.allFinite() && axes.allFinite();
 }
 
+std::optional<Eigen::Vector3d> place_in_cluster(const MarkerSequence& m, const std::vector<int>& cols,
+                                                const std::function<Eigen::Vector3d(int)>& point) {
+    std::vector<double> local[3];
+    for (int fr = 0; fr < m.frame_count(); ++fr) {
+        const Eigen::Vector3d p = point(fr);
+        Eigen::Vector3d origin;
+        Eigen::Matrix3d axes;
+        if (!p.allFinite() || !cluster_frame(m, fr, cols, origin, axes)) continue;
+        const Eigen::Vector3d l = axes.transpose() * (p - origin);
+        for (int k = 0; k < 3; ++k) local[k].push_back(l[k]);
+    }
+    if (local[0].empty()) return std::nullopt;
+    Eigen::Vector3d median;
+    for (int k = 0; k < 3; ++k) {
+        std::nth_element(local[k].begin(), local[k].begin() + local[k].size() / 2, local[k].end());
+        median[k] = local[k][local[k].size() / 2];
+    }
+    return median;
+}
+
 std::map<std::string, Eigen::Vector3d> learn_cluster_offsets(const MarkerSet& set, const Skeleton& skeleton,
                                                              const MarkerSequence& st) {
     std::map<std::string, Eigen::Vector3d> out;
@@ -201,21 +222,11 @@ std::map<std::string, Eigen::Vector3d> learn_cluster_offsets(const MarkerSet& se
         for (const auto& m : f.cluster)
             if (columns.has(m)) cols.push_back(columns.find(m));
         if (joint < 0 || cols.size() != f.cluster.size() || !targets.targeted(joint)) continue;
-        std::vector<double> local[3];
-        for (int fr = 0; fr < targets.frames; ++fr) {
-            Eigen::Vector3d origin;
-            Eigen::Matrix3d axes;
-            if (!targets.has(fr, joint) || !cluster_frame(st, fr, cols, origin, axes)) continue;
-            const Eigen::Vector3d l = axes.transpose() * (targets.at(fr, joint) - origin);
-            for (int k = 0; k < 3; ++k) local[k].push_back(l[k]);
-        }
-        if (local[0].empty()) continue;
-        Eigen::Vector3d median;
-        for (int k = 0; k < 3; ++k) {
-            std::nth_element(local[k].begin(), local[k].begin() + local[k].size() / 2, local[k].end());
-            median[k] = local[k][local[k].size() / 2];
-        }
-        out[f.joint] = median;
+        const auto place = place_in_cluster(st, cols, [&](int fr) {
+            return targets.has(fr, joint) ? targets.at(fr, joint)
+                                          : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+        });
+        if (place) out[f.joint] = *place;
     }
     return out;
 }

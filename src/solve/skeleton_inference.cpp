@@ -340,21 +340,8 @@ InferredSkeleton infer_skeleton(const MarkerSequence& markers, const RigidSegmen
         JointFormula f;
         f.joint = n.name;
         for (int k : frame_cols[n.segment]) f.cluster.push_back(markers.names[k]);
-        std::vector<double> local[3];
-        for (int fr = 0; fr < F; ++fr) {
-            Eigen::Vector3d origin;
-            Eigen::Matrix3d axes;
-            if (!n.track[fr].allFinite() || !cluster_frame(markers, fr, frame_cols[n.segment], origin, axes)) continue;
-            const Eigen::Vector3d l = axes.transpose() * (n.track[fr] - origin);
-            for (int k = 0; k < 3; ++k) local[k].push_back(l[k]);
-        }
-        if (local[0].empty()) continue;
-        Eigen::Vector3d median;
-        for (int k = 0; k < 3; ++k) {
-            std::nth_element(local[k].begin(), local[k].begin() + local[k].size() / 2, local[k].end());
-            median[k] = local[k][local[k].size() / 2];
-        }
-        f.cluster_offset = median;
+        f.cluster_offset = place_in_cluster(markers, frame_cols[n.segment], [&](int fr) { return n.track[fr]; });
+        if (!f.cluster_offset) continue;
         set.joints.push_back(f);
     }
     for (int s = 0; s < S; ++s)

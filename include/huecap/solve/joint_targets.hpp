@@ -3,6 +3,8 @@
 // of the skeleton should reach (NaN where the markers are missing or the joint has no formula).
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <map>
 #include <string>
 #include <vector>
@@ -60,6 +62,11 @@ std::map<std::string, Eigen::Vector3d> learn_cluster_offsets(const MarkerSet& se
 // three are (nearly) collinear. Cluster offsets (`cluster_offset`, --calibrate) live in it.
 bool cluster_frame(const MarkerSequence& markers, int frame, const std::vector<int>& cols, Eigen::Vector3d& origin,
                    Eigen::Matrix3d& axes);
+
+// A point's place in a cluster's frame over a take: the per-axis median of `point(frame)` (NaN
+// where unknown) in cluster_frame coordinates; nullopt when no frame has both.
+std::optional<Eigen::Vector3d> place_in_cluster(const MarkerSequence& markers, const std::vector<int>& cols,
+                                                const std::function<Eigen::Vector3d(int)>& point);
 
 // A marker set for a skeleton whose joints the file's markers are named after (case-insensitive,
 // prefixes removed): one marker per joint. Throws Error when no label matches any joint.
