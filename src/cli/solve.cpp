@@ -10,6 +10,7 @@
 #include "huecap/exporters/motion_writer.hpp"
 #include "huecap/io/read.hpp"
 #include "huecap/solve/marker_set_choice.hpp"
+#include "huecap/solve/marker_set_writer.hpp"
 #include "huecap/solve/solve.hpp"
 
 namespace huecap::cli {
@@ -19,7 +20,7 @@ namespace {
 struct SolveArgs {
     std::string markers;
     std::vector<std::string> outputs;
-    std::string marker_set, skeleton, static_trial, angles, report;
+    std::string marker_set, skeleton, static_trial, angles, report, save_marker_set;
     OntoOptions onto;
     double lowpass_hz = 0;
     double max_gap_seconds = 0.5;
@@ -40,27 +41,28 @@ void run(const SolveArgs& a) {
     SkeletonTemplate skeleton;
     std::string set_name = a.marker_set;
     std::string choice = set_name.empty() ? "" : "given";
+    bool automatic = false, save_inferred = false;
     if (set_name.empty() && a.skeleton.empty()) {
-        const auto fit = choose_marker_set(markers.names);
-        if (!fit) {
-            std::string names;
-            for (const auto& n : shipped_marker_sets()) names += (names.empty() ? "" : ", ") + n;
-            throw Error(a.markers + ": no shipped marker set (" + names +
-                        ") defines enough joints from this file's markers; give --markerset FILE.json or --skeleton FILE.bvh "
-                        "(markers named after its joints)");
+        AutomaticMarkerSet chosen;
+        try {
+            chosen = choose_or_infer_marker_set(markers);
+        } catch (const Error& e) {
+            throw Error(a.markers + ": " + e.what() + "; give --markerset FILE.json or --skeleton FILE.bvh (markers named after its joints)");
         }
-        set_name = fit->name;
-        choice = "matched: defines " + std::to_string(fit->joints_defined) + " of its " + std::to_string(fit->joints_total) +
-                 " joints, " + std::to_string(fit->markers_found) + " of its " + std::to_string(fit->markers_total) +
-                 " markers found";
-        if (!a.quiet) std::printf("marker set: %s (detected; %s)\n", set_name.c_str(), choice.c_str());
+        automatic = true;
+        set = chosen.set;
+        skeleton = chosen.skeleton;
+        choice = chosen.choice;
+        if (!a.quiet && chosen.fit) std::printf("marker set: %s (detected; %s)\n", set.name.c_str(), choice.c_str());
+        if (!a.quiet && chosen.inferred) std::printf("no shipped marker set fits: skeleton %s\n", choice.c_str());
+        save_inferred = chosen.inferred.has_value() && !a.save_marker_set.empty();
     }
     if (!set_name.empty()) {
         set = find_marker_set(set_name);
         const std::string sk = a.skeleton.empty() ? set.default_skeleton : a.skeleton;
         if (sk.empty()) throw Error("marker set " + set.name + " names no skeleton: give --skeleton");
         skeleton = find_skeleton_template(sk);
-    } else {
+    } else if (!automatic) {
         skeleton = find_skeleton_template(a.skeleton);
         set = marker_set_from_joint_names(skeleton.skeleton, markers.names);
         if (!a.quiet)
@@ -88,6 +90,10 @@ void run(const SolveArgs& a) {
         write_motion(animation, out, write);
         if (!a.quiet) std::printf("wrote %s\n", out.c_str());
     }
+    if (save_inferred) {  // after the solve: a take that fails to solve leaves no set behind
+        write_marker_set_files(set, skeleton, a.save_marker_set);
+        if (!a.quiet) std::printf("wrote %s (and its .skeleton.json)\n", a.save_marker_set.c_str());
+    }
     if (!a.angles.empty()) {
         write_bend_angles_csv(result.angles, result.clip.rate, result.clip.first_frame, a.angles);
         if (!a.quiet) std::printf("wrote %s (%zu bend angles)\n", a.angles.c_str(), result.angles.names.size());
@@ -107,7 +113,10 @@ void add_solve_command(CLI::App& app) {
         "solve",
         "Fit a skeleton to a marker take (C3D, TRC, CSV) and write its animation.\n"
         "Joint centres come from the marker set (skeletons/*.json: paper15, cmu41, plugin-gait,\n"
-        "opensim-gait2392, or your own); bone lengths are calibrated from the take (or --calibrate);\n"
+        "helen-hayes, isb-qualisys, optitrack-skeleton, optitrack-baseline, keypoints,\n"
+        "opensim-gait2392, or your own; chosen by the file's marker names when not given, or a\n"
+        "skeleton inferred from the markers' motion when none fits); bone lengths are calibrated\n"
+        "from the take (or --calibrate);\n"
         "each frame is solved by inverse kinematics. Writes BVH / glTF / GLB / FBX, bend angles as CSV\n"
         "and a fit report (residuals per marker, gaps, bone lengths).");
     cmd->add_option("markers", args->markers, "Marker file: .c3d, .trc or .csv")->required()->check(CLI::ExistingFile);
@@ -119,6 +128,9 @@ void add_solve_command(CLI::App& app) {
                     "markers are named after (then no --markerset is needed)");
     cmd->add_option("--calibrate", args->static_trial, "Static trial: bone lengths from it, and where joints that follow a marker cluster sit (opensim-gait2392 knees, ankles)")
         ->check(CLI::ExistingFile);
+    cmd->add_option("--save-markerset", args->save_marker_set,
+                    "When no shipped set fits and the skeleton is inferred from the markers' motion: write the "
+                    "inferred marker set here (and its skeleton beside it as NAME.skeleton.json) to edit and reuse");
     cmd->add_flag("--keep-lengths", args->keep_lengths, "Keep the template's bone lengths (no calibration)");
     cmd->add_option("--angles", args->angles, "Write bend angles (degrees) and root position per frame as CSV");
     cmd->add_option("--report", args->report, "Write the fit report as JSON");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <functional>
 #include <limits>
 #include <map>
 
@@ -41,6 +42,14 @@ private:
     const MarkerSet& set_;
     std::map<std::string, int> by_key_;
 };
+
+std::vector<int> marker_columns(const MarkerSet& set, const std::vector<std::string>& labels,
+                                const std::vector<std::string>& markers) {
+    const ColumnLookup columns(set, labels);
+    std::vector<int> out;
+    for (const auto& m : markers) out.push_back(columns.find(m));
+    return out;
+}
 
 MarkerBinding bind_marker_set(const MarkerSet& set, const Skeleton& skeleton,
                               const std::vector<std::string>& file_labels,
@@ -166,8 +175,8 @@ static Eigen::Vector3d mean_of(const MarkerSequence& m, int frame, const std::ve
 }
 
 // Frame of a marker cluster: origin its mean, x to the second marker, y towards the third.
-static bool cluster_frame(const MarkerSequence& m, int frame, const std::vector<int>& cols, Eigen::Vector3d& origin,
-                          Eigen::Matrix3d& axes) {
+bool cluster_frame(const MarkerSequence& m, int frame, const std::vector<int>& cols, Eigen::Vector3d& origin,
+                   Eigen::Matrix3d& axes) {
     origin = mean_of(m, frame, cols);
     const Eigen::Vector3d a = m.at(frame, cols[0]).cast<double>();
     const Eigen::Vector3d x = (m.at(frame, cols[1]).cast<double>() - a).normalized();
@@ -176,6 +185,26 @@ static bool cluster_frame(const MarkerSequence& m, int frame, const std::vector<
     const Eigen::Vector3d z = x.cross(y).normalized();
     axes.col(0) = x, axes.col(1) = z.cross(x), axes.col(2) = z;
     return origin.allFinite() && axes.allFinite();
+}
+
+std::optional<Eigen::Vector3d> place_in_cluster(const MarkerSequence& m, const std::vector<int>& cols,
+                                                const std::function<Eigen::Vector3d(int)>& point) {
+    std::vector<double> local[3];
+    for (int fr = 0; fr < m.frame_count(); ++fr) {
+        const Eigen::Vector3d p = point(fr);
+        Eigen::Vector3d origin;
+        Eigen::Matrix3d axes;
+        if (!p.allFinite() || !cluster_frame(m, fr, cols, origin, axes)) continue;
+        const Eigen::Vector3d l = axes.transpose() * (p - origin);
+        for (int k = 0; k < 3; ++k) local[k].push_back(l[k]);
+    }
+    if (local[0].empty()) return std::nullopt;
+    Eigen::Vector3d median;
+    for (int k = 0; k < 3; ++k) {
+        std::nth_element(local[k].begin(), local[k].begin() + local[k].size() / 2, local[k].end());
+        median[k] = local[k][local[k].size() / 2];
+    }
+    return median;
 }
 
 std::map<std::string, Eigen::Vector3d> learn_cluster_offsets(const MarkerSet& set, const Skeleton& skeleton,
@@ -193,21 +222,11 @@ std::map<std::string, Eigen::Vector3d> learn_cluster_offsets(const MarkerSet& se
         for (const auto& m : f.cluster)
             if (columns.has(m)) cols.push_back(columns.find(m));
         if (joint < 0 || cols.size() != f.cluster.size() || !targets.targeted(joint)) continue;
-        std::vector<double> local[3];
-        for (int fr = 0; fr < targets.frames; ++fr) {
-            Eigen::Vector3d origin;
-            Eigen::Matrix3d axes;
-            if (!targets.has(fr, joint) || !cluster_frame(st, fr, cols, origin, axes)) continue;
-            const Eigen::Vector3d l = axes.transpose() * (targets.at(fr, joint) - origin);
-            for (int k = 0; k < 3; ++k) local[k].push_back(l[k]);
-        }
-        if (local[0].empty()) continue;
-        Eigen::Vector3d median;
-        for (int k = 0; k < 3; ++k) {
-            std::nth_element(local[k].begin(), local[k].begin() + local[k].size() / 2, local[k].end());
-            median[k] = local[k][local[k].size() / 2];
-        }
-        out[f.joint] = median;
+        const auto place = place_in_cluster(st, cols, [&](int fr) {
+            return targets.has(fr, joint) ? targets.at(fr, joint)
+                                          : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+        });
+        if (place) out[f.joint] = *place;
     }
     return out;
 }

@@ -3,6 +3,8 @@
 // of the skeleton should reach (NaN where the markers are missing or the joint has no formula).
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
+#include <optional>
 #include <map>
 #include <string>
 #include <vector>
@@ -44,11 +46,27 @@ MarkerBinding bind_marker_set(const MarkerSet& set, const Skeleton& skeleton,
                               const std::vector<std::string>& file_labels,
                               const std::map<std::string, Eigen::Vector3d>& cluster_offsets = {});
 
+// The file columns of a set's markers (by key and aliases, as bind_marker_set matches them), -1
+// for each one the file lacks.
+std::vector<int> marker_columns(const MarkerSet& set, const std::vector<std::string>& labels,
+                                const std::vector<std::string>& markers);
+
 // For every formula with a cluster whose markers and own markers the static trial carries: the
 // joint's place in the cluster frame (origin the cluster mean, x to the second marker, y towards
 // the third), median over the trial's frames. Keyed by joint name.
 std::map<std::string, Eigen::Vector3d> learn_cluster_offsets(const MarkerSet& set, const Skeleton& skeleton,
                                                              const MarkerSequence& static_trial);
+
+// The frame of a marker cluster in one frame of a take: origin the mean of `cols`, x towards the
+// second marker from the first, y towards the third. False when a marker is missing or the
+// three are (nearly) collinear. Cluster offsets (`cluster_offset`, --calibrate) live in it.
+bool cluster_frame(const MarkerSequence& markers, int frame, const std::vector<int>& cols, Eigen::Vector3d& origin,
+                   Eigen::Matrix3d& axes);
+
+// A point's place in a cluster's frame over a take: the per-axis median of `point(frame)` (NaN
+// where unknown) in cluster_frame coordinates; nullopt when no frame has both.
+std::optional<Eigen::Vector3d> place_in_cluster(const MarkerSequence& markers, const std::vector<int>& cols,
+                                                const std::function<Eigen::Vector3d(int)>& point);
 
 // A marker set for a skeleton whose joints the file's markers are named after (case-insensitive,
 // prefixes removed): one marker per joint. Throws Error when no label matches any joint.
