@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "background_job.hpp"
 #include "huecap/capture/marker_set_tracker_model.hpp"
 #include "huecap/error.hpp"
 
@@ -33,7 +34,10 @@ StereoCapture::StereoCapture(StereoRig rig, TrackerModel model, std::shared_ptr<
                              StereoCaptureOptions options, std::vector<std::string> optional_markers)
     : rig_(rig), session_(std::move(rig), std::move(model), options.session),
       optional_markers_(std::move(optional_markers)) {
-    if (lut) detector_ = std::make_unique<MarkerDetector>(std::move(lut), options.detector);
+    if (lut) {
+        detector_ = std::make_unique<MarkerDetector>(lut, options.detector);
+        right_detector_ = std::make_unique<MarkerDetector>(std::move(lut), options.detector);
+    }
     for (const std::string& name : session_.sequence().names)
         is_optional_.push_back(std::find(optional_markers_.begin(), optional_markers_.end(), name) != optional_markers_.end());
 }
@@ -51,8 +55,15 @@ const MarkerDetector& StereoCapture::detector() const {
 const TrackedFrame& StereoCapture::add_frame(const cv::Mat& left, const cv::Mat& right) {
     if (!detector_) detector();  // throws
     check_frame_sizes(rig_, left, right, frames());
-    detector_->detect(left, left_blobs_);
-    detector_->detect(right, right_blobs_);
+    if (!right_job_) right_job_ = std::make_unique<BackgroundJob>();
+    right_job_->start([&] { right_detector_->detect(right, right_blobs_); });
+    try {
+        detector_->detect(left, left_blobs_);
+    } catch (...) {
+        right_job_->wait();  // it uses right_blobs_: let it finish before anything else does
+        throw;
+    }
+    right_job_->wait();
     return session_.add_frame(left_blobs_, right_blobs_);
 }
 

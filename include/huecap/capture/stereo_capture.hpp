@@ -19,6 +19,8 @@
 
 namespace huecap {
 
+class BackgroundJob;
+
 struct StereoCaptureOptions {
     DetectorOptions detector;
     CaptureOptions session;  // link, size tests, tracker; session.tracker.rate is the take's rate
@@ -57,7 +59,8 @@ public:
     ~StereoCapture();
     StereoCapture(StereoCapture&&) noexcept;
 
-    // Detects both views (8-bit BGR, the rig's image size; Error otherwise), then add_blobs.
+    // Detects both views (8-bit BGR, the rig's image size; Error otherwise), the right one on a
+    // thread of the capture's own while the caller's thread does the left, then add_blobs.
     const TrackedFrame& add_frame(const cv::Mat& left, const cv::Mat& right);
     // Links, triangulates and labels one frame's blobs.
     const TrackedFrame& add_blobs(const std::vector<Blob>& left, const std::vector<Blob>& right);
@@ -84,6 +87,8 @@ public:
 private:
     StereoRig rig_;
     std::unique_ptr<MarkerDetector> detector_;
+    std::unique_ptr<MarkerDetector> right_detector_;  // its own buffers, the same class table
+    std::unique_ptr<BackgroundJob> right_job_;
     CaptureSession session_;
     std::vector<std::string> optional_markers_;
     std::vector<char> is_optional_;  // per model marker
