@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <optional>
+#include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
@@ -77,7 +79,10 @@ void main() {
     vec3 lit = albedo * (diffuse + ambient);
     if (light.w > 0.0) {
         vec3 v = normalize(eye - world_position);
-        lit += vec3(light.w * pow(max(dot(n, normalize(towards_light + v)), 0.0), 40.0));
+        // x^40 by squaring (x^32 x^8): exact, and cheaper than pow's exp2(40 log2 x) per pixel.
+        float x = max(dot(n, normalize(towards_light + v)), 0.0);
+        float x2 = x * x, x4 = x2 * x2, x8 = x4 * x4, x32 = x8 * x8 * x8 * x8;
+        lit += vec3(light.w * x32 * x8);
     }
     fragment = vec4(to_srgb(lit), 1.0);
 }
@@ -85,20 +90,32 @@ void main() {
 
 // The ground: a flat plane under constant light, so only the anti-aliased grid varies; its
 // two lit colours (linear) come in as uniforms.
-const char* const kGroundFragment = R"(
+const char* const kGroundLines = R"(
 in vec3 world_position;
-uniform vec3 ground_lit;
-uniform vec3 line_lit;
 uniform float grid_spacing;
 out vec4 fragment;
-void main() {
+float on_grid_line() {
     vec2 g = world_position.xz / grid_spacing;
     vec2 w = fwidth(g);
     vec2 d = abs(fract(g - 0.5) - 0.5) / max(w, vec2(1e-6));
     float on_line = 1.0 - min(min(d.x, d.y), 1.0);
     // Lines closer than about two pixels would alias into moire: fade them out.
-    on_line *= clamp(1.6 - 2.0 * max(w.x, w.y), 0.0, 1.0);
-    fragment = vec4(to_srgb(mix(ground_lit, line_lit, on_line)), 1.0);
+    return on_line * clamp(1.6 - 2.0 * max(w.x, w.y), 0.0, 1.0);
+}
+)";
+const char* const kGroundExact = R"(
+uniform vec3 ground_lit;
+uniform vec3 line_lit;
+void main() { fragment = vec4(to_srgb(mix(ground_lit, line_lit, on_grid_line())), 1.0); }
+)";
+// The same colours without a power per pixel: the sRGB encoding of mix(ground, line, t) is a
+// smooth curve in t, given as a cubic fitted on the CPU (see ground_srgb_cubic). The ground
+// covers much of the image, and the encoding was a third of its cost.
+const char* const kGroundCubic = R"(
+uniform vec3 srgb_cubic[4];
+void main() {
+    float t = on_grid_line();
+    fragment = vec4(srgb_cubic[0] + t * (srgb_cubic[1] + t * (srgb_cubic[2] + t * srgb_cubic[3])), 1.0);
 }
 )";
 
@@ -109,6 +126,34 @@ void main() {}
 float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
 
 Colour to_linear(const Colour& c) { return {srgb_to_linear(c.x()), srgb_to_linear(c.y()), srgb_to_linear(c.z())}; }
+
+// kSrgb's to_srgb, one channel.
+double linear_to_srgb(double c) {
+    c = std::clamp(c, 0.0, 1.0);
+    return c < 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+}
+
+// Per channel, the cubic in t through to_srgb(mix(base, line, t)) at t = 0, 1/3, 2/3, 1, as
+// coefficients of 1, t, t^2, t^3; nullopt when it strays more than a fifth of an 8-bit level from
+// the exact curve (then the exact shader draws the ground).
+std::optional<std::array<Eigen::Vector3f, 4>> ground_srgb_cubic(const Colour& base, const Colour& line) {
+    Eigen::Matrix4d vandermonde;
+    for (int i = 0; i < 4; ++i)
+        for (int k = 0; k < 4; ++k) vandermonde(i, k) = std::pow(i / 3.0, k);
+    const auto lu = vandermonde.fullPivLu();
+    std::array<Eigen::Vector3f, 4> cubic;
+    for (int c = 0; c < 3; ++c) {
+        const auto exact = [&](double t) { return linear_to_srgb(base[c] + t * (double(line[c]) - base[c])); };
+        const Eigen::Vector4d y(exact(0), exact(1 / 3.0), exact(2 / 3.0), exact(1));
+        const Eigen::Vector4d k = lu.solve(y);
+        for (int j = 0; j <= 64; ++j) {
+            const double t = j / 64.0;
+            if (std::abs(k[0] + t * (k[1] + t * (k[2] + t * k[3])) - exact(t)) > 0.2 / 255) return std::nullopt;
+        }
+        for (int i = 0; i < 4; ++i) cubic[static_cast<std::size_t>(i)][c] = static_cast<float>(k[i]);
+    }
+    return cubic;
+}
 
 GLuint compile(GLenum type, const std::string& source) {
     GLuint s = glCreateShader(type);
@@ -317,15 +362,17 @@ struct Renderer::Impl {
     OSMesaContext context = nullptr;
     std::array<unsigned char, 4> dummy{};  // OSMesa wants a buffer; drawing goes to FBOs
     GLint max_size = 0;
-    GLuint lit = 0, ground = 0, depth_only = 0;
+    GLuint lit = 0, ground = 0, ground_cubic = 0, depth_only = 0;
     GLint lit_vp = -1, lit_light_dir = -1, lit_light = -1, lit_eye = -1;
     GLint ground_vp = -1, ground_colour = -1, ground_line = -1, ground_spacing = -1;
+    GLint cubic_vp = -1, cubic_coefficients = -1, cubic_spacing = -1;
     GLint depth_vp = -1;
     GLuint instance_buffer = 0;
     std::vector<GpuShape> spheres, capsules;  // per tessellation level
     GpuShape cube, quad;
     std::vector<StreamedMesh> streamed;  // per Scene::meshes entry
     Target multisampled, resolved, counting;
+    cv::Mat readback;  // the resolved frame as read, BGRA
     std::vector<GLuint> queries;
     Frame frame;
 
@@ -436,15 +483,22 @@ struct Renderer::Impl {
 
     void draw_ground(const Scene& scene, const Eigen::Matrix4f& vp) {
         if (!scene.ground.visible) return;
-        glUseProgram(ground);
-        glUniformMatrix4fv(ground_vp, 1, GL_FALSE, vp.data());
         // Lit by the sky ambient and the sun, straight up.
         const Lighting& l = scene.lighting;
         const float k = l.directional * std::max(0.f, static_cast<float>(l.towards_light.normalized().y())) + l.sky_ambient;
         const Colour base = to_linear(scene.ground.colour) * k, line = to_linear(scene.ground.line_colour) * k;
-        glUniform3fv(ground_colour, 1, base.data());
-        glUniform3fv(ground_line, 1, line.data());
-        glUniform1f(ground_spacing, static_cast<float>(scene.ground.spacing));
+        if (const auto cubic = ground_srgb_cubic(base, line)) {
+            glUseProgram(ground_cubic);
+            glUniformMatrix4fv(cubic_vp, 1, GL_FALSE, vp.data());
+            glUniform3fv(cubic_coefficients, 4, (*cubic)[0].data());
+            glUniform1f(cubic_spacing, static_cast<float>(scene.ground.spacing));
+        } else {
+            glUseProgram(ground);
+            glUniformMatrix4fv(ground_vp, 1, GL_FALSE, vp.data());
+            glUniform3fv(ground_colour, 1, base.data());
+            glUniform3fv(ground_line, 1, line.data());
+            glUniform1f(ground_spacing, static_cast<float>(scene.ground.spacing));
+        }
         draw_ground_quad(scene.ground);
     }
 
@@ -537,11 +591,15 @@ Renderer::Renderer(const RenderQuality& quality) : impl_(std::make_unique<Impl>(
     m.lit_light_dir = glGetUniformLocation(m.lit, "towards_light");
     m.lit_light = glGetUniformLocation(m.lit, "light");
     m.lit_eye = glGetUniformLocation(m.lit, "eye");
-    m.ground = link(kGroundFragment);
+    m.ground = link(std::string(kGroundLines) + kGroundExact);
     m.ground_vp = glGetUniformLocation(m.ground, "view_projection");
     m.ground_colour = glGetUniformLocation(m.ground, "ground_lit");
     m.ground_line = glGetUniformLocation(m.ground, "line_lit");
     m.ground_spacing = glGetUniformLocation(m.ground, "grid_spacing");
+    m.ground_cubic = link(std::string(kGroundLines) + kGroundCubic);
+    m.cubic_vp = glGetUniformLocation(m.ground_cubic, "view_projection");
+    m.cubic_coefficients = glGetUniformLocation(m.ground_cubic, "srgb_cubic");
+    m.cubic_spacing = glGetUniformLocation(m.ground_cubic, "grid_spacing");
     m.depth_only = link(kDepthFragment);
     m.depth_vp = glGetUniformLocation(m.depth_only, "view_projection");
 
@@ -596,9 +654,13 @@ cv::Mat Renderer::render(const Scene& scene, const Camera& camera, std::vector<M
         glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.resolved.fbo);
-    cv::Mat bgr(h, w, CV_8UC3);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, w, h, GL_BGR, GL_UNSIGNED_BYTE, bgr.data);
+    // Read as BGRA, the framebuffer's own layout (a copy in Mesa; three-byte BGR goes through
+    // its generic per-pixel packing, slower than the drawing), then drop alpha.
+    m.readback.create(h, w, CV_8UC4);
+    glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    glReadPixels(0, 0, w, h, GL_BGRA, GL_UNSIGNED_BYTE, m.readback.data);
+    cv::Mat bgr;
+    cv::cvtColor(m.readback, bgr, cv::COLOR_BGRA2BGR);
     if (visibility) *visibility = m.query_results(static_cast<double>(m.quality.msaa_samples) * s * s);
     Impl::default_state();
     if (glGetError() != GL_NO_ERROR) throw Error("renderer: OpenGL error while drawing");
