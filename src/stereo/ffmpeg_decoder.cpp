@@ -59,8 +59,9 @@ FfmpegDecoder::FfmpegDecoder(const std::filesystem::path& file, int width, int h
 }
 
 FfmpegDecoder::~FfmpegDecoder() {
-    // Stopped early: end ffmpeg before closing its pipe, or it reports the broken pipe.
-    if (child_ > 0) ::kill(child_, SIGTERM);
+    // Stopped early: ffmpeg only decodes for us, so nothing of its is lost by SIGKILL, while after
+    // SIGTERM it writes its trailer into the closed pipe and reports the broken pipe.
+    if (child_ > 0) ::kill(child_, SIGKILL);
     if (pipe_) std::fclose(pipe_);
     pipe_ = nullptr;
     finish();
