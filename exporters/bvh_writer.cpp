@@ -29,15 +29,6 @@ double metres_to(LengthUnit unit) {
 
 namespace {
 
-// Whether the clip moves this joint's translation away from its rest offset at some frame.
-bool translation_moves(const Clip& clip, int joint) {
-    const Eigen::Vector3d& rest = clip.skeleton.joints[joint].offset;
-    const double tolerance = 1e-9 * std::max(1.0, rest.norm());
-    for (int f = 0; f < clip.frame_count(); ++f)
-        if ((clip.translation(f, joint) - rest).cwiseAbs().maxCoeff() > tolerance) return true;
-    return false;
-}
-
 // The channels written for a joint: its own list when it is complete (three rotations and
 // none or all three positions, in any interleaving), otherwise positions X Y Z (when needed)
 // then the three rotations in the joint's rotation order. The root always gets positions, and

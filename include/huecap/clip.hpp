@@ -2,6 +2,7 @@
 // A skeleton animation: per frame and joint a local translation and rotation. The exporters
 // write it (BVH, glTF) and the solver produces it.
 #include <Eigen/Geometry>
+#include <string>
 #include <vector>
 
 #include "huecap/skeleton.hpp"
@@ -41,6 +42,12 @@ private:
                static_cast<std::size_t>(joint);
     }
 };
+
+// Whether the joint's translation leaves its rest offset in some frame (by more than rounding).
+bool translation_moves(const Clip& clip, int joint);
+// Names of the joints with position channels whose translation moves, in joint order (what
+// `huecap info` lists; an imported joint gets position channels only when it translates).
+std::vector<std::string> translating_joints(const Clip& clip);
 
 // World transforms of every joint at one frame (out is resized to joint_count()).
 void world_transforms(const Clip& clip, int frame, std::vector<Eigen::Isometry3d>& out);

@@ -25,6 +25,11 @@ struct Joint {
     Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // rest offset from the parent, metres
     std::vector<Channel> channels;                     // BVH channel layout, in file order
     std::optional<Eigen::Vector3d> end_site;           // BVH "End Site" offset, metres
+    // A free joint: its position channels vary over the take (the BVH reader sets it; constant
+    // position channels are read as the offset). The root usually translates; a joint below it
+    // that does (Bandai-Namco's Hips under a still joint_Root) is solved as the root of its
+    // subtree (see solve/reroot.hpp).
+    bool translates = false;
 
     bool has_position_channels() const;
     // Rotation axes in the order the channels list them (ZXY when the joint has none).

@@ -80,6 +80,7 @@ ordered_json describe_motion(const std::string& path, const Clip& c, const Input
     j["channels"] = channels;
     j["rotation_orders"] = orders;
     j["root"] = c.skeleton.joints.front().name;
+    j["translating_joints"] = translating_joints(c);  // position channels that vary
     j["joint_names"] = names;
     return j;
 }
@@ -121,6 +122,10 @@ void print_motion(const ordered_json& j, const Clip& c) {
     std::printf("up axis    Y\n");
     std::printf("joints     %d (root %s), %d End Sites, %d channels\n", j["joints"].get<int>(),
                 j["root"].get<std::string>().c_str(), j["end_sites"].get<int>(), j["channels"].get<int>());
+    std::string moving;
+    for (const auto& name : j["translating_joints"]) moving += (moving.empty() ? "" : ", ") + name.get<std::string>();
+    std::printf("translate  %s\n", moving.empty() ? "none (every position channel holds one value: an offset)"
+                                                  : (moving + " (position channels that vary)").c_str());
     std::printf("\n  %-24s %s\n", "joint", "channels");
     for (const Joint& joint : c.skeleton.joints) {
         int depth = 0;

@@ -284,6 +284,21 @@ void apply_frame(const Skeleton& skel, const double* values, double scale, Eigen
     }
 }
 
+// Position channels that hold one value over the whole take are the joint's offset (Bandai-Namco
+// files give every joint 6 channels and repeat the offsets there); those that vary make the
+// joint a free one.
+void mark_translating_joints(Clip& clip) {
+    if (clip.frame_count() == 0) return;
+    for (int j = 0; j < clip.joint_count(); ++j) {
+        Joint& joint = clip.skeleton.joints[j];
+        if (!joint.has_position_channels()) continue;
+        const Eigen::Vector3d file_offset = joint.offset;
+        joint.offset = clip.translation(0, j);  // the rest when the channels hold still
+        joint.translates = translation_moves(clip, j);
+        if (joint.translates) joint.offset = file_offset;
+    }
+}
+
 }  // namespace
 
 Skeleton parse_bvh_skeleton(std::string_view text, const std::string& file, const BvhReadOptions& options) {
@@ -367,6 +382,7 @@ Clip parse_bvh(std::string_view text, const std::string& file, const BvhReadOpti
         if (!is_blank(line))
             throw ParseError(file, at_line(first_line + lines.line_number() - 1),
                              "more motion lines than 'Frames: " + std::to_string(frames) + "' says");
+    mark_translating_joints(clip);
     return clip;
 }
 

@@ -192,7 +192,8 @@ SkeletonTemplate parse_skeleton_template(const std::string& text, const std::str
 
 SkeletonTemplate load_skeleton_template(const fs::path& file) {
     if (lower_extension(file) == ".bvh") {
-        return template_from_skeleton(read_bvh_skeleton(file), file.stem().string());
+        // The motion too: it tells which joints translate (constant position channels are offsets).
+        return template_from_skeleton(read_bvh(file).skeleton, file.stem().string());
     }
     return parse_skeleton_template(read_file(file), file.string());
 }

@@ -6,6 +6,7 @@
 #include "huecap/error.hpp"
 #include "huecap/solve/butterworth.hpp"
 #include "huecap/solve/calibration.hpp"
+#include "huecap/solve/reroot.hpp"
 
 namespace huecap {
 
@@ -19,6 +20,9 @@ static JointTargets targets_for(const MarkerSequence& markers, const MarkerSet& 
 
 SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, const SkeletonTemplate& skeleton,
                           const SolveOptions& options, const MarkerSequence* static_trial) {
+    // A rig moved by a joint below a still root is solved from that joint (solve/reroot.hpp).
+    if (const int free_joint = free_joint_below_root(skeleton.skeleton); free_joint > 0)
+        return solve_rerooted(input, set, skeleton, free_joint, options, static_trial);
     const auto started = std::chrono::steady_clock::now();
     if (input.frame_count() == 0) throw Error("the take has no frames");
     MarkerSequence markers = input;

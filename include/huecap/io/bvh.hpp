@@ -7,7 +7,9 @@
 // CRLF line ends, tabs or spaces (any run of whitespace), blank lines, a UTF-8 byte order
 // mark. Rotation channels compose in the order listed, R = R(first) R(second) R(third) on
 // column vectors (as Blender and most readers do). Position channels on a joint replace that joint's OFFSET for the frame, component by component (the
-// reading Blender's importer and 6-channel-per-joint data such as Bandai-Namco's need).
+// reading Blender's importer and 6-channel-per-joint data such as Bandai-Namco's need). Position
+// channels constant over the take become the joint's offset; varying ones mark it
+// `Joint::translates` (a free joint: Bandai-Namco's Hips moves below a still joint_Root).
 //
 // Units: huecap works in metres, and a BVH file names no unit, so every length (OFFSET,
 // End Site, position channels) is multiplied by `scale`, the metres per file unit. The
@@ -39,7 +41,8 @@ struct BvhReadOptions {
 Clip read_bvh(const std::filesystem::path& path, const BvhReadOptions& options = {});
 Clip parse_bvh(std::string_view text, const std::string& file_name, const BvhReadOptions& options = {});
 
-// The hierarchy only, as a skeleton template (the MOTION section is not needed nor read).
+// The hierarchy only, as a skeleton template (the MOTION section is not needed nor read): the
+// file's OFFSETs, no `translates` flags (read_bvh sets those from the motion).
 Skeleton read_bvh_skeleton(const std::filesystem::path& path, const BvhReadOptions& options = {});
 Skeleton parse_bvh_skeleton(std::string_view text, const std::string& file_name,
                             const BvhReadOptions& options = {});
