@@ -9,6 +9,11 @@
 #                                        animation, three materials with base colours
 #       OUT_DIR/truth.json               what Blender reports for both: bone names, world bone heads
 #                                        at rest and at several frames
+#   blender -b --factory-startup --python blender_make_rigs.py -- rates OUT_DIR NAME:FPS:SCALE:FRAMES:TAKE.bvh ...
+#       for each spec, TAKE.bvh imported into a scene at FPS frames per second (BVH frames one to
+#       one onto scene frames, lengths times SCALE), cut to FRAMES frames and exported as
+#       OUT_DIR/NAME.fbx; OUT_DIR/truth.json holds the report of each, keyed by NAME, with
+#       frame_start and frame_end
 #   blender -b --factory-startup --python blender_make_rigs.py -- dump OUT.json --fps RATE FILE...
 #       imports each FILE (.fbx, .glb/.gltf, .bvh) into an empty scene and writes the same report,
 #       keyed by the file's name
@@ -121,6 +126,30 @@ def export_both(path_stem, object_types, mesh):
         bpy.ops.wm.collada_export(filepath=path_stem + ".dae", include_animations=True,
                                   sampling_rate=1, include_all_actions=False,
                                   export_animation_type_selection='sample', keep_keyframes=False)
+
+
+def export_fbx(path):
+    bpy.ops.export_scene.fbx(filepath=path, object_types={'ARMATURE'},
+                             add_leaf_bones=False, bake_anim=True, bake_anim_use_nla_strips=False,
+                             bake_anim_use_all_actions=False, bake_anim_force_startend_keying=True,
+                             bake_anim_simplify_factor=0.0, use_armature_deform_only=False)
+
+
+def make_rates(out_dir, specs):
+    truth = {}
+    for spec in specs:
+        name, fps, scale, frames, bvh = spec.split(":", 4)
+        scene = empty_scene(float(fps))
+        patch_bvh_importer()
+        bpy.ops.import_anim.bvh(filepath=bvh, global_scale=float(scale), update_scene_fps=False,
+                                update_scene_duration=True, use_fps_scale=False)
+        scene.frame_end = min(scene.frame_end, scene.frame_start + int(frames) - 1)
+        export_fbx(os.path.join(out_dir, name + ".fbx"))
+        r = report(scene, report_frames(scene))
+        r["frame_start"], r["frame_end"] = scene.frame_start, scene.frame_end
+        truth[name] = r
+    with open(os.path.join(out_dir, "truth.json"), "w") as f:
+        json.dump(truth, f)
 
 
 def make_motion(out_dir, bvh, frames):
@@ -316,6 +345,9 @@ def main(argv):
             truth["character"] = make_character(out_dir)
         with open(os.path.join(out_dir, "truth.json"), "w") as f:
             json.dump(truth, f)
+    elif mode == "rates":
+        os.makedirs(argv[1], exist_ok=True)
+        make_rates(argv[1], argv[2:])
     elif mode == "dump":
         out = argv[1]
         fps = float(argv[argv.index("--fps") + 1])

@@ -27,12 +27,18 @@ void add_input_options(CLI::App& command, InputOptions& o) {
     command.add_flag("--zero-is-missing", o.zero_is_missing, "C3D input: an exact (0, 0, 0) sample is missing");
     command.add_flag("--keep-non-markers", o.keep_non_markers,
                      "C3D input: keep angle, force, moment and power points (default: markers only)");
+    command.add_option("--rate", o.rate,
+                       "FBX, glTF, Collada input: frames per second to sample at (default: the rate the file states, "
+                       "else its key spacing)")
+        ->check(CLI::PositiveNumber);
     command.add_flag("--keep-prefixes", o.keep_prefixes,
                      "C3D input: keep subject prefixes on labels (\"Male:LKNE\"; default: stripped)");
 }
 
 LoadedInput load_input(const std::string& path, const InputOptions& o) {
     LoadedInput in;
+    if (o.rate > 0 && !is_assimp_file(path))
+        throw Error("--rate applies to FBX, glTF and Collada input; " + path + " states its own rate");
     if (is_marker_file(path)) {
         if (o.input_scale > 0 || !o.input_units.empty())
             throw Error("--input-scale and --input-units apply to BVH input; " + path +
@@ -51,7 +57,10 @@ LoadedInput load_input(const std::string& path, const InputOptions& o) {
     if (is_assimp_file(path)) {  // FBX, Collada, glTF/GLB, X, MD5... through assimp (src/import)
         if (o.input_scale > 0 || !o.input_units.empty())
             throw Error("--input-scale and --input-units apply to BVH input; " + path + " carries its own units");
-        in.clip = import_animation(path);
+        AnimationImportOptions options;
+        options.rate = o.rate;
+        options.warnings = &in.warnings;
+        in.clip = import_animation(path, options);
         return in;
     }
     MotionReadOptions options;

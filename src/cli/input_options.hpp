@@ -18,6 +18,7 @@ struct InputOptions {
     bool zero_is_missing = false;
     bool keep_non_markers = false;
     bool keep_prefixes = false;
+    double rate = 0;          // frames per second for assimp input (FBX, glTF, Collada); 0: the file's
 
     // The unit BVH lengths are read in: the --input-units name, "x<scale>" or "" when neither.
     std::string motion_units() const;

@@ -1,11 +1,15 @@
 #include "huecap/import/animation.hpp"
 
 #include <assimp/anim.h>
+#include <assimp/metadata.h>
 #include <assimp/scene.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "huecap/error.hpp"
 #include "huecap/import/assimp_scene.hpp"
@@ -69,12 +73,71 @@ Eigen::Quaterniond sample(const aiQuatKey* keys, unsigned n, double time, const 
     return qa.normalized().slerp(u, qb.normalized());
 }
 
-// The frame rate the keys were written at: the smallest spacing between keys.
-double rate_from_keys(const aiAnimation& anim, double ticks_per_second) {
-    double smallest = 0;
+// Rates takes are made at; a rate within 0.01% of one of them is that rate (keys stored as float
+// milliseconds put 29.97 Hz at 29.9701 Hz; 24 and 23.976 are 0.1% apart).
+constexpr double kCommonRates[] = {24000.0 / 1001, 24, 25, 30000.0 / 1001, 30, 48, 50, 60000.0 / 1001, 60,
+                                   72, 90, 96, 100, 120000.0 / 1001, 120, 144, 240, 250, 480, 1000};
+
+std::optional<double> snapped_rate(double rate) {
+    for (double r : kCommonRates)
+        if (std::abs(rate - r) <= 1e-4 * r) return r;
+    const double whole = std::round(rate);
+    if (whole > 0 && std::abs(rate - whole) <= 1e-4 * whole) return whole;
+    return std::nullopt;
+}
+
+// What assimp passes on from an FBX file's GlobalSettings: "FrameRate" (the TimeMode enum) and
+// "CustomFrameRate" (for TimeMode 14, custom). nullopt when the file states no rate (TimeMode 0,
+// "default", or another format).
+std::optional<double> stated_frame_rate(const aiScene& scene) {
+    if (!scene.mMetaData) return std::nullopt;
+    auto number = [&](const char* key) -> std::optional<double> {
+        const aiMetadata& m = *scene.mMetaData;
+        for (unsigned i = 0; i < m.mNumProperties; ++i) {
+            if (std::string(m.mKeys[i].C_Str()) != key) continue;
+            const aiMetadataEntry& e = m.mValues[i];
+            switch (e.mType) {
+                case AI_INT32: return *static_cast<const int32_t*>(e.mData);
+                case AI_UINT64: return static_cast<double>(*static_cast<const uint64_t*>(e.mData));
+                case AI_FLOAT: return *static_cast<const float*>(e.mData);
+                case AI_DOUBLE: return *static_cast<const double*>(e.mData);
+                default: return std::nullopt;
+            }
+        }
+        return std::nullopt;
+    };
+    const auto mode = number("FrameRate");
+    if (!mode) return std::nullopt;
+    // FBX SDK FbxTime::EMode: 1 = 120, 2 = 100, 3 = 60, 4 = 50, 5 = 48, 6 = 30, 7 = 30 drop,
+    // 8 = NTSC drop frame, 9 = NTSC full frame, 10 = PAL, 11 = cinema (24), 12 = 1000,
+    // 13 = cinema ND (23.976), 14 = custom, 15 = 96, 16 = 72, 17 = 59.94, 18 = 119.88.
+    static const std::map<int, double> modes = {
+        {1, 120}, {2, 100}, {3, 60}, {4, 50}, {5, 48}, {6, 30}, {7, 30}, {8, 30000.0 / 1001},
+        {9, 30000.0 / 1001}, {10, 25}, {11, 24}, {12, 1000}, {13, 24000.0 / 1001}, {15, 96}, {16, 72},
+        {17, 60000.0 / 1001}, {18, 120000.0 / 1001}};
+    const int m = static_cast<int>(*mode);
+    if (m == 14) {
+        const auto custom = number("CustomFrameRate");
+        if (custom && *custom > 0 && std::isfinite(*custom)) return snapped_rate(*custom).value_or(*custom);
+        return std::nullopt;
+    }
+    const auto it = modes.find(m);
+    return it == modes.end() ? std::nullopt : std::optional<double>(it->second);
+}
+
+// The rate the keys were written at: the median spacing of successive keys (in seconds) over all
+// channels gives the number of frames between the first and the last key, and that number over
+// the time between them is the rate (exact when those two keys sit on the grid, however far the
+// others stray). Spacings under half a millisecond are left out: merging the x, y and z curves
+// of a channel leaves keys a hair apart (taking the smallest spacing read such a take as
+// 21,372 Hz). nullopt with fewer than two keys.
+std::optional<double> rate_from_keys(const aiAnimation& anim, double ticks_per_second) {
+    std::vector<double> spacings;
+    double first = INFINITY, last = -INFINITY;
     auto look = [&](double a, double b) {
+        first = std::min(first, a), last = std::max(last, b);
         const double d = (b - a) / ticks_per_second;
-        if (d > 1e-6 && (smallest == 0 || d < smallest)) smallest = d;
+        if (d > 5e-4) spacings.push_back(d);
     };
     for (unsigned c = 0; c < anim.mNumChannels; ++c) {
         const aiNodeAnim* ch = anim.mChannels[c];
@@ -83,10 +146,32 @@ double rate_from_keys(const aiAnimation& anim, double ticks_per_second) {
         for (unsigned k = 1; k < ch->mNumRotationKeys; ++k)
             look(ch->mRotationKeys[k - 1].mTime, ch->mRotationKeys[k].mTime);
     }
-    if (smallest == 0) return 30.0;
-    const double rate = 1.0 / smallest;
-    const double whole = std::round(rate);
-    return std::abs(rate - whole) < 1e-3 * rate ? whole : rate;
+    if (spacings.empty()) return std::nullopt;
+    std::nth_element(spacings.begin(), spacings.begin() + spacings.size() / 2, spacings.end());
+    const double rough = 1.0 / spacings[spacings.size() / 2];
+    const double span = (last - first) / ticks_per_second;
+    const double steps = std::round(span * rough);
+    return steps >= 1 ? steps / span : rough;
+}
+
+// The take's rate: as the file states it (FBX), else from the key times, snapped to a common
+// rate. Keys off any common rate are sampled at the rate they give, with a note saying how to
+// choose one; a take without keys to tell is a one-frame clip, said at 30 Hz.
+double frame_rate(const aiScene& scene, const aiAnimation* anim, double tps, const std::string& file,
+                  std::vector<std::string>* warnings) {
+    auto note = [&](const std::string& text) {
+        if (warnings) warnings->push_back(file + ": " + text);
+    };
+    if (const auto stated = stated_frame_rate(scene)) return *stated;
+    const auto keyed = anim ? rate_from_keys(*anim, tps) : std::nullopt;
+    if (!keyed) {
+        if (anim) note("the animation has fewer than two keys per channel: read at 30 Hz (give --rate to choose)");
+        return 30.0;
+    }
+    if (const auto snapped = snapped_rate(*keyed)) return *snapped;
+    note("the file states no frame rate and its keys are " + std::to_string(1000.0 / *keyed) +
+         " ms apart, no common rate: sampled at " + std::to_string(*keyed) + " Hz (give --rate to choose)");
+    return *keyed;
 }
 
 }  // namespace
@@ -133,7 +218,7 @@ Clip sample_animation(const AssimpScene& assimp, const NodeSkeleton& rig,
 
     Clip clip;
     clip.skeleton = rig.skeleton;
-    clip.rate = options.rate > 0 ? options.rate : anim ? rate_from_keys(*anim, tps) : 30.0;
+    clip.rate = options.rate > 0 ? options.rate : frame_rate(scene, anim, tps, assimp.path().string(), options.warnings);
     clip.first_frame = 1;
     const int frames = anim ? static_cast<int>(std::floor((t1 - t0) / tps * clip.rate + 0.5)) + 1 : 1;
     // At the keys' own rate, sample exactly at the keys (the rate is rounded: 120.0005 -> 120).

@@ -7,6 +7,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -16,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "huecap/clip.hpp"
 #include "support/test_support.hpp"
 
 namespace huecap::test {
@@ -120,6 +122,31 @@ inline std::optional<std::filesystem::path> make_blender_rigs(const std::string&
         }
         return true;
     });
+}
+
+// Largest distance between our world joint positions and Blender's bone heads, over the frames
+// Blender reported (Blender frame f is clip frame f - first_blender_frame).
+inline double worst_frame_error(const Clip& clip, const BlenderArmature& blender, int first_blender_frame,
+                         std::string& where) {
+    double worst = 0;
+    for (const auto& [frame, heads] : blender.frames) {
+        const int f = frame - first_blender_frame;
+        if (f < 0 || f >= clip.frame_count()) {
+            where = "frame " + std::to_string(frame) + " outside the clip";
+            return INFINITY;
+        }
+        const auto p = world_positions(clip, f);
+        for (int j = 0; j < clip.joint_count(); ++j) {
+            const int b = blender.find(clip.skeleton.joints[j].name);
+            if (b < 0) continue;
+            const double e = (p[j] - heads[b]).norm();
+            if (e > worst) {
+                worst = e;
+                where = clip.skeleton.joints[j].name + " at Blender frame " + std::to_string(frame);
+            }
+        }
+    }
+    return worst;
 }
 
 inline Eigen::Vector3d json_point(const nlohmann::json& p) {

@@ -18,6 +18,7 @@
 namespace fs = std::filesystem;
 using huecap::test::BlenderArmature;
 using huecap::test::BlenderReport;
+using huecap::test::worst_frame_error;
 
 namespace {
 
@@ -53,31 +54,6 @@ void expect_same_hierarchy(const huecap::Skeleton& s, const BlenderArmature& ble
                   blender.parents[b])
             << "parent of " << j.name;
     }
-}
-
-// Largest distance between our world joint positions and Blender's bone heads, over the frames
-// Blender reported (Blender frame f is clip frame f - first_blender_frame).
-double worst_frame_error(const huecap::Clip& clip, const BlenderArmature& blender, int first_blender_frame,
-                         std::string& where) {
-    double worst = 0;
-    for (const auto& [frame, heads] : blender.frames) {
-        const int f = frame - first_blender_frame;
-        if (f < 0 || f >= clip.frame_count()) {
-            where = "frame " + std::to_string(frame) + " outside the clip";
-            return INFINITY;
-        }
-        const auto p = huecap::world_positions(clip, f);
-        for (int j = 0; j < clip.joint_count(); ++j) {
-            const int b = blender.find(clip.skeleton.joints[j].name);
-            if (b < 0) continue;
-            const double e = (p[j] - heads[b]).norm();
-            if (e > worst) {
-                worst = e;
-                where = clip.skeleton.joints[j].name + " at Blender frame " + std::to_string(frame);
-            }
-        }
-    }
-    return worst;
 }
 
 double worst_rest_error(const huecap::Skeleton& s, const BlenderArmature& blender) {
