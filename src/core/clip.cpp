@@ -34,13 +34,17 @@ void Clip::resize(int frames) {
         for (int j = 0; j < joint_count(); ++j) translation(f, j) = skeleton.joints[j].offset;
 }
 
+bool translation_leaves_rest(const Clip& clip, int joint) {
+    const Eigen::Vector3d& rest = clip.skeleton.joints[joint].offset;
+    const double tolerance = 1e-9 * std::max(1.0, rest.norm());
+    for (int f = 0; f < clip.frame_count(); ++f)
+        if ((clip.translation(f, joint) - rest).cwiseAbs().maxCoeff() > tolerance) return true;
+    return false;
+}
+
 bool translation_moves(const Clip& clip, int joint) {
     const Joint& j = clip.skeleton.joints[joint];
-    if (j.parent == kNoParent || j.has_position_channels()) return true;
-    const double tolerance = 1e-9 * std::max(1.0, j.offset.norm());
-    for (int f = 0; f < clip.frame_count(); ++f)
-        if ((clip.translation(f, joint) - j.offset).cwiseAbs().maxCoeff() > tolerance) return true;
-    return false;
+    return j.parent == kNoParent || j.has_position_channels() || translation_leaves_rest(clip, joint);
 }
 
 void world_transforms(const Clip& clip, int frame, std::vector<Eigen::Isometry3d>& out) {
@@ -53,6 +57,15 @@ void world_transforms(const Clip& clip, int frame, std::vector<Eigen::Isometry3d
         const int parent = clip.skeleton.joints[j].parent;
         out[j] = parent == kNoParent ? local : out[parent] * local;
     }
+}
+
+
+std::vector<std::string> translating_joints(const Clip& clip) {
+    std::vector<std::string> out;
+    for (int j = 0; j < clip.joint_count(); ++j)
+        if (clip.skeleton.joints[j].has_position_channels() && translation_leaves_rest(clip, j))
+            out.push_back(clip.skeleton.joints[j].name);
+    return out;
 }
 
 std::vector<Eigen::Vector3d> world_positions(const Clip& clip, int frame) {
