@@ -1,6 +1,7 @@
 // Solver speed: frames per second of the per-frame IK (guess + Levenberg-Marquardt) for the
 // 31-joint CMU skeleton (closed loop on cmu_131_01.bvh, exact and with 5 mm noise) and for the
-// cmu41 marker set on real data (cmu_85_02.c3d), single thread and all threads.
+// cmu41 marker set on real data (cmu_85_02.c3d), single thread and all threads; beside them the
+// rate of the whole temporal solve (per-frame IK with information, smoothing, per-frame IK again).
 // Usage: huecap_bench_solve [DATA_DIR]   (default $HUECAP_DATA or ../shared/data)
 #include <chrono>
 #include <ctime>
@@ -39,6 +40,7 @@ double cpu_seconds(clockid_t clock) {
 }
 
 struct Speed {
+    double temporal_cpu_fps = 0;  // the temporal solve after the per-frame IK, this thread
     double wall_fps = 0;  // frames per second of wall time
     double cpu_fps = 0;   // frames per second of CPU time (this thread / the process): the figure
                           // that does not depend on what else the machine runs
@@ -65,6 +67,20 @@ Speed measure(const JointTargets& targets, const SkeletonTemplate& t, int thread
     s.wall_fps = frames / elapsed;
     s.cpu_fps = frames / (cpu_seconds(clock) - cpu0);
     s.iterations = static_cast<double>(its) / frames;
+    if (threads == 1) {
+        // The temporal solve: the per-frame IK with its information, then smoothing and a second IK.
+        const double noise = estimate_target_noise(targets);
+        std::vector<Eigen::Matrix3d> information;
+        long tframes = 0;
+        const double t0 = cpu_seconds(clock);
+        const auto tstart = std::chrono::steady_clock::now();
+        do {
+            solve_frames(targets, t.hinges, IkOptions{}, 1, clip, {}, &information);
+            temporal_solve(targets, t.hinges, IkOptions{}, 1, noise > 0 ? noise : 1e-3, TemporalOptions{}, clip, information);
+            tframes += targets.frames;
+        } while (std::chrono::duration<double>(std::chrono::steady_clock::now() - tstart).count() < 1.0);
+        s.temporal_cpu_fps = tframes / (cpu_seconds(clock) - t0);
+    }
     return s;
 }
 
@@ -72,9 +88,9 @@ void report(const char* what, const JointTargets& targets, const SkeletonTemplat
     const Speed one = measure(targets, t, 1);
     const Speed all = measure(targets, t, 0);
     std::printf("%-40s %2d joints | 1 thread: %7.0f frames/s wall, %7.0f per CPU-second | %u threads: %7.0f frames/s wall"
-                " | %.2f LM iterations/frame\n",
+                " | %.2f LM iterations/frame | temporal solve, 1 thread: %7.0f per CPU-second\n",
                 what, t.skeleton.joint_count(), one.wall_fps, one.cpu_fps,
-                std::max(1u, std::thread::hardware_concurrency()), all.wall_fps, one.iterations);
+                std::max(1u, std::thread::hardware_concurrency()), all.wall_fps, one.iterations, one.temporal_cpu_fps);
 }
 
 JointTargets prepared(const MarkerSequence& markers, const MarkerSet& set, SkeletonTemplate& t) {

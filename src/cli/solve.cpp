@@ -26,6 +26,7 @@ struct SolveArgs {
     double max_gap_seconds = 0.5;
     int threads = 0;
     bool keep_lengths = false;
+    bool per_frame = false;
     bool quiet = false;
 };
 
@@ -94,6 +95,7 @@ void run(const SolveArgs& a) {
     options.max_gap_seconds = a.max_gap_seconds;
     options.threads = a.threads;
     options.calibrate = !a.keep_lengths;
+    options.temporal.enabled = !a.per_frame;
     SolveResult result = solve_markers(markers, set, skeleton, options, a.static_trial.empty() ? nullptr : &static_markers);
     result.report.markers_file = a.markers;
 
@@ -129,7 +131,7 @@ void add_solve_command(CLI::App& app) {
         "Fit a skeleton to a marker take (C3D, TRC, CSV) and write its animation.\n"
         "Joint centres come from the marker set (skeletons/*.json: paper15, cmu41, plugin-gait,\n"
         "opensim-gait2392, or your own); bone lengths are calibrated from the take (or --calibrate);\n"
-        "each frame is solved by inverse kinematics. Writes BVH / glTF / GLB, bend angles as CSV\n"
+        "each frame is solved by inverse kinematics, then the take is smoothed in time. Writes BVH / glTF / GLB, bend angles as CSV\n"
         "and a fit report (residuals per marker, gaps, bone lengths).");
     cmd->add_option("markers", args->markers, "Marker file: .c3d, .trc or .csv")->required()->check(CLI::ExistingFile);
     cmd->add_option("-o,--output", args->outputs, "Output animation: .bvh, .glb or .gltf (several allowed)")->required();
@@ -141,6 +143,9 @@ void add_solve_command(CLI::App& app) {
     cmd->add_option("--calibrate", args->static_trial, "Static trial: bone lengths from it, and where joints that follow a marker cluster sit (opensim-gait2392 knees, ankles)")
         ->check(CLI::ExistingFile);
     cmd->add_flag("--keep-lengths", args->keep_lengths, "Keep the template's bone lengths (no calibration)");
+    cmd->add_flag("--per-frame", args->per_frame,
+                  "Per-frame IK only: no temporal solve (by default the poses are smoothed over the take, "
+                  "as strongly as the markers' noise asks)");
     cmd->add_option("--angles", args->angles, "Write bend angles (degrees) and root position per frame as CSV");
     cmd->add_option("--report", args->report, "Write the fit report as JSON");
     cmd->add_option("--lowpass", args->lowpass_hz, "Zero-phase Butterworth low-pass cutoff on the markers, Hz (0: off)")

@@ -22,6 +22,8 @@ std::string fit_report_json(const FitReport& r) {
     j["max_residual_mm"] = r.max_residual_mm;
     j["rms_residual_mm"] = r.rms_residual_mm;
     j["lowpass_hz"] = r.lowpass_hz;
+    j["temporal_solve"] = r.temporal;
+    j["target_noise_mm"] = r.noise_mm;
     j["max_gap_frames"] = r.max_gap_frames;
     j["solve_seconds"] = r.solve_seconds;
     ordered_json per = ordered_json::array();

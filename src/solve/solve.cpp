@@ -88,8 +88,14 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
     clip.rate = markers.rate;
     clip.first_frame = markers.first_frame;
     clip.resize(targets.frames);
-    const std::vector<FrameFit> fits =
-        solve_frames(targets, out.skeleton.hinges, options.ik, options.threads, clip, options.progress);
+    std::vector<Eigen::Matrix3d> information;
+    const std::vector<FrameFit> fits = solve_frames(targets, out.skeleton.hinges, options.ik, options.threads, clip,
+                                                    options.progress, options.temporal.enabled ? &information : nullptr);
+    const double noise_m = options.temporal.noise_m > 0 ? options.temporal.noise_m
+                           : targets.noise_m > 0        ? targets.noise_m
+                                                        : estimate_target_noise(targets);
+    if (options.temporal.enabled && noise_m > 0)
+        temporal_solve(targets, out.skeleton.hinges, options.ik, options.threads, noise_m, options.temporal, clip, information);
 
     // Report.
     FitReport& r = out.report;
@@ -99,6 +105,8 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
     r.joints = clip.joint_count();
     r.lowpass_hz = options.lowpass_hz;
     r.max_gap_frames = max_gap;
+    r.temporal = options.temporal.enabled && noise_m > 0;
+    r.noise_mm = 1000 * noise_m;
     std::vector<double> sum(r.joints, 0.0), peak(r.joints, 0.0);
     std::vector<int> seen(r.joints, 0);
     double total = 0, total_sq = 0;

@@ -2,6 +2,7 @@
 // starting a few frames early so its warm start has settled when its own frames begin.
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <exception>
 #include <thread>
 
@@ -16,16 +17,33 @@ constexpr int kRunIn = 16;  // frames solved before a chunk's first, to warm the
 
 void solve_chunk(const JointTargets& targets, const std::vector<std::optional<Hinge>>& hinges,
                  const IkOptions& options, int begin, int end, Clip& clip, std::vector<FrameFit>& fits,
-                 std::atomic<int>& done) {
+                 std::vector<Eigen::Matrix3d>* information, bool warm_from_clip, std::atomic<int>& done) {
     IkSolver solver(clip.skeleton, hinges, targets.weights, options);
     const int n = targets.joints;
     SkeletonPose pose = SkeletonPose::rest(n);
-    const int start = std::max(0, begin - kRunIn);
+    const int start = warm_from_clip ? begin : std::max(0, begin - kRunIn);
+    const bool shaped = targets.shapes.size() == targets.positions.size();
+    std::vector<Eigen::Matrix3d> blocks;
     for (int f = start; f < end; ++f) {
         const std::size_t row = static_cast<std::size_t>(f) * n;
+        if (warm_from_clip) {
+            pose.root_position = clip.translation(f, 0);
+            for (int j = 0; j < n; ++j) {
+                pose.rotations[j] = clip.rotation(f, j);
+                if (hinges[j]) {
+                    const Eigen::Quaterniond& q = pose.rotations[j];
+                    pose.hinge_angles[j] = 2.0 * std::atan2((q.w() < 0 ? -1.0 : 1.0) * q.vec().dot(hinges[j]->axis), std::abs(q.w()));
+                }
+            }
+        }
         const FrameFit fit = solver.solve(&targets.positions[row], pose,
-                                          targets.bridged.size() == targets.positions.size() ? &targets.bridged[row] : nullptr);
+                                          targets.bridged.size() == targets.positions.size() ? &targets.bridged[row] : nullptr,
+                                          shaped ? &targets.shapes[row] : nullptr);
         if (f < begin) continue;
+        if (information) {
+            solver.information(blocks);
+            std::copy(blocks.begin(), blocks.end(), information->begin() + static_cast<std::ptrdiff_t>(f) * (n + 1));
+        }
         fits[f] = fit;
         clip.translation(f, 0) = pose.root_position;
         for (int j = 0; j < n; ++j) clip.rotation(f, j) = pose.rotations[j];
@@ -37,16 +55,18 @@ void solve_chunk(const JointTargets& targets, const std::vector<std::optional<Hi
 
 std::vector<FrameFit> solve_frames(const JointTargets& targets, const std::vector<std::optional<Hinge>>& hinges,
                                    const IkOptions& options, int threads, Clip& clip,
-                                   const std::function<void(int, int)>& progress) {
+                                   const std::function<void(int, int)>& progress,
+                                   std::vector<Eigen::Matrix3d>* information, bool warm_from_clip) {
     if (clip.frame_count() != targets.frames || clip.joint_count() != targets.joints)
         throw Error("solve_frames: the clip must have the targets' frames and joints");
     std::vector<FrameFit> fits(targets.frames);
+    if (information) information->assign(static_cast<std::size_t>(targets.frames) * (targets.joints + 1), Eigen::Matrix3d::Zero());
     if (targets.frames == 0) return fits;
     if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     threads = std::min(threads, std::max(1, targets.frames / (4 * kRunIn)));
     std::atomic<int> done{0};
     if (threads == 1) {
-        solve_chunk(targets, hinges, options, 0, targets.frames, clip, fits, done);
+        solve_chunk(targets, hinges, options, 0, targets.frames, clip, fits, information, warm_from_clip, done);
     } else {
         std::vector<std::thread> pool;
         std::vector<std::exception_ptr> errors(threads);
@@ -55,7 +75,7 @@ std::vector<FrameFit> solve_frames(const JointTargets& targets, const std::vecto
             const int end = static_cast<int>(static_cast<long long>(targets.frames) * (t + 1) / threads);
             pool.emplace_back([&, t, begin, end] {
                 try {
-                    solve_chunk(targets, hinges, options, begin, end, clip, fits, done);
+                    solve_chunk(targets, hinges, options, begin, end, clip, fits, information, warm_from_clip, done);
                 } catch (...) {
                     errors[t] = std::current_exception();
                 }

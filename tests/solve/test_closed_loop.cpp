@@ -33,6 +33,7 @@ Truth load_truth(const std::filesystem::path& bvh) {
 
 struct Errors {
     double joint_rms_mm = 0;  // on the 1.75 m body
+    double peak_wrist_speed = 0;  // m/s on the 1.75 m body, the faster wrist's peak
     double worst_angle_rms_deg = 0;
     std::string worst_angle;
     double knee_rms_deg = 0;
@@ -60,6 +61,15 @@ Errors solve_and_compare(const Truth& truth, const MarkerSequence& markers, cons
         }
     }
     e.joint_rms_mm = std::sqrt(sq / n) * truth.to_175 * 1000;
+    for (const char* wrist : {"LeftWrist", "RightWrist"}) {
+        const int w = back.skeleton.find(wrist);
+        EXPECT_GE(w, 0) << wrist;
+        if (w < 0) continue;
+        for (int f = 1; f + 1 < back.frame_count(); ++f) {
+            const double v = (world_positions(back, f + 1)[w] - world_positions(back, f - 1)[w]).norm() * back.rate / 2;
+            e.peak_wrist_speed = std::max(e.peak_wrist_speed, v * truth.to_175);
+        }
+    }
     const BendAngles a = compute_bend_angles(truth.clip, truth.skeleton.roles);
     const BendAngles b = compute_bend_angles(back, truth.skeleton.roles);
     EXPECT_EQ(a.names, b.names);
@@ -102,11 +112,43 @@ TEST(ClosedLoop, Cmu131WithFiveMillimetreNoise) {
     EXPECT_LT(e.joint_rms_mm, 6.0);
     EXPECT_LT(e.knee_rms_deg, 3.0);
     // Without the filter the joints still stay inside the noise (8.7 mm RMS in 3-D): the fixed
-    // bone lengths absorb the part of it along each bone.
+    // bone lengths absorb the part of it along each bone, the temporal solve most of the rest.
     const Errors raw = solve_and_compare(truth, markers, {}, "closed_loop_noise_raw");
-    std::printf("5 mm noise, no filter: joints %.2f mm RMS, knee flexion %.2f deg RMS\n", raw.joint_rms_mm, raw.knee_rms_deg);
+    std::printf("5 mm noise, no low pass (temporal solve): joints %.2f mm RMS, knee flexion %.2f deg RMS\n", raw.joint_rms_mm, raw.knee_rms_deg);
     EXPECT_LT(raw.joint_rms_mm, 8.66);
     EXPECT_LT(raw.knee_rms_deg, 3.0);
+}
+
+MarkerSequence with_noise(const Truth& truth, double sigma_m, unsigned seed) {
+    MarkerSequence markers = test::joints_as_markers(truth.clip);
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> noise(0.0f, static_cast<float>(sigma_m / truth.to_175));
+    for (auto& p : markers.positions) p += Eigen::Vector3f(noise(rng), noise(rng), noise(rng));
+    return markers;
+}
+
+SolveOptions per_frame_only() {
+    SolveOptions o;
+    o.temporal.enabled = false;
+    return o;
+}
+
+// The default solve (the temporal solve on, no low pass) takes the noise out without rounding
+// off the fastest motion: the wrists' peak speed stays that of the clean solve.
+TEST(ClosedLoop, Cmu131TemporalSolveRemovesNoiseAndKeepsPeakSpeed) {
+    HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
+    const Truth truth = load_truth(bvh);
+    const Errors clean = solve_and_compare(truth, test::joints_as_markers(truth.clip), per_frame_only(), "closed_loop_clean");
+    for (unsigned seed : {20261213u, 7u}) {
+        const MarkerSequence markers = with_noise(truth, 0.005, seed);
+        const Errors e = solve_and_compare(truth, markers, {}, "closed_loop_temporal");
+        const Errors raw = solve_and_compare(truth, markers, per_frame_only(), "closed_loop_per_frame");
+        std::printf("5 mm noise, seed %u: temporal solve %.2f mm RMS, knee %.2f deg, peak wrist %.3f m/s; per-frame %.2f mm, peak wrist %.3f m/s; clean peak wrist %.3f m/s\n",
+                    seed, e.joint_rms_mm, e.knee_rms_deg, e.peak_wrist_speed, raw.joint_rms_mm, raw.peak_wrist_speed, clean.peak_wrist_speed);
+        EXPECT_LT(e.joint_rms_mm, 3.0);
+        EXPECT_NEAR(e.peak_wrist_speed, clean.peak_wrist_speed, 0.05 * clean.peak_wrist_speed);
+        EXPECT_LT(e.joint_rms_mm, 0.6 * raw.joint_rms_mm);  // the prior matters: per frame alone keeps the noise
+    }
 }
 
 TEST(ClosedLoop, Cmu131WithDroppedSamplesAndGaps) {

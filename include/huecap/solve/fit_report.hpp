@@ -38,6 +38,8 @@ struct FitReport {
     std::vector<std::string> unused_markers;
     std::vector<std::string> skipped_joints;
     double lowpass_hz = 0.0;
+    bool temporal = false;              // the temporal solve smoothed the per-frame poses
+    double noise_mm = 0.0;              // the targets' reference noise it weighed them by
     int max_gap_frames = 0;
     double solve_seconds = 0.0;
 };

@@ -58,6 +58,10 @@ struct JointTargets {
     std::vector<double> weights;             // per joint: cost weight, 0 for joints without a formula
     std::vector<std::string> sources;        // per joint: the markers it is made of, "" for none
     std::vector<std::uint8_t> bridged;       // frame-major, empty or 1 where a gap was bridged
+    // Frame-major, empty (isotropic) or per target the inverse of its covariance relative to the
+    // reference noise noise_m (identity: as sure as the reference in every direction).
+    std::vector<Eigen::Matrix3d> shapes;
+    double noise_m = 0.0;                    // reference noise per coordinate, 0 = unknown
 
     Eigen::Vector3d& at(int frame, int joint) { return positions[static_cast<std::size_t>(frame) * joints + joint]; }
     const Eigen::Vector3d& at(int frame, int joint) const {

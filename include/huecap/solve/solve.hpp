@@ -12,6 +12,7 @@
 #include "huecap/solve/joint_targets.hpp"
 #include "huecap/solve/marker_set.hpp"
 #include "huecap/solve/skeleton_template.hpp"
+#include "huecap/solve/temporal_solve.hpp"
 
 namespace huecap {
 
@@ -22,6 +23,7 @@ struct SolveOptions {
     bool calibrate = true;          // fit bone lengths (to the static trial when one is given)
     int threads = 1;                // 0 = all hardware threads
     IkOptions ik;
+    TemporalOptions temporal;       // the temporal solve after the per-frame IK (on by default)
     std::function<void(int done, int total)> progress;  // called now and then from the caller's thread
 };
 
@@ -40,9 +42,13 @@ SolveResult solve_markers(const MarkerSequence& markers, const MarkerSet& set, c
 
 // The per-frame IK over a whole take, frames split into chunks across `threads` threads (0 =
 // all). `clip` must hold the skeleton and be resized to targets.frames; its rotations and root
-// translations are overwritten. Returns the per-frame fits.
+// translations are overwritten. Returns the per-frame fits; `information`, when given, receives
+// per frame the joint_count() + 1 blocks of IkSolver::information (for the temporal solve).
+// `warm_from_clip`: each frame starts from the clip's pose at that frame instead of the previous
+// frame's solution (hinge angles are taken from the rotations).
 std::vector<FrameFit> solve_frames(const JointTargets& targets, const std::vector<std::optional<Hinge>>& hinges,
                                    const IkOptions& options, int threads, Clip& clip,
-                                   const std::function<void(int, int)>& progress = {});
+                                   const std::function<void(int, int)>& progress = {},
+                                   std::vector<Eigen::Matrix3d>* information = nullptr, bool warm_from_clip = false);
 
 }  // namespace huecap
