@@ -12,6 +12,7 @@
 #include "huecap/exporters/gltf_writer.hpp"
 #include "huecap/io/read.hpp"
 #include "huecap/solve/solve.hpp"
+#include "huecap/stereo/point_uncertainty.hpp"
 
 namespace huecap::cli {
 
@@ -20,7 +21,8 @@ namespace {
 struct SolveArgs {
     std::string markers;
     std::vector<std::string> outputs;
-    std::string marker_set, skeleton, static_trial, angles, report;
+    std::string marker_set, skeleton, static_trial, angles, report, rig;
+    double pixel_noise = 0.3;
     OntoOptions onto;
     double lowpass_hz = 0;
     double max_gap_seconds = 0.5;
@@ -96,6 +98,7 @@ void run(const SolveArgs& a) {
     options.threads = a.threads;
     options.calibrate = !a.keep_lengths;
     options.temporal.enabled = !a.per_frame;
+    if (!a.rig.empty()) options.stereo = stereo_uncertainty(load_rig(a.rig), a.pixel_noise);
     SolveResult result = solve_markers(markers, set, skeleton, options, a.static_trial.empty() ? nullptr : &static_markers);
     result.report.markers_file = a.markers;
 
@@ -143,6 +146,13 @@ void add_solve_command(CLI::App& app) {
     cmd->add_option("--calibrate", args->static_trial, "Static trial: bone lengths from it, and where joints that follow a marker cluster sit (opensim-gait2392 knees, ankles)")
         ->check(CLI::ExistingFile);
     cmd->add_flag("--keep-lengths", args->keep_lengths, "Keep the template's bone lengths (no calibration)");
+    cmd->add_option("--rig", args->rig,
+                    "The stereo rig (rig.json) a huecap capture came from: each marker is weighed by its "
+                    "covariance, far less sure along its depth than across it (without: isotropic)")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--pixel-noise", args->pixel_noise, "With --rig: the centroid noise per view, pixels")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
     cmd->add_flag("--per-frame", args->per_frame,
                   "Per-frame IK only: no temporal solve (by default the poses are smoothed over the take, "
                   "as strongly as the markers' noise asks)");

@@ -62,6 +62,7 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
                             ? options.max_gap_frames
                             : static_cast<int>(std::lround(options.max_gap_seconds * (markers.rate > 0 ? markers.rate : 0)));
     const std::vector<TargetGap> gaps = fill_target_gaps(targets, max_gap);
+    if (options.stereo) weigh_by_stereo_uncertainty(targets, *options.stereo);
 
     // Bone lengths: from the static trial, or from the take itself.
     out.skeleton = skeleton;

@@ -12,6 +12,7 @@
 #include "huecap/solve/joint_targets.hpp"
 #include "huecap/solve/marker_set.hpp"
 #include "huecap/solve/skeleton_template.hpp"
+#include "huecap/solve/target_uncertainty.hpp"
 #include "huecap/solve/temporal_solve.hpp"
 
 namespace huecap {
@@ -24,6 +25,9 @@ struct SolveOptions {
     int threads = 1;                // 0 = all hardware threads
     IkOptions ik;
     TemporalOptions temporal;       // the temporal solve after the per-frame IK (on by default)
+    // Where the markers come from a stereo capture: each target weighed by its covariance (far
+    // less sure along its depth than across it). Empty: isotropic weights, the noise estimated.
+    std::optional<StereoUncertainty> stereo;
     std::function<void(int done, int total)> progress;  // called now and then from the caller's thread
 };
 
