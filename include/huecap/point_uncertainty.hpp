@@ -9,7 +9,8 @@
 // position sigma / sqrt(2):
 //     along the ray:  |X| z sqrt(2) sigma / (f b)      (the eq. 11 depth step times sqrt(2) sigma)
 //     across it:      z sigma / (sqrt(2) f)
-// For the paper's rig at 6 m the first is about 36 times the second.
+// For the paper's rig at 6 m the first is about 50 times the second (60 mm against 1.2 mm at
+// 0.3 px); an isotropic part for what the disparity does not explain is added to both.
 #include <Eigen/Core>
 #include <cmath>
 
@@ -21,6 +22,9 @@ struct StereoUncertainty {
     double focal_px = 0.0;     // f of the rectified cameras
     double baseline_m = 0.0;   // b
     double pixel_sigma = 0.3;  // centroid noise per view, px
+    // What the disparity does not explain, the same in every direction: a marker's offset from
+    // the joint it stands for, blur, a partly hidden disc. Added to the covariance.
+    double isotropic_sigma_m = 0.01;
 
     bool valid() const { return focal_px > 0 && baseline_m > 0 && pixel_sigma > 0; }
 
@@ -34,7 +38,8 @@ struct StereoUncertainty {
         const double across = z * pixel_sigma / (std::sqrt(2.0) * focal_px);
         const Eigen::Matrix3d rig = across * across * (Eigen::Matrix3d::Identity() - ray * ray.transpose()) +
                                     along * along * ray * ray.transpose();
-        return rig_to_world * rig * rig_to_world.transpose();
+        return rig_to_world * rig * rig_to_world.transpose() +
+               isotropic_sigma_m * isotropic_sigma_m * Eigen::Matrix3d::Identity();
     }
 };
 

@@ -1,6 +1,7 @@
 #include "huecap/solve/fit_report.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -39,6 +40,15 @@ std::string fit_report_json(const FitReport& r) {
     ordered_json bones = ordered_json::object();
     for (const auto& [name, length] : r.bone_lengths_m) bones[name] = length;
     j["bone_lengths_m"] = bones;
+    ordered_json jitter = ordered_json::object();
+    for (const auto& q : r.jitter) jitter[q.joint] = q.rms_acceleration;
+    j["jitter_rms_acceleration_m_s2"] = jitter;
+    ordered_json feet = ordered_json::array();
+    auto number = [](double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); };
+    for (const auto& f : r.feet)
+        feet.push_back({{"foot", f.foot}, {"stance_frames", f.stance_frames}, {"ankle_slide_m_s", number(f.ankle_speed)},
+                        {"toe_slide_m_s", number(f.toe_speed)}});
+    j["foot_contacts"] = feet;
     j["unused_markers"] = r.unused_markers;
     j["skipped_joints"] = r.skipped_joints;
     return j.dump(2) + "\n";
@@ -79,6 +89,21 @@ std::string fit_report_summary(const FitReport& r) {
         s += buf;
     }
     s += "\n";
+    if (!r.jitter.empty()) {
+        std::vector<JointJitter> worst = r.jitter;
+        std::sort(worst.begin(), worst.end(), [](const JointJitter& a, const JointJitter& b) { return a.rms_acceleration > b.rms_acceleration; });
+        s += "  jitter (RMS acceleration, m/s^2), highest:";
+        for (std::size_t i = 0; i < worst.size() && i < 6; ++i) {
+            std::snprintf(buf, sizeof buf, " %s %.2f", worst[i].joint.c_str(), worst[i].rms_acceleration);
+            s += buf;
+        }
+        s += "\n";
+    }
+    for (const auto& f : r.feet) {
+        std::snprintf(buf, sizeof buf, "  %s foot: %d stance frames, slide ankle %.3f m/s, toe %.3f m/s\n", f.foot.c_str(),
+                      f.stance_frames, f.ankle_speed, f.toe_speed);
+        s += buf;
+    }
     if (!r.unused_markers.empty()) {
         s += "  markers not used by the marker set:";
         for (const auto& m : r.unused_markers) s += " " + m;

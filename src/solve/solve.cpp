@@ -6,6 +6,7 @@
 #include "huecap/error.hpp"
 #include "huecap/solve/butterworth.hpp"
 #include "huecap/solve/calibration.hpp"
+#include "huecap/solve/motion_quality.hpp"
 
 namespace huecap {
 
@@ -95,8 +96,20 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
     const double noise_m = options.temporal.noise_m > 0 ? options.temporal.noise_m
                            : targets.noise_m > 0        ? targets.noise_m
                                                         : estimate_target_noise(targets);
+    JointTargets smoothed;  // what the last solve fitted
     if (options.temporal.enabled && noise_m > 0)
-        temporal_solve(targets, out.skeleton.hinges, options.ik, options.threads, noise_m, options.temporal, clip, information);
+        temporal_solve(targets, out.skeleton.hinges, options.ik, options.threads, noise_m, options.temporal, clip, information,
+                       &smoothed);
+    else
+        smoothed = targets;
+    const ContactOptions::Mode contacts = options.contacts.mode;
+    if (contacts == ContactOptions::Mode::on || (contacts == ContactOptions::Mode::automatic && input.source_format == "capture")) {
+        out.contacts = detect_foot_contacts(clip, out.skeleton, options.contacts);
+        // On the smoothed targets and without smoothing the joints again: smoothing each joint on
+        // its own would undo the exact balance of leg angles that holds a planted ankle still.
+        plant_feet(smoothed, out.contacts, clip, out.skeleton, options.contacts);
+        solve_frames(smoothed, out.skeleton.hinges, options.ik, options.threads, clip, {}, nullptr, true);
+    }
 
     // Report.
     FitReport& r = out.report;
@@ -142,6 +155,8 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
     r.unused_markers = binding.unused_markers;
     r.skipped_joints = binding.skipped_joints;
     out.angles = compute_bend_angles(clip, out.skeleton.roles);
+    r.jitter = joint_jitter(clip);
+    r.feet = foot_slide(clip, out.contacts);
     r.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return out;
 }

@@ -247,7 +247,7 @@ void smooth_targets(JointTargets& t, double noise_m, const TemporalOptions& opti
 
 void temporal_solve(const JointTargets& measured, const std::vector<std::optional<Hinge>>& hinges, const IkOptions& ik,
                     int threads, double noise_m, const TemporalOptions& options, Clip& clip,
-                    std::vector<Eigen::Matrix3d>& information) {
+                    std::vector<Eigen::Matrix3d>& information, JointTargets* fitted) {
     JointTargets smoothed;
     if (options.smooth_targets) {
         smoothed = measured;
@@ -260,6 +260,7 @@ void temporal_solve(const JointTargets& measured, const std::vector<std::optiona
         solve_frames(targets, hinges, ik, threads, clip, {}, &information, true);
         smooth_in_joint_space(clip, hinges, information, noise_m, options);
     }
+    if (fitted) *fitted = targets;
 }
 
 }  // namespace huecap

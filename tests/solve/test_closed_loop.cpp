@@ -40,6 +40,14 @@ struct Errors {
     bool all_finite = true;
 };
 
+// The truth's joints as markers: a marker file from elsewhere, not a huecap capture (so the
+// default solve plants no feet: CMU 131_01 is a dance whose feet pivot and slide).
+MarkerSequence joint_markers(const Truth& truth) {
+    MarkerSequence m = test::joints_as_markers(truth.clip);
+    m.source_format = "bvh";
+    return m;
+}
+
 // Solves the markers, writes BVH, reads it back and compares joints and bend angles.
 Errors solve_and_compare(const Truth& truth, const MarkerSequence& markers, const SolveOptions& options,
                          const std::string& scratch) {
@@ -90,7 +98,7 @@ TEST(ClosedLoop, Cmu131ExactMarkers) {
     HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
     const Truth truth = load_truth(bvh);
     ASSERT_EQ(truth.clip.joint_count(), 31);
-    const Errors e = solve_and_compare(truth, test::joints_as_markers(truth.clip), {}, "closed_loop_exact");
+    const Errors e = solve_and_compare(truth, joint_markers(truth), {}, "closed_loop_exact");
     std::printf("exact markers: joints %.4f mm RMS, worst bend angle %s %.4f deg RMS\n", e.joint_rms_mm,
                 e.worst_angle.c_str(), e.worst_angle_rms_deg);
     EXPECT_LT(e.joint_rms_mm, 0.5);
@@ -100,7 +108,7 @@ TEST(ClosedLoop, Cmu131ExactMarkers) {
 TEST(ClosedLoop, Cmu131WithFiveMillimetreNoise) {
     HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
     const Truth truth = load_truth(bvh);
-    MarkerSequence markers = test::joints_as_markers(truth.clip);
+    MarkerSequence markers = joint_markers(truth);
     std::mt19937 rng(20261213);
     std::normal_distribution<float> noise(0.0f, static_cast<float>(0.005 / truth.to_175));  // 5 mm per axis
     for (auto& p : markers.positions) p += Eigen::Vector3f(noise(rng), noise(rng), noise(rng));
@@ -120,7 +128,7 @@ TEST(ClosedLoop, Cmu131WithFiveMillimetreNoise) {
 }
 
 MarkerSequence with_noise(const Truth& truth, double sigma_m, unsigned seed) {
-    MarkerSequence markers = test::joints_as_markers(truth.clip);
+    MarkerSequence markers = joint_markers(truth);
     std::mt19937 rng(seed);
     std::normal_distribution<float> noise(0.0f, static_cast<float>(sigma_m / truth.to_175));
     for (auto& p : markers.positions) p += Eigen::Vector3f(noise(rng), noise(rng), noise(rng));
@@ -138,7 +146,7 @@ SolveOptions per_frame_only() {
 TEST(ClosedLoop, Cmu131TemporalSolveRemovesNoiseAndKeepsPeakSpeed) {
     HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
     const Truth truth = load_truth(bvh);
-    const Errors clean = solve_and_compare(truth, test::joints_as_markers(truth.clip), per_frame_only(), "closed_loop_clean");
+    const Errors clean = solve_and_compare(truth, joint_markers(truth), per_frame_only(), "closed_loop_clean");
     for (unsigned seed : {20261213u, 7u}) {
         const MarkerSequence markers = with_noise(truth, 0.005, seed);
         const Errors e = solve_and_compare(truth, markers, {}, "closed_loop_temporal");
@@ -154,7 +162,7 @@ TEST(ClosedLoop, Cmu131TemporalSolveRemovesNoiseAndKeepsPeakSpeed) {
 TEST(ClosedLoop, Cmu131WithDroppedSamplesAndGaps) {
     HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
     const Truth truth = load_truth(bvh);
-    MarkerSequence markers = test::joints_as_markers(truth.clip);
+    MarkerSequence markers = joint_markers(truth);
     std::mt19937 rng(131);
     std::bernoulli_distribution drop(0.10);
     int dropped = 0;

@@ -21,6 +21,7 @@ StereoUncertainty rig_at_four_metres(const Clip& clip) {
     u.focal_px = 8.0 * 640 / 4.8;
     u.baseline_m = 0.24;
     u.pixel_sigma = 0.3;
+    u.isotropic_sigma_m = 0.0;  // stereo noise alone
     const Eigen::Vector3d target = world_positions(clip, 0)[0];
     u.rig_origin = target + Eigen::Vector3d(4.0, 0.0, 0.0);
     // Rig x right, y down, z forward (towards -X of the world), so the walk (+Z) crosses the view.
@@ -66,6 +67,7 @@ TEST(StereoWeighting, CovarianceAndTemporalPriorEachMatter) {
             SolveOptions o;
             o.calibrate = false;  // the template's own lengths: the comparison is about the weights
             o.temporal.enabled = temporal;
+            o.contacts.mode = ContactOptions::Mode::off;  // random joint motion: no gait to plant
             if (weighted) o.stereo = rig;
             return joint_rms_mm(truth, solve_markers(markers, set, t, o).clip);
         };

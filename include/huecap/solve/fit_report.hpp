@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "huecap/solve/motion_quality.hpp"
+
 namespace huecap {
 
 struct TargetFit {
@@ -42,6 +44,8 @@ struct FitReport {
     double noise_mm = 0.0;              // the targets' reference noise it weighed them by
     int max_gap_frames = 0;
     double solve_seconds = 0.0;
+    std::vector<JointJitter> jitter;    // per joint, RMS acceleration
+    std::vector<FootSlide> feet;        // per foot with contacts on: stance frames and slide
 };
 
 std::string fit_report_json(const FitReport& report);

@@ -7,6 +7,7 @@
 #include "huecap/marker_sequence.hpp"
 #include "huecap/solve/bend_angles.hpp"
 #include "huecap/solve/fit_report.hpp"
+#include "huecap/solve/foot_contacts.hpp"
 #include "huecap/solve/gap_filling.hpp"
 #include "huecap/solve/ik_solver.hpp"
 #include "huecap/solve/joint_targets.hpp"
@@ -28,6 +29,7 @@ struct SolveOptions {
     // Where the markers come from a stereo capture: each target weighed by its covariance (far
     // less sure along its depth than across it). Empty: isotropic weights, the noise estimated.
     std::optional<StereoUncertainty> stereo;
+    ContactOptions contacts;        // stance detection and planted feet (automatic: for captures)
     std::function<void(int done, int total)> progress;  // called now and then from the caller's thread
 };
 
@@ -37,6 +39,7 @@ struct SolveResult {
     JointTargets targets;           // after filtering and gap filling
     BendAngles angles;
     FitReport report;
+    FootContacts contacts;          // the stance track (empty feet when contacts were off)
 };
 
 // Throws Error naming what is missing: unknown markers, a joint the set cannot define, a take

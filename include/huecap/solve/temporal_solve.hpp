@@ -65,9 +65,10 @@ void smooth_targets(JointTargets& targets, double noise_m, const TemporalOptions
 // then solves every frame again from its smoothed pose (so the split of each pose between
 // joints that the markers leave free, such as a bone's twist against its child's rotation, runs
 // smoothly through the take instead of jumping where the per-frame solve jumped), and smooths
-// that. `information` is overwritten.
+// that. `information` is overwritten; `fitted`, when given, receives the targets the last
+// per-frame solve fitted (smoothed when smooth_targets is on).
 void temporal_solve(const JointTargets& targets, const std::vector<std::optional<Hinge>>& hinges, const IkOptions& ik,
                     int threads, double noise_m, const TemporalOptions& options, Clip& clip,
-                    std::vector<Eigen::Matrix3d>& information);
+                    std::vector<Eigen::Matrix3d>& information, JointTargets* fitted = nullptr);
 
 }  // namespace huecap

@@ -1,0 +1,52 @@
+#pragma once
+// Feet on the floor: which frames each foot stands (a contact track), and planting it there.
+//
+// Stance: the solved ankle moves horizontally slower than max_speed and stands within
+// max_height of its lowest level in the take (its 5th percentile height, the take's floor for
+// that foot); runs shorter than min_frames are dropped. Planting then changes the joint targets
+// for a second solve: during each stance run the ankle's target is held at the run's mean
+// horizontal place and never below its floor level; a foot whose toe has no marker gets a toe
+// target from the foot's plane: flat on the floor (turned only to the shin's heading) in stance,
+// fixed to the shin in swing, so the foot neither flaps nor sinks.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "huecap/clip.hpp"
+#include "huecap/solve/joint_targets.hpp"
+#include "huecap/solve/skeleton_template.hpp"
+
+namespace huecap {
+
+struct ContactOptions {
+    enum class Mode { automatic, on, off };
+    Mode mode = Mode::automatic;  // automatic: on for huecap's own captures (source_format "capture")
+    double max_speed = 0.25;      // m/s, horizontal, of the solved ankle
+    double max_height = 0.04;     // m above the foot's floor level
+    int min_frames = 3;
+    double toe_weight = 0.5;      // weight of a toe target made from the foot's plane
+};
+
+struct FootContacts {
+    std::vector<std::string> feet;   // "left", "right": the feet the template has ankles for
+    std::vector<int> ankle, toe;     // joint per foot; toe -1 when the template has none
+    std::vector<double> floor_m;     // per foot: the ankle's floor level (world Y)
+    int frames = 0;
+    std::vector<std::uint8_t> stance;  // frame-major: frame * feet.size() + foot
+
+    bool in_stance(int frame, int foot) const { return stance[static_cast<std::size_t>(frame) * feet.size() + foot] != 0; }
+    int stance_frames(int foot) const;
+};
+
+// Stance per foot of a solved clip (the template names the ankles and toes by role).
+FootContacts detect_foot_contacts(const Clip& clip, const SkeletonTemplate& skeleton, const ContactOptions& options);
+
+// The targets of a second solve that keeps stance feet planted (see above).
+void plant_feet(JointTargets& targets, const FootContacts& contacts, const Clip& solved,
+                const SkeletonTemplate& skeleton, const ContactOptions& options);
+
+// The contact track as CSV: frame, time, then one 0/1 column per foot ("left_contact", ...).
+void write_contacts_csv(const FootContacts& contacts, double rate, int first_frame, const std::filesystem::path& path);
+
+}  // namespace huecap

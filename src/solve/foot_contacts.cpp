@@ -1,0 +1,142 @@
+#include "huecap/solve/foot_contacts.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "huecap/atomic_file.hpp"
+
+namespace huecap {
+
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+    if (v.empty()) return 0.0;
+    const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()));
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+    return v[k];
+}
+
+std::vector<std::vector<Eigen::Vector3d>> all_positions(const Clip& clip) {
+    std::vector<std::vector<Eigen::Vector3d>> p(clip.frame_count());
+    for (int f = 0; f < clip.frame_count(); ++f) p[f] = world_positions(clip, f);
+    return p;
+}
+
+}  // namespace
+
+int FootContacts::stance_frames(int foot) const {
+    int n = 0;
+    for (int f = 0; f < frames; ++f) n += in_stance(f, foot);
+    return n;
+}
+
+FootContacts detect_foot_contacts(const Clip& clip, const SkeletonTemplate& t, const ContactOptions& o) {
+    FootContacts c;
+    c.frames = clip.frame_count();
+    const std::pair<const char*, std::pair<Role, Role>> sides[] = {{"left", {Role::LeftAnkle, Role::LeftToe}},
+                                                                   {"right", {Role::RightAnkle, Role::RightToe}}};
+    for (const auto& [name, roles] : sides) {
+        if (t.role(roles.first) < 0) continue;
+        c.feet.push_back(name);
+        c.ankle.push_back(t.role(roles.first));
+        c.toe.push_back(t.role(roles.second));
+    }
+    const int feet = static_cast<int>(c.feet.size());
+    c.stance.assign(static_cast<std::size_t>(c.frames) * feet, 0);
+    c.floor_m.assign(feet, 0.0);
+    if (c.frames < 3 || !(clip.rate > 0)) return c;
+    const auto p = all_positions(clip);
+    for (int k = 0; k < feet; ++k) {
+        const int a = c.ankle[k];
+        std::vector<double> heights;
+        for (int f = 0; f < c.frames; ++f) heights.push_back(p[f][a].y());
+        c.floor_m[k] = percentile(heights, 0.05);
+        std::vector<std::uint8_t> s(c.frames, 0);
+        for (int f = 0; f < c.frames; ++f) {
+            const int f0 = std::max(0, f - 1), f1 = std::min(c.frames - 1, f + 1);
+            Eigen::Vector3d v = (p[f1][a] - p[f0][a]) * clip.rate / (f1 - f0);
+            v.y() = 0;
+            s[f] = v.norm() < o.max_speed && p[f][a].y() < c.floor_m[k] + o.max_height;
+        }
+        for (int f = 0; f < c.frames;) {  // drop short runs
+            int e = f;
+            while (e < c.frames && s[e] == s[f]) ++e;
+            const bool keep = !s[f] || e - f >= o.min_frames;
+            for (int i = f; i < e; ++i) c.stance[static_cast<std::size_t>(i) * feet + k] = keep && s[i];
+            f = e;
+        }
+    }
+    return c;
+}
+
+void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved, const SkeletonTemplate& t,
+                const ContactOptions& o) {
+    const int feet = static_cast<int>(c.feet.size());
+    const auto p = all_positions(solved);
+    std::vector<Eigen::Isometry3d> world;
+    if (targets.bridged.size() != targets.positions.size()) targets.bridged.assign(targets.positions.size(), 0);
+    for (int k = 0; k < feet; ++k) {
+        const int a = c.ankle[k], toe = c.toe[k];
+        // The ankle: held at its stance run's mean place, never below its floor level.
+        for (int f = 0; f < c.frames;) {
+            if (!c.in_stance(f, k)) {
+                ++f;
+                continue;
+            }
+            int e = f;
+            Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+            while (e < c.frames && c.in_stance(e, k)) mean += p[e][a], ++e;
+            mean /= e - f;
+            for (int i = f; i < e; ++i) {
+                Eigen::Vector3d& target = targets.at(i, a);
+                const double y = target.allFinite() ? target.y() : p[i][a].y();
+                target = Eigen::Vector3d(mean.x(), std::max(y, c.floor_m[k]), mean.z());
+            }
+            f = e;
+        }
+        for (int f = 0; f < c.frames; ++f) {
+            Eigen::Vector3d& target = targets.at(f, a);
+            if (target.allFinite()) target.y() = std::max(target.y(), c.floor_m[k]);
+        }
+        // A toe without a marker: a target from the foot's plane.
+        if (toe < 0 || targets.targeted(toe) || solved.skeleton.joints[toe].parent != a) continue;
+        const Eigen::Vector3d rest = solved.skeleton.joints[toe].offset;  // in the ankle's rest frame
+        const int shin = solved.skeleton.joints[a].parent;
+        targets.weights[toe] = o.toe_weight;
+        targets.sources[toe] = "foot plane";
+        for (int f = 0; f < c.frames; ++f) {
+            const Eigen::Vector3d ankle = targets.has(f, a) ? targets.at(f, a) : p[f][a];
+            world_transforms(solved, f, world);
+            const Eigen::Matrix3d R_shin = shin >= 0 ? Eigen::Matrix3d(world[shin].linear()) : Eigen::Matrix3d(Eigen::Matrix3d::Identity());
+            Eigen::Vector3d target;
+            if (c.in_stance(f, k)) {
+                const Eigen::Vector3d forward = R_shin * Eigen::Vector3d::UnitZ();
+                const double yaw = std::atan2(forward.x(), forward.z());
+                target = ankle + Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) * rest;
+            } else {
+                target = ankle + R_shin * rest;
+            }
+            targets.at(f, toe) = target;
+            targets.bridged[static_cast<std::size_t>(f) * targets.joints + toe] = 0;
+        }
+    }
+    (void)t;
+}
+
+void write_contacts_csv(const FootContacts& c, double rate, int first_frame, const std::filesystem::path& path) {
+    std::string out = "frame,time";
+    for (const auto& foot : c.feet) out += "," + foot + "_contact";
+    out += "\n";
+    char buf[64];
+    for (int f = 0; f < c.frames; ++f) {
+        std::snprintf(buf, sizeof buf, "%d,%.9g", first_frame + f, rate > 0 ? f / rate : 0.0);
+        out += buf;
+        for (std::size_t k = 0; k < c.feet.size(); ++k) out += c.in_stance(f, static_cast<int>(k)) ? ",1" : ",0";
+        out += "\n";
+    }
+    write_file_atomically(path, out);
+}
+
+}  // namespace huecap
