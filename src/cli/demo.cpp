@@ -9,8 +9,8 @@
 #include <opencv2/core.hpp>
 
 #include "commands.hpp"
+#include "huecap/capture/stereo_capture.hpp"
 #include "huecap/detect/marker_colours_file.hpp"
-#include "huecap/detect/marker_detector.hpp"
 #include "huecap/error.hpp"
 #include "huecap/exporters/bvh_writer.hpp"
 #include "huecap/exporters/gltf_writer.hpp"
@@ -22,9 +22,7 @@
 #include "huecap/render/synth.hpp"
 #include "huecap/render/take_render.hpp"
 #include "huecap/solve/solve.hpp"
-#include "huecap/stereo/frame_source.hpp"
-#include "huecap/track/capture_session.hpp"
-#include "huecap/track/marker_set_tracker_model.hpp"
+#include "huecap/stereo/point_uncertainty.hpp"
 
 namespace huecap::cli {
 
@@ -37,7 +35,7 @@ struct DemoArgs {
     std::string motion = "builtin:walk";
     double seconds = 3.0;
     double noise = 1.5;
-    double lowpass_hz = 6.0;  // what gait labs use on marker trajectories
+    double lowpass_hz = 0.0;  // the temporal solve smooths as the noise asks; a low pass on top only rounds motion off
 };
 
 using Clock = std::chrono::steady_clock;
@@ -67,27 +65,21 @@ void run(const DemoArgs& a) {
     const StereoRig rig = load_rig(take_dir / "rig.json");
     const MarkerSet set = find_marker_set("paper15");
     const MarkerColourSet colours = default_marker_colours();
-    const std::vector<std::string> optional_markers = optional_marker_names(set);
-    CaptureOptions capture_options;
-    capture_options.tracker.rate = plan.truth.rate;
-    CaptureSession session(rig, tracker_model_from_marker_set(set, colours), capture_options);
-    MarkerDetector detector(colours);
+    StereoCaptureOptions capture_options;
+    capture_options.session.tracker.rate = plan.truth.rate;
+    StereoCapture capture(rig, set, colours, capture_options);
     auto left = open_frame_source((take_dir / "left.mp4").string());
     auto right = open_frame_source((take_dir / "right.mp4").string());
-    cv::Mat l, r;
-    std::vector<Blob> lb, rb;
     std::vector<cv::Mat> sheet_views;
     const int n = plan.truth.frame_count();
     const std::vector<int> sheet_frames{0, n / 4, n / 2, 3 * n / 4};
-    for (int f = 0; left->read(l) && right->read(r); ++f) {
-        detector.detect(l, lb);
-        detector.detect(r, rb);
-        session.add_frame(lb, rb);
-        if (std::find(sheet_frames.begin(), sheet_frames.end(), f) != sheet_frames.end()) sheet_views.push_back(l.clone());
-        std::fprintf(stderr, "\rdemo: capture %d/%d frames", f + 1, n);
-    }
+    const CaptureResult result = capture_take(*left, *right, capture, [&](const CaptureFrameView& frame) {
+        if (std::find(sheet_frames.begin(), sheet_frames.end(), frame.index) != sheet_frames.end())
+            sheet_views.push_back(frame.left.clone());
+        std::fprintf(stderr, "\rdemo: capture %d/%d frames", frame.index + 1, n);
+    });
     std::fprintf(stderr, "\n");
-    const MarkerSequence captured = session.result(optional_markers);
+    const MarkerSequence& captured = result.markers;
     write_markers(captured, take_dir / "markers.trc");
     times.emplace_back("capture (decode, detect, link, track)", since(t));
 
@@ -95,6 +87,7 @@ void run(const DemoArgs& a) {
     t = Clock::now();
     SolveOptions solve_options;
     solve_options.lowpass_hz = a.lowpass_hz;
+    solve_options.stereo = stereo_uncertainty(rig);  // each marker weighed by its covariance from the rig
     const SolveResult solved = solve_markers(captured, set, find_skeleton_template("paper15"), solve_options);
     times.emplace_back(a.lowpass_hz > 0 ? "solve (low pass, bone lengths, IK)" : "solve (joint targets, bone lengths, IK)", since(t));
     t = Clock::now();
@@ -103,6 +96,7 @@ void run(const DemoArgs& a) {
     write_bvh(solved.clip, out / (name + ".bvh"));
     write_gltf(solved.clip, out / (name + ".glb"));
     write_bend_angles_csv(solved.angles, solved.clip.rate, solved.clip.first_frame, out / "bend_angles.csv");
+    write_contacts_csv(solved.contacts, solved.clip.rate, solved.clip.first_frame, out / "contacts.csv");
     times.emplace_back("export (BVH, GLB, bend-angle CSV)", since(t));
 
     // 4. Preview video and contact sheet.
@@ -154,7 +148,7 @@ void run(const DemoArgs& a) {
     std::printf("\nhuecap demo: %s, %d frames at %.0f fps, paper rig (640x480, f 8 mm, b 240 mm)\n", a.motion.c_str(), n,
                 plan.truth.rate);
     std::printf("  outputs in %s: take/ (left.mp4, right.mp4, rig.json, truth, markers.trc), %s.bvh, %s.glb,\n"
-                "  bend_angles.csv, preview.mp4, contact_sheet.png\n\n", out.string().c_str(), name.c_str(), name.c_str());
+                "  bend_angles.csv, contacts.csv, preview.mp4, contact_sheet.png\n\n", out.string().c_str(), name.c_str(), name.c_str());
     std::printf("  %-44s %10s\n", "accuracy against the ground truth", "");
     std::printf("  %-44s %10.2f m\n", "mean actor depth", summary.mean_depth_m);
     std::printf("  %-44s %10.1f mm\n", "depth resolution at that depth (eq. 11)", 1000 * dz);
@@ -167,6 +161,13 @@ void run(const DemoArgs& a) {
     std::printf("  %-44s %10.1f mm\n", ("worst joint (" + mo.joint_names[worst] + ")").c_str(), mo.rms_mm_per_joint[worst]);
     std::printf("  %-44s %10.2f deg\n", "knee flexion RMS error", mo.knee_rms_deg);
     std::printf("  %-44s %10.2f deg\n", "elbow flexion RMS error", mo.elbow_rms_deg);
+    const auto jitter = std::max_element(solved.report.jitter.begin(), solved.report.jitter.end(),
+                                         [](const JointJitter& x, const JointJitter& y) { return x.rms_acceleration < y.rms_acceleration; });
+    if (jitter != solved.report.jitter.end())
+        std::printf("  %-44s %8.2f m/s^2\n", ("highest jitter, RMS acceleration (" + jitter->joint + ")").c_str(), jitter->rms_acceleration);
+    for (const auto& foot : solved.report.feet)
+        std::printf("  %-44s %6.3f / %.3f m/s\n", (foot.foot + " foot slide in stance, ankle / toe (" + std::to_string(foot.stance_frames) + " frames)").c_str(),
+                    foot.ankle_speed, foot.toe_speed);
     std::printf("\n  %-44s %10s\n", "time per stage", "");
     for (const auto& [stage, s] : times) std::printf("  %-44s %9.2f s\n", stage.c_str(), s);
     std::printf("  %-44s %9.2f s\n", "total", since(start));
