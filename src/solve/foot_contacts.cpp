@@ -106,6 +106,7 @@ void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved
         const int shin = solved.skeleton.joints[a].parent;
         targets.weights[toe] = o.toe_weight;
         targets.sources[toe] = "foot plane";
+        std::vector<Eigen::Vector3d> toe_track(c.frames);
         for (int f = 0; f < c.frames; ++f) {
             const Eigen::Vector3d ankle = targets.has(f, a) ? targets.at(f, a) : p[f][a];
             world_transforms(solved, f, world);
@@ -118,7 +119,16 @@ void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved
             } else {
                 target = ankle + R_shin * rest;
             }
-            targets.at(f, toe) = target;
+            toe_track[f] = target;
+        }
+        // Blended over about 0.1 s, so the toe eases between flat and following the shin instead
+        // of snapping at heel strike and toe-off.
+        const int half = std::max(1, static_cast<int>(std::lround(0.05 * solved.rate)));
+        for (int f = 0; f < c.frames; ++f) {
+            Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+            int n = 0;
+            for (int i = std::max(0, f - half); i <= std::min(c.frames - 1, f + half); ++i) sum += toe_track[i], ++n;
+            targets.at(f, toe) = sum / n;
             targets.bridged[static_cast<std::size_t>(f) * targets.joints + toe] = 0;
         }
     }
