@@ -117,7 +117,9 @@ set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/colour/marker_class_lut_cache.cpp 
 huecap_program(huecap-vision COMMANDS calibrate rig capture
   LIBS huecap_capture huecap_track huecap_stereo huecap_detect huecap_solve huecap_exporters huecap_io)
 huecap_program(huecap-import COMMANDS info convert solve
-  LIBS huecap_solve huecap_exporters huecap_import)
+  LIBS huecap_solve huecap_exporters huecap_import huecap_stereo)
+# `solve --rig` reads the stereo rig (OpenCV): the front hands it to huecap-import.
+target_compile_definitions(huecap-import PRIVATE HUECAP_WITH_STEREO=1)
 if(HUECAP_BUILD_RENDER)
   huecap_program(huecap-render COMMANDS synth render demo
     LIBS huecap_synth huecap_render huecap_capture huecap_track huecap_stereo huecap_detect huecap_solve huecap_exporters huecap_import)

@@ -2,6 +2,7 @@
 // the ground truth.
 //   synth (paper rig, actor 4-8 m) -> capture (detect, link, triangulate, track) -> solve
 //   -> BVH, GLB, bend-angle CSV -> preview MP4 and contact sheet -> accuracy table.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -23,7 +24,7 @@ void print_report(const synth::DemoOptions& o, const synth::DemoResult& r, const
     std::printf("\nhuecap demo: %s, %d frames at %.0f fps, paper rig (640x480, f 8 mm, b 240 mm)\n", o.motion.c_str(),
                 r.frames, r.rate);
     std::printf("  outputs in %s: take/ (left.mp4, right.mp4, rig.json, truth, markers.trc), %s.bvh, %s.glb,\n"
-                "  bend_angles.csv, preview.mp4, contact_sheet.png\n\n", folder.c_str(), r.name.c_str(), r.name.c_str());
+                "  bend_angles.csv, contacts.csv, preview.mp4, contact_sheet.png\n\n", folder.c_str(), r.name.c_str(), r.name.c_str());
     std::printf("  %-44s %10s\n", "accuracy against the ground truth", "");
     std::printf("  %-44s %10.2f m\n", "mean actor depth", acc.depth_m);
     std::printf("  %-44s %10.1f mm\n", "depth resolution at that depth (eq. 11)", dz_mm);
@@ -36,6 +37,13 @@ void print_report(const synth::DemoOptions& o, const synth::DemoResult& r, const
     std::printf("  %-44s %10.1f mm\n", ("worst joint (" + mo.joint_names[worst] + ")").c_str(), mo.rms_mm_per_joint[worst]);
     std::printf("  %-44s %10.2f deg\n", "knee flexion RMS error", mo.knee_rms_deg);
     std::printf("  %-44s %10.2f deg\n", "elbow flexion RMS error", mo.elbow_rms_deg);
+    const auto jitter = std::max_element(r.report.jitter.begin(), r.report.jitter.end(),
+                                         [](const JointJitter& x, const JointJitter& y) { return x.rms_acceleration < y.rms_acceleration; });
+    if (jitter != r.report.jitter.end())
+        std::printf("  %-44s %8.2f m/s^2\n", ("highest jitter, RMS acceleration (" + jitter->joint + ")").c_str(), jitter->rms_acceleration);
+    for (const auto& foot : r.report.feet)
+        std::printf("  %-44s %6.3f / %.3f m/s\n", (foot.foot + " foot slide in stance, ankle / toe (" + std::to_string(foot.stance_frames) + " frames)").c_str(),
+                    foot.ankle_speed, foot.toe_speed);
     std::printf("\n  %-44s %10s\n", "time per stage", "");
     for (const auto& [stage, s] : r.stage_seconds) std::printf("  %-44s %9.2f s\n", stage.c_str(), s);
     std::printf("  %-44s %9.2f s\n", "total", total_s);

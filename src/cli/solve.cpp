@@ -12,6 +12,10 @@
 #include "huecap/solve/marker_set_choice.hpp"
 #include "huecap/solve/marker_set_writer.hpp"
 #include "huecap/solve/solve.hpp"
+#include "huecap/program_handoff.hpp"
+#ifdef HUECAP_WITH_STEREO
+#include "huecap/stereo/point_uncertainty.hpp"
+#endif
 
 namespace huecap::cli {
 
@@ -20,16 +24,22 @@ namespace {
 struct SolveArgs {
     std::string markers;
     std::vector<std::string> outputs;
-    std::string marker_set, skeleton, static_trial, angles, report, save_marker_set;
+    std::string marker_set, skeleton, static_trial, angles, report, save_marker_set, rig;
+    double pixel_noise = 0.3;
     OntoOptions onto;
     double lowpass_hz = 0;
     double max_gap_seconds = 0.5;
     int threads = 0;
     bool keep_lengths = false;
+    bool per_frame = false;
     bool quiet = false;
 };
 
 void run(const SolveArgs& a) {
+#ifndef HUECAP_WITH_STEREO
+    // Reading a rig needs OpenCV, which the light front does not load: huecap-import carries it.
+    if (!a.rig.empty()) throw ProgramHandoff("huecap-import", "weighing markers by the rig's covariance (--rig)");
+#endif
     for (const auto& out : a.outputs) {
         check_motion_path(out);
     }
@@ -77,6 +87,10 @@ void run(const SolveArgs& a) {
     options.max_gap_seconds = a.max_gap_seconds;
     options.threads = a.threads;
     options.calibrate = !a.keep_lengths;
+    options.temporal.enabled = !a.per_frame;
+#ifdef HUECAP_WITH_STEREO
+    if (!a.rig.empty()) options.stereo = stereo_uncertainty(load_rig(a.rig), a.pixel_noise);
+#endif
     SolveResult result = solve_markers(markers, set, skeleton, options, a.static_trial.empty() ? nullptr : &static_markers);
     result.report.markers_file = a.markers;
     result.report.marker_set_choice = choice.empty() ? "joint names" : choice;
@@ -117,7 +131,8 @@ void add_solve_command(CLI::App& app) {
         "opensim-gait2392, or your own; chosen by the file's marker names when not given, or a\n"
         "skeleton inferred from the markers' motion when none fits); bone lengths are calibrated\n"
         "from the take (or --calibrate);\n"
-        "each frame is solved by inverse kinematics. Writes BVH / glTF / GLB / FBX, bend angles as CSV\n"
+        "each frame is solved by inverse kinematics, then the take is smoothed in time. Writes BVH / glTF /\n"
+        "GLB / FBX, bend angles as CSV\n"
         "and a fit report (residuals per marker, gaps, bone lengths).");
     cmd->add_option("markers", args->markers, "Marker file: .c3d, .trc or .csv")->required()->check(CLI::ExistingFile);
     cmd->add_option("-o,--output", args->outputs, "Output animation: .bvh, .glb, .gltf or .fbx (several allowed)")->required();
@@ -132,6 +147,16 @@ void add_solve_command(CLI::App& app) {
                     "When no shipped set fits and the skeleton is inferred from the markers' motion: write the "
                     "inferred marker set here (and its skeleton beside it as NAME.skeleton.json) to edit and reuse");
     cmd->add_flag("--keep-lengths", args->keep_lengths, "Keep the template's bone lengths (no calibration)");
+    cmd->add_option("--rig", args->rig,
+                    "The stereo rig (rig.json) a huecap capture came from: each marker is weighed by its "
+                    "covariance, far less sure along its depth than across it (without: isotropic)")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--pixel-noise", args->pixel_noise, "With --rig: the centroid noise per view, pixels")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    cmd->add_flag("--per-frame", args->per_frame,
+                  "Per-frame IK only: no temporal solve (by default the poses are smoothed over the take, "
+                  "as strongly as the markers' noise asks)");
     cmd->add_option("--angles", args->angles, "Write bend angles (degrees) and root position per frame as CSV");
     cmd->add_option("--report", args->report, "Write the fit report as JSON");
     cmd->add_option("--lowpass", args->lowpass_hz, "Zero-phase Butterworth low-pass cutoff on the markers, Hz (0: off)")

@@ -7,6 +7,7 @@
 #include "huecap/solve/butterworth.hpp"
 #include "huecap/solve/calibration.hpp"
 #include "huecap/solve/cluster_offsets_from_motion.hpp"
+#include "huecap/solve/motion_quality.hpp"
 #include "huecap/solve/posed_joints.hpp"
 #include "huecap/solve/reroot.hpp"
 
@@ -75,6 +76,7 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
                             ? options.max_gap_frames
                             : static_cast<int>(std::lround(options.max_gap_seconds * (markers.rate > 0 ? markers.rate : 0)));
     const std::vector<TargetGap> gaps = fill_target_gaps(targets, max_gap);
+    if (options.stereo) weigh_by_stereo_uncertainty(targets, *options.stereo);
 
     // Bone lengths: from the static trial, or from the take itself.
     out.skeleton = skeleton;
@@ -105,8 +107,26 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
     clip.rate = markers.rate;
     clip.first_frame = markers.first_frame;
     clip.resize(targets.frames);
-    const std::vector<FrameFit> fits =
-        solve_frames(targets, out.skeleton.hinges, options.ik, options.threads, clip, options.progress);
+    std::vector<Eigen::Matrix3d> information;
+    const std::vector<FrameFit> fits = solve_frames(targets, out.skeleton.hinges, options.ik, options.threads, clip,
+                                                    options.progress, options.temporal.enabled ? &information : nullptr);
+    const double noise_m = options.temporal.noise_m > 0 ? options.temporal.noise_m
+                           : targets.noise_m > 0        ? targets.noise_m
+                                                        : estimate_target_noise(targets);
+    JointTargets smoothed;  // what the last solve fitted
+    if (options.temporal.enabled && noise_m > 0)
+        temporal_solve(targets, out.skeleton.hinges, options.ik, options.threads, noise_m, options.temporal, clip, information,
+                       &smoothed);
+    else
+        smoothed = targets;
+    const ContactOptions::Mode contacts = options.contacts.mode;
+    if (contacts == ContactOptions::Mode::on || (contacts == ContactOptions::Mode::automatic && input.source_format == "capture")) {
+        out.contacts = detect_foot_contacts(clip, out.skeleton, options.contacts);
+        // On the smoothed targets and without smoothing the joints again: smoothing each joint on
+        // its own would undo the exact balance of leg angles that holds a planted ankle still.
+        plant_feet(smoothed, out.contacts, clip, out.skeleton, options.contacts);
+        solve_frames(smoothed, out.skeleton.hinges, options.ik, options.threads, clip, {}, nullptr, true);
+    }
 
     // Report.
     FitReport& r = out.report;
@@ -116,6 +136,8 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
     r.joints = clip.joint_count();
     r.lowpass_hz = options.lowpass_hz;
     r.max_gap_frames = max_gap;
+    r.temporal = options.temporal.enabled && noise_m > 0;
+    r.noise_mm = 1000 * noise_m;
     std::vector<double> sum(r.joints, 0.0), peak(r.joints, 0.0);
     std::vector<int> seen(r.joints, 0);
     double total = 0, total_sq = 0;
@@ -152,6 +174,8 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
     r.name_mapping = binding.name_mapping;
     report_posed_joints(clip.skeleton, targets, undefined, set.name, r);
     out.angles = compute_bend_angles(clip, out.skeleton.roles);
+    r.jitter = joint_jitter(clip);
+    r.feet = foot_slide(clip, out.contacts);
     r.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return out;
 }

@@ -11,7 +11,9 @@
 #include "huecap/render/frame_output.hpp"
 #include "huecap/render/overlay.hpp"
 #include "huecap/render/take_render.hpp"
+#include "huecap/solve/foot_contacts.hpp"
 #include "huecap/solve/solve.hpp"
+#include "huecap/stereo/point_uncertainty.hpp"
 
 namespace huecap::synth {
 
@@ -84,7 +86,8 @@ DemoResult run_demo(const DemoOptions& o, const fs::path& folder, const DemoProg
     const MarkerSet set = find_marker_set("paper15");
     StereoCaptureOptions capture_options;
     capture_options.session.tracker.rate = plan.truth.rate;
-    StereoCapture capture(load_rig(take_dir / "rig.json"), set, default_marker_colours(), capture_options);
+    const StereoRig rig = load_rig(take_dir / "rig.json");
+    StereoCapture capture(rig, set, default_marker_colours(), capture_options);
     auto left = open_frame_source((take_dir / "left.mp4").string());
     auto right = open_frame_source((take_dir / "right.mp4").string());
     const int n = result.frames;
@@ -101,6 +104,7 @@ DemoResult run_demo(const DemoOptions& o, const fs::path& folder, const DemoProg
     t = Clock::now();
     SolveOptions solve_options;
     solve_options.lowpass_hz = o.lowpass_hz;
+    solve_options.stereo = stereo_uncertainty(rig);  // each marker weighed by its covariance from the rig
     const SolveResult solved = solve_markers(captured.markers, set, find_skeleton_template("paper15"), solve_options);
     result.stage_seconds.emplace_back(
         o.lowpass_hz > 0 ? "solve (low pass, bone lengths, IK)" : "solve (joint targets, bone lengths, IK)", since(t));
@@ -108,7 +112,9 @@ DemoResult run_demo(const DemoOptions& o, const fs::path& folder, const DemoProg
     write_bvh(solved.clip, folder / (result.name + ".bvh"));
     write_gltf(solved.clip, folder / (result.name + ".glb"));
     write_bend_angles_csv(solved.angles, solved.clip.rate, solved.clip.first_frame, folder / "bend_angles.csv");
-    result.stage_seconds.emplace_back("export (BVH, GLB, bend-angle CSV)", since(t));
+    write_contacts_csv(solved.contacts, solved.clip.rate, solved.clip.first_frame, folder / "contacts.csv");
+    result.report = solved.report;
+    result.stage_seconds.emplace_back("export (BVH, GLB, bend-angle and contact CSV)", since(t));
 
     // 4. Preview video and contact sheet.
     t = Clock::now();

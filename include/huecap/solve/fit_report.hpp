@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "huecap/solve/motion_quality.hpp"
+
 namespace huecap {
 
 struct TargetFit {
@@ -47,8 +49,12 @@ struct FitReport {
     std::vector<std::pair<std::string, std::string>> undefined_joints;  // joint, what it lacked
     std::vector<std::string> warnings;
     double lowpass_hz = 0.0;
+    bool temporal = false;              // the temporal solve smoothed the per-frame poses
+    double noise_mm = 0.0;              // the targets' reference noise it weighed them by
     int max_gap_frames = 0;
     double solve_seconds = 0.0;
+    std::vector<JointJitter> jitter;    // per joint, RMS acceleration
+    std::vector<FootSlide> feet;        // per foot with contacts on: stance frames and slide
 };
 
 std::string fit_report_json(const FitReport& report);

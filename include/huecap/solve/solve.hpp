@@ -7,11 +7,14 @@
 #include "huecap/marker_sequence.hpp"
 #include "huecap/solve/bend_angles.hpp"
 #include "huecap/solve/fit_report.hpp"
+#include "huecap/solve/foot_contacts.hpp"
 #include "huecap/solve/gap_filling.hpp"
 #include "huecap/solve/ik_solver.hpp"
 #include "huecap/solve/joint_targets.hpp"
 #include "huecap/solve/marker_set.hpp"
 #include "huecap/solve/skeleton_template.hpp"
+#include "huecap/solve/target_uncertainty.hpp"
+#include "huecap/solve/temporal_solve.hpp"
 
 namespace huecap {
 
@@ -22,6 +25,11 @@ struct SolveOptions {
     bool calibrate = true;          // fit bone lengths (to the static trial when one is given)
     int threads = 1;                // 0 = all hardware threads
     IkOptions ik;
+    TemporalOptions temporal;       // the temporal solve after the per-frame IK (on by default)
+    // Where the markers come from a stereo capture: each target weighed by its covariance (far
+    // less sure along its depth than across it). Empty: isotropic weights, the noise estimated.
+    std::optional<StereoUncertainty> stereo;
+    ContactOptions contacts;        // stance detection and planted feet (automatic: for captures)
     std::function<void(int done, int total)> progress;  // called now and then from the caller's thread
 };
 
@@ -31,6 +39,7 @@ struct SolveResult {
     JointTargets targets;           // after filtering and gap filling
     BendAngles angles;
     FitReport report;
+    FootContacts contacts;          // the stance track (empty feet when contacts were off)
 };
 
 // Throws Error naming what is missing: unknown markers, a joint the set cannot define, a take
@@ -40,9 +49,13 @@ SolveResult solve_markers(const MarkerSequence& markers, const MarkerSet& set, c
 
 // The per-frame IK over a whole take, frames split into chunks across `threads` threads (0 =
 // all). `clip` must hold the skeleton and be resized to targets.frames; its rotations and root
-// translations are overwritten. Returns the per-frame fits.
+// translations are overwritten. Returns the per-frame fits; `information`, when given, receives
+// per frame the joint_count() + 1 blocks of IkSolver::information (for the temporal solve).
+// `warm_from_clip`: each frame starts from the clip's pose at that frame instead of the previous
+// frame's solution (hinge angles are taken from the rotations).
 std::vector<FrameFit> solve_frames(const JointTargets& targets, const std::vector<std::optional<Hinge>>& hinges,
                                    const IkOptions& options, int threads, Clip& clip,
-                                   const std::function<void(int, int)>& progress = {});
+                                   const std::function<void(int, int)>& progress = {},
+                                   std::vector<Eigen::Matrix3d>* information = nullptr, bool warm_from_clip = false);
 
 }  // namespace huecap

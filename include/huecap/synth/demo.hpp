@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "huecap/solve/fit_report.hpp"
 #include "huecap/synth/accuracy.hpp"
 
 namespace huecap::synth {
@@ -16,7 +17,9 @@ struct DemoOptions {
     std::string motion = "builtin:walk";  // builtin:walk, builtin:squat or a motion file
     double seconds = 3.0;                 // length of the take
     double noise = 1.5;                   // sensor noise, 8-bit levels
-    double lowpass_hz = 6.0;              // on the captured markers before the solve (0: off)
+    // On the captured markers before the solve (0: off): the temporal solve smooths as the
+    // noise asks, and a low pass on top only rounds motion off.
+    double lowpass_hz = 0.0;
     // Truth samples count as visible when both cameras see this much of the ball.
     double visible_fraction = 0.9;
 };
@@ -26,6 +29,7 @@ struct DemoResult {
     int frames = 0;
     double rate = 0.0;
     ChainAccuracy accuracy;
+    FitReport report;  // the solve's, with jitter per joint and foot slide in stance
     std::vector<std::pair<std::string, double>> stage_seconds;  // in the order they ran
 };
 
@@ -33,7 +37,7 @@ struct DemoResult {
 using DemoProgress = std::function<void(const std::string& stage, int done, int total)>;
 
 // Writes take/ (left.mp4, right.mp4, rig.json, truth files, markers.trc), NAME.bvh, NAME.glb,
-// bend_angles.csv, preview.mp4 and contact_sheet.png into `folder`.
+// bend_angles.csv, contacts.csv, preview.mp4 and contact_sheet.png into `folder`.
 DemoResult run_demo(const DemoOptions& options, const std::filesystem::path& folder, const DemoProgress& progress = {});
 
 }  // namespace huecap::synth
