@@ -13,7 +13,7 @@
 # FBX goes through Blender's FBX importer with its defaults; it takes the rate from the file's
 # time mode, and take frame k is Blender frame 1 + k / rate * fps.
 #
-# OUT.json: {"input", "importer", "rate", "scene_fps", "bones": [names],
+# OUT.json: {"input", "importer", "rate", "scene_fps", "bones": [names], "frame_range": [first, last],
 #            "frames": [{"frame": k, "blender_frame": b, "heads": {name: [x, y, z]}}]}
 # heads are world positions of the pose bones' heads (armature matrix_world @ pose_bone.head) in
 # Blender's Z-up world, in Blender units. Exits 1 on any failure.
@@ -168,6 +168,14 @@ def main():
     if len(set(names)) != len(names):
         raise RuntimeError("bone names repeat across armatures: cannot match by name")
 
+    # The imported action's frame range (first and last keyed Blender frame), for frame counts.
+    frame_range = None
+    for arma in armatures:
+        action = arma.animation_data.action if arma.animation_data else None
+        if action:
+            r = [float(action.frame_range[0]), float(action.frame_range[1])]
+            frame_range = r if frame_range is None else [min(frame_range[0], r[0]), max(frame_range[1], r[1])]
+
     frames = []
     for k in args.frames:
         whole, sub = to_blender(k)
@@ -185,6 +193,7 @@ def main():
         "rate": rate,
         "scene_fps": fps,
         "bones": names,
+        "frame_range": frame_range,
         "frames": frames,
         "seconds": {"import": imported - started, "sample": time.time() - imported},
     }

@@ -11,7 +11,7 @@ target_compile_definitions(huecap_test_support PRIVATE
 huecap_tests(core      huecap_core)
 huecap_tests(io        huecap_io huecap_exporters)
 # TinyGLTF before assimp (see the top-level CMakeLists.txt): the tests read glTF with both.
-huecap_tests(exporters huecap_exporters huecap_io TinyGLTF::TinyGLTF assimp::assimp)
+huecap_tests(exporters huecap_exporters huecap_io huecap_solve TinyGLTF::TinyGLTF assimp::assimp)
 huecap_tests(colour    huecap_colour)
 huecap_tests(detect    huecap_detect huecap_stereo)
 huecap_tests(stereo    huecap_stereo huecap_detect)
@@ -30,6 +30,7 @@ endforeach()
 # The glTF character tests run `huecap convert --onto`; the FBX tests `huecap convert` and `solve`.
 add_dependencies(test_exporters_gltf_character huecap)
 add_dependencies(test_exporters_fbx_writer huecap)
+add_dependencies(test_exporters_fbx_blender huecap)
 # The solver's real-data tests run `huecap solve`.
 foreach(t ${HUECAP_TESTS_solve})
   add_dependencies(${t} huecap)
