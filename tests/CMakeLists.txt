@@ -31,6 +31,7 @@ endforeach()
 add_dependencies(test_exporters_gltf_character huecap)
 add_dependencies(test_exporters_fbx_writer huecap)
 add_dependencies(test_exporters_fbx_blender huecap)
+add_dependencies(test_exporters_godot huecap)
 # The solver's real-data tests run `huecap solve`.
 foreach(t ${HUECAP_TESTS_solve})
   add_dependencies(${t} huecap)
