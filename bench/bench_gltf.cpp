@@ -1,6 +1,7 @@
 // GLB write throughput for the 31-joint CMU skeleton (cmu_131_01.bvh, 994 frames at 120 Hz):
 // frames per second of motion written, with the capsule body and without (`--mesh none`),
-// to memory and through AtomicFile to disk.
+// to memory and through AtomicFile to disk; and beside it the FBX writer (skeleton and curves,
+// no mesh: compare with `--mesh none`).
 //
 // Each figure is the steady state of repeated writes with glibc told to keep freed memory
 // (M_TRIM_THRESHOLD, M_MMAP_THRESHOLD): otherwise, depending on the exact sizes, malloc hands
@@ -18,6 +19,7 @@
 #include <malloc.h>
 #include <unistd.h>
 
+#include "huecap/exporters/fbx_writer.hpp"
 #include "huecap/exporters/gltf_writer.hpp"
 #include "huecap/io/bvh.hpp"
 #include "huecap/io/units.hpp"
@@ -86,6 +88,7 @@ int main(int argc, char** argv) {
         mallopt(M_MMAP_THRESHOLD, 64 << 20);
         print("GLB in memory, capsule body", measure(clip, seconds, [&] { return huecap::gltf_to_bytes(clip, body).size(); }));
         print("GLB in memory, --mesh none", measure(clip, seconds, [&] { return huecap::gltf_to_bytes(clip, none).size(); }));
+        print("FBX in memory", measure(clip, seconds, [&] { return huecap::fbx_to_bytes(clip).size(); }));
 
         const fs::path out = fs::temp_directory_path() / ("huecap_bench_gltf_" + std::to_string(::getpid()) + ".glb");
         auto to_disk = [&](const huecap::GltfWriteOptions& o) {
@@ -94,6 +97,12 @@ int main(int argc, char** argv) {
         };
         print("GLB file (AtomicFile), capsule body", measure(clip, seconds, [&] { return to_disk(body); }));
         print("GLB file (AtomicFile), --mesh none", measure(clip, seconds, [&] { return to_disk(none); }));
+        const fs::path fbx = fs::path(out).replace_extension(".fbx");
+        print("FBX file (AtomicFile)", measure(clip, seconds, [&] {
+                  huecap::write_fbx(clip, fbx);
+                  return static_cast<std::size_t>(fs::file_size(fbx));
+              }));
+        fs::remove(fbx);
         fs::remove(out);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_gltf: %s\n", e.what());

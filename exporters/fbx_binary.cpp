@@ -22,6 +22,37 @@ void append_le(std::string& out, T value) {
     out.append(bytes, sizeof(T));
 }
 
+// One zlib stream reused for every array of a file (deflateReset): setting one up per array
+// allocates and clears ~270 KB each time, which cost more than compressing the keys.
+class Deflater {
+public:
+    Deflater() {
+        // Level 1, as Autodesk's converter and Blender use: most of the size for a fraction of the time.
+        if (deflateInit(&stream_, 1) != Z_OK) throw Error("zlib could not start a compressor");
+    }
+    ~Deflater() { deflateEnd(&stream_); }
+    Deflater(const Deflater&) = delete;
+    Deflater& operator=(const Deflater&) = delete;
+
+    // Appends the zlib stream of `bytes` bytes at `data` to `out`; returns its length.
+    std::size_t compress(const void* data, std::size_t bytes, std::string& out) {
+        deflateReset(&stream_);
+        const std::size_t start = out.size();
+        out.resize(start + deflateBound(&stream_, static_cast<uLong>(bytes)));
+        stream_.next_in = static_cast<Bytef*>(const_cast<void*>(data));
+        stream_.avail_in = static_cast<uInt>(bytes);
+        stream_.next_out = reinterpret_cast<Bytef*>(&out[start]);
+        stream_.avail_out = static_cast<uInt>(out.size() - start);
+        if (deflate(&stream_, Z_FINISH) != Z_STREAM_END)
+            throw Error("zlib could not compress an FBX array of " + std::to_string(bytes) + " bytes");
+        out.resize(start + stream_.total_out);
+        return stream_.total_out;
+    }
+
+private:
+    z_stream stream_{};
+};
+
 template <typename T>
 void patch_le(std::string& out, std::size_t at, T value) {
     std::memcpy(&out[at], &value, sizeof(T));
@@ -83,15 +114,12 @@ void FbxNode::add_array(char type, const void* data, std::size_t count, std::siz
         append_le(properties_, static_cast<std::uint32_t>(bytes));
         properties_.append(static_cast<const char*>(data), bytes);
     } else {
-        uLongf packed = compressBound(static_cast<uLong>(bytes));
-        std::string buffer(packed, '\0');
-        // Level 1, as Autodesk's converter and Blender use: most of the size for a fraction of the time.
-        if (compress2(reinterpret_cast<Bytef*>(buffer.data()), &packed, static_cast<const Bytef*>(data),
-                      static_cast<uLong>(bytes), 1) != Z_OK)
-            throw Error("zlib could not compress an FBX array of " + std::to_string(bytes) + " bytes");
+        static thread_local Deflater deflater;
         append_le(properties_, std::uint32_t{1});
-        append_le(properties_, static_cast<std::uint32_t>(packed));
-        properties_.append(buffer.data(), packed);
+        const std::size_t length_at = properties_.size();
+        append_le(properties_, std::uint32_t{0});  // compressed length, patched below
+        const std::size_t packed = deflater.compress(data, bytes, properties_);
+        patch_le(properties_, length_at, static_cast<std::uint32_t>(packed));
     }
     ++property_count_;
 }
