@@ -1,5 +1,6 @@
 #include "huecap/exporters/fbx_writer.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <set>

@@ -169,7 +169,9 @@ TEST(FbxWriterExternal, AssimpReadsNamesParentsAndOneAnimation) {
                 ASSERT_NE(p, nullptr);
                 EXPECT_EQ(p->mName.C_Str(), skel.joints[j.parent].name) << c.name << ": parent of " << j.name;
             }
-            if (j.end_site) EXPECT_NE(find_node(n, j.name + "_End"), nullptr) << c.name << ": " << j.name << "_End";
+            if (j.end_site) {
+                EXPECT_NE(find_node(n, j.name + "_End"), nullptr) << c.name << ": " << j.name << "_End";
+            }
         }
         ASSERT_EQ(scene->mNumAnimations, 1u) << c.name;
         const aiAnimation& a = *scene->mAnimations[0];
@@ -212,6 +214,17 @@ TEST(FbxWriterExternal, RoundTripThroughConvertToBvhWithinAMillimetre) {
                     c.name.c_str(), back.joint_count(), back.frame_count(), 1000 * worst);
         EXPECT_LT(worst, 1e-3) << c.name;
     }
+}
+
+// `huecap convert take.bvh take.fbx` writes exactly what the writer makes of the BVH it reads.
+TEST(FbxWriterExternal, ConvertWritesWhatTheWriterWrites) {
+    const fs::path dir = test::scratch_dir("fbx_convert");
+    write_bvh(test::make_mixed_clip(30, 25.0), dir / "take.bvh");
+    const auto r = test::run_command(test::shell_quote(test::huecap_exe().string()) + " convert " +
+                                     test::shell_quote((dir / "take.bvh").string()) + " " +
+                                     test::shell_quote((dir / "take.fbx").string()));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(read_file(dir / "take.fbx"), fbx_to_bytes(read_bvh(dir / "take.bvh")));
 }
 
 }  // namespace

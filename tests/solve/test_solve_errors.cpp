@@ -88,9 +88,9 @@ TEST(SolveErrors, NoUsableFrames) {
 TEST(SolveErrors, UnknownOutputTypeIsRefusedBeforeSolving) {
     const fs::path dir = test::scratch_dir("solve_err_output");
     const fs::path take = paper15_take(dir);
-    const auto r = solve(q(take) + " -o " + q(dir / "out.fbx"));
+    const auto r = solve(q(take) + " -o " + q(dir / "out.dae"));
     EXPECT_EQ(r.exit_code, 1);
-    EXPECT_NE(r.output.find(".bvh, .glb or .gltf"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(".bvh, .gltf, .glb, .fbx"), std::string::npos) << r.output;
 }
 
 TEST(SolveErrors, Paper15TakeSolvesThroughTheCli) {
