@@ -2,6 +2,7 @@
 // Clips built in the tests, independent of any reader: a small body with every feature the
 // exporters must carry (mixed rotation orders, a 6-channel root, a non-root joint with position
 // channels, a zero-length helper joint, End Sites) and a long chain.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -59,6 +60,15 @@ inline Clip make_mixed_clip(int frames = 48, double rate = 30.0) {
             clip.rotation(f, j) = q;
         }
     }
+    return clip;
+}
+
+// The first `frames` frames of a clip (real takes cut to a few seconds keep the tests short).
+inline Clip first_frames(Clip clip, int frames) {
+    frames = std::min(frames, clip.frame_count());
+    const std::size_t n = static_cast<std::size_t>(frames) * clip.joint_count();
+    clip.translations.resize(n);
+    clip.rotations.resize(n);
     return clip;
 }
 

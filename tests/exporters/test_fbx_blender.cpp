@@ -25,19 +25,6 @@ namespace fs = std::filesystem;
     GTEST_SKIP() << "blender is not installed (Debian package 'blender', see scripts/setup.sh): " \
                     "Blender FBX import checks skipped"
 
-#define HUECAP_REQUIRE_DATA(file)                                                                  \
-    const auto data_dir = test::shared_data_dir();                                                 \
-    if (!data_dir || !fs::exists(*data_dir / (file)))                                              \
-    GTEST_SKIP() << "shared data not found (set HUECAP_DATA): " << (file) << " is needed for this check"
-
-Clip first_frames(Clip clip, int frames) {
-    frames = std::min(frames, clip.frame_count());
-    const std::size_t n = static_cast<std::size_t>(frames) * clip.joint_count();
-    clip.translations.resize(n);
-    clip.rotations.resize(n);
-    return clip;
-}
-
 // Blender imports `file` (an FBX of `clip`); checks rate, frame count and every joint.
 void expect_blender_matches(const fs::path& file, const Clip& clip) {
     const int n = clip.frame_count();
@@ -58,10 +45,10 @@ void expect_blender_matches(const fs::path& file, const Clip& clip) {
 
 TEST(BlenderFbx, ImportsTheCmuWalkAt120Fps) {
     HUECAP_REQUIRE_BLENDER();
-    HUECAP_REQUIRE_DATA("bvh/cmu_131_01.bvh");
+    HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
     BvhReadOptions o;
     o.scale = *metres_per_unit("cmu");
-    const Clip clip = first_frames(read_bvh(*data_dir / "bvh/cmu_131_01.bvh", o), 360);  // 3 s
+    const Clip clip = test::first_frames(read_bvh(bvh, o), 360);  // 3 s
     ASSERT_EQ(clip.rate, 120.0);
     const fs::path file = test::scratch_dir("blender_fbx_cmu") / "cmu_131_01.fbx";
     write_fbx(clip, file);
@@ -70,10 +57,10 @@ TEST(BlenderFbx, ImportsTheCmuWalkAt120Fps) {
 
 TEST(BlenderFbx, ImportsABandaiNamcoWalkAt30Fps) {
     HUECAP_REQUIRE_BLENDER();
-    HUECAP_REQUIRE_DATA("bvh/bandai_dataset-2_walk-turn-left_normal_001.bvh");
+    HUECAP_REQUIRE_DATA(bvh, "bvh/bandai_dataset-2_walk-turn-left_normal_001.bvh");
     BvhReadOptions o;
     o.scale = 0.01;  // the Bandai-Namco files are in centimetres
-    const Clip clip = read_bvh(*data_dir / "bvh/bandai_dataset-2_walk-turn-left_normal_001.bvh", o);
+    const Clip clip = read_bvh(bvh, o);
     const fs::path file = test::scratch_dir("blender_fbx_bandai") / "bandai_walk.fbx";
     write_fbx(clip, file);
     expect_blender_matches(file, clip);

@@ -118,14 +118,6 @@ struct NamedClip {
     Clip clip;
 };
 
-Clip first_frames(Clip clip, int frames) {
-    frames = std::min(frames, clip.frame_count());
-    const std::size_t n = static_cast<std::size_t>(frames) * clip.joint_count();
-    clip.translations.resize(n);
-    clip.rotations.resize(n);
-    return clip;
-}
-
 std::vector<NamedClip> test_clips() {
     std::vector<NamedClip> out{{"mixed30", test::make_mixed_clip(48, 30.0)},
                                {"mixed37_5", test::make_mixed_clip(40, 37.5)},
@@ -134,7 +126,7 @@ std::vector<NamedClip> test_clips() {
     if (data && fs::exists(*data / "bvh/cmu_131_01.bvh")) {
         BvhReadOptions cmu;
         cmu.scale = *metres_per_unit("cmu");
-        out.push_back({"cmu_131_01", first_frames(read_bvh(*data / "bvh/cmu_131_01.bvh", cmu), 360)});
+        out.push_back({"cmu_131_01", test::first_frames(read_bvh(*data / "bvh/cmu_131_01.bvh", cmu), 360)});
         BvhReadOptions cm;
         cm.scale = 0.01;
         out.push_back({"bandai_walk", read_bvh(*data / "bvh/bandai_dataset-2_walk-turn-left_normal_001.bvh", cm)});

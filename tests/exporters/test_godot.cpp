@@ -28,14 +28,6 @@ struct Take {
     Clip clip;
 };
 
-Clip first_frames(Clip clip, int frames) {
-    frames = std::min(frames, clip.frame_count());
-    const std::size_t n = static_cast<std::size_t>(frames) * clip.joint_count();
-    clip.translations.resize(n);
-    clip.rotations.resize(n);
-    return clip;
-}
-
 std::vector<int> three_frames(const Clip& clip) { return {0, clip.frame_count() / 2, clip.frame_count() - 1}; }
 
 TEST(Godot, ImportsEveryGlbAndFbxWithTheirAnimationAndJoints) {
@@ -48,7 +40,7 @@ TEST(Godot, ImportsEveryGlbAndFbxWithTheirAnimationAndJoints) {
     if (data && fs::exists(*data / "bvh/cmu_131_01.bvh")) {
         BvhReadOptions cmu;
         cmu.scale = *metres_per_unit("cmu");
-        takes.push_back({"cmu_131_01", first_frames(read_bvh(*data / "bvh/cmu_131_01.bvh", cmu), 240)});
+        takes.push_back({"cmu_131_01", test::first_frames(read_bvh(*data / "bvh/cmu_131_01.bvh", cmu), 240)});
         BvhReadOptions cm;
         cm.scale = 0.01;
         takes.push_back({"bandai_walk", read_bvh(*data / "bvh/bandai_dataset-2_walk-turn-left_normal_001.bvh", cm)});
