@@ -118,14 +118,6 @@ struct NamedClip {
     Clip clip;
 };
 
-Clip first_frames(Clip clip, int frames) {
-    frames = std::min(frames, clip.frame_count());
-    const std::size_t n = static_cast<std::size_t>(frames) * clip.joint_count();
-    clip.translations.resize(n);
-    clip.rotations.resize(n);
-    return clip;
-}
-
 std::vector<NamedClip> test_clips() {
     std::vector<NamedClip> out{{"mixed30", test::make_mixed_clip(48, 30.0)},
                                {"mixed37_5", test::make_mixed_clip(40, 37.5)},
@@ -134,7 +126,7 @@ std::vector<NamedClip> test_clips() {
     if (data && fs::exists(*data / "bvh/cmu_131_01.bvh")) {
         BvhReadOptions cmu;
         cmu.scale = *metres_per_unit("cmu");
-        out.push_back({"cmu_131_01", first_frames(read_bvh(*data / "bvh/cmu_131_01.bvh", cmu), 360)});
+        out.push_back({"cmu_131_01", test::first_frames(read_bvh(*data / "bvh/cmu_131_01.bvh", cmu), 360)});
         BvhReadOptions cm;
         cm.scale = 0.01;
         out.push_back({"bandai_walk", read_bvh(*data / "bvh/bandai_dataset-2_walk-turn-left_normal_001.bvh", cm)});
@@ -169,7 +161,9 @@ TEST(FbxWriterExternal, AssimpReadsNamesParentsAndOneAnimation) {
                 ASSERT_NE(p, nullptr);
                 EXPECT_EQ(p->mName.C_Str(), skel.joints[j.parent].name) << c.name << ": parent of " << j.name;
             }
-            if (j.end_site) EXPECT_NE(find_node(n, j.name + "_End"), nullptr) << c.name << ": " << j.name << "_End";
+            if (j.end_site) {
+                EXPECT_NE(find_node(n, j.name + "_End"), nullptr) << c.name << ": " << j.name << "_End";
+            }
         }
         ASSERT_EQ(scene->mNumAnimations, 1u) << c.name;
         const aiAnimation& a = *scene->mAnimations[0];
@@ -212,6 +206,17 @@ TEST(FbxWriterExternal, RoundTripThroughConvertToBvhWithinAMillimetre) {
                     c.name.c_str(), back.joint_count(), back.frame_count(), 1000 * worst);
         EXPECT_LT(worst, 1e-3) << c.name;
     }
+}
+
+// `huecap convert take.bvh take.fbx` writes exactly what the writer makes of the BVH it reads.
+TEST(FbxWriterExternal, ConvertWritesWhatTheWriterWrites) {
+    const fs::path dir = test::scratch_dir("fbx_convert");
+    write_bvh(test::make_mixed_clip(30, 25.0), dir / "take.bvh");
+    const auto r = test::run_command(test::shell_quote(test::huecap_exe().string()) + " convert " +
+                                     test::shell_quote((dir / "take.bvh").string()) + " " +
+                                     test::shell_quote((dir / "take.fbx").string()));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_EQ(read_file(dir / "take.fbx"), fbx_to_bytes(read_bvh(dir / "take.bvh")));
 }
 
 }  // namespace
