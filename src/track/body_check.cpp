@@ -25,6 +25,7 @@ BodyCheck::BodyCheck(TrackerModel model, BodyCheckOptions options) : model_(std:
     model_.validate();
     const std::size_t n = model_.markers.size();
     grandparent_.assign(n, -1);
+    child_count_.assign(n, 0);
     side_.assign(n, 0);
     midline_anchor_.assign(n, -1);
     rest_length_.assign(n, std::numeric_limits<double>::quiet_NaN());
@@ -33,6 +34,7 @@ BodyCheck::BodyCheck(TrackerModel model, BodyCheckOptions options) : model_(std:
         const int p = model_.markers[m].parent;
         if (p < 0) continue;
         const TrackerMarker& parent = model_.markers[static_cast<std::size_t>(p)];
+        ++child_count_[static_cast<std::size_t>(p)];
         grandparent_[m] = parent.parent;
         rest_length_[m] = (model_.markers[m].rest_position - parent.rest_position).norm();
     }
@@ -74,8 +76,9 @@ double BodyCheck::unary_cost(std::size_t m, int point, const std::vector<FramePo
                              const std::vector<int>& tracker, const std::vector<int>& reference,
                              const std::vector<char>& steady) const {
     if (point < 0) {
-        if (tracker[m] < 0) return options_.lost_gap_cost;
-        return m < steady.size() && steady[m] ? options_.steady_gap_cost : options_.gap_cost;
+        const double children = options_.child_gap_cost * child_count_[m];
+        if (tracker[m] < 0) return options_.lost_gap_cost + children;
+        return children + (m < steady.size() && steady[m] ? options_.steady_gap_cost : options_.gap_cost);
     }
     double c = point == tracker[m] ? 0.0 : options_.change_cost;
     const auto placed = [&](int k) { return k >= 0 && reference[static_cast<std::size_t>(k)] >= 0; };
@@ -133,14 +136,13 @@ std::vector<int> BodyCheck::check(const std::vector<FramePoint>& points, const s
 
     // The skeleton is a tree, so the labels that minimise the bone costs (edges) plus the
     // per-marker costs (agreeing with the tracker, side, chain order) are found exactly by
-    // dynamic programming from the leaves up. When two markers of one colour take one point,
-    // the point goes to the one that costs less with it and the others solve again without it.
-    std::vector<int> reference = tracker, labels = tracker;
-    std::vector<std::vector<char>> forbidden(n);
-    for (std::size_t m = 0; m < n; ++m) forbidden[m].assign(candidates[m].size(), 0);
+    // dynamic programming from the leaves up. Two markers of one colour may then take one
+    // point: each way of giving it to one of them (the others barred from it) is solved again,
+    // and the best assignment without a shared point wins.
     std::vector<std::vector<double>> subtree(n);  // [m][k]: best cost of m's subtree, m on candidate k
     std::vector<std::vector<int>> choice(n);      // [m][kp]: m's candidate when its parent is on kp
-    for (int round = 0; round < static_cast<int>(n) + 2; ++round) {
+    const auto solve = [&](const std::vector<std::vector<char>>& forbidden, const std::vector<int>& reference,
+                           std::vector<int>& labels) {
         for (std::size_t m = 0; m < n; ++m) {
             subtree[m].resize(candidates[m].size());
             for (std::size_t k = 0; k < candidates[m].size(); ++k)
@@ -170,53 +172,62 @@ std::vector<int> BodyCheck::check(const std::vector<FramePoint>& points, const s
             }
         }
         // Roots take their best candidate; each child the one its parent's choice implies.
+        double total = 0.0;
         std::vector<int> pick(n, 0);
+        labels.assign(n, -1);
         for (auto it = order.rbegin(); it != order.rend(); ++it) {
             const auto m = static_cast<std::size_t>(*it);
             const int p = model_.markers[m].parent;
             if (p < 0) {
                 pick[m] = static_cast<int>(std::min_element(subtree[m].begin(), subtree[m].end()) - subtree[m].begin());
+                total += subtree[m][static_cast<std::size_t>(pick[m])];
             } else {
                 pick[m] = choice[m][static_cast<std::size_t>(pick[static_cast<std::size_t>(p)])];
             }
             labels[m] = candidates[m][static_cast<std::size_t>(pick[m])];
         }
-        // One point, several markers: it stays with the marker that takes it at least extra cost
-        // (the tracker's, else the one whose own costs are lowest); the others lose it.
-        std::map<int, std::vector<std::size_t>> takers;
-        for (std::size_t m = 0; m < n; ++m)
-            if (labels[m] >= 0) takers[labels[m]].push_back(m);
-        bool conflict = false;
-        for (const auto& [point, ms] : takers) {
-            if (ms.size() < 2) continue;
-            conflict = true;
-            std::size_t keep = ms[0];
-            double keep_cost = kInf;
-            for (std::size_t m : ms) {
-                const double c = unary_cost(m, point, points, tracker, reference, steady);
-                if (c < keep_cost) {
-                    keep_cost = c;
-                    keep = m;
+        return total;
+    };
+    // Depth-first over the ways of settling shared points, at most max_conflict_solves solves.
+    const auto best_without_sharing = [&](const std::vector<int>& reference, double& best_cost) {
+        std::vector<int> best_labels = tracker;
+        best_cost = kInf;
+        int solves = 0;
+        std::vector<std::vector<char>> forbidden(n);
+        for (std::size_t m = 0; m < n; ++m) forbidden[m].assign(candidates[m].size(), 0);
+        const auto search = [&](auto&& self, std::vector<std::vector<char>>& barred) -> void {
+            if (solves++ >= options_.max_conflict_solves) return;
+            std::vector<int> labels;
+            const double c = solve(barred, reference, labels);
+            if (!(c < best_cost)) return;  // barring more only costs more
+            std::map<int, std::vector<std::size_t>> takers;
+            for (std::size_t m = 0; m < n; ++m)
+                if (labels[m] >= 0) takers[labels[m]].push_back(m);
+            for (const auto& [point, ms] : takers) {
+                if (ms.size() < 2) continue;
+                for (std::size_t keep : ms) {
+                    std::vector<std::vector<char>> next = barred;
+                    for (std::size_t m : ms)
+                        if (m != keep)
+                            for (std::size_t k = 0; k < candidates[m].size(); ++k)
+                                if (candidates[m][k] == point) next[m][k] = 1;
+                    self(self, next);
                 }
+                return;
             }
-            for (std::size_t m : ms)
-                if (m != keep)
-                    for (std::size_t k = 0; k < candidates[m].size(); ++k)
-                        if (candidates[m][k] == point) forbidden[m][k] = 1;
-        }
-        if (!conflict) {
-            if (labels == reference) break;
-            reference = labels;  // side and chain order judged against the new labels, once more
-        }
-    }
-    // Still conflicting after every round (should not happen): the tracker's labels stand.
-    std::vector<char> taken(points.size(), 0);
-    for (int l : labels)
-        if (l >= 0) {
-            if (taken[static_cast<std::size_t>(l)]) return tracker;
-            taken[static_cast<std::size_t>(l)] = 1;
-        }
-    return labels;
+            best_cost = c;
+            best_labels = labels;
+        };
+        search(search, forbidden);
+        return best_labels;
+    };
+    // Side and chain order are judged against the labels' own midline markers and parents:
+    // first the tracker's, then once more the first answer's.
+    double cost_a = kInf, cost_b = kInf;
+    const std::vector<int> first = best_without_sharing(tracker, cost_a);
+    if (first == tracker || !(cost_a < kInf)) return cost_a < kInf ? first : tracker;
+    const std::vector<int> second = best_without_sharing(first, cost_b);
+    return cost_b < kInf ? second : first;
 }
 
 void BodyCheck::learn(const std::vector<FramePoint>& points, const std::vector<int>& labels, double scale) {

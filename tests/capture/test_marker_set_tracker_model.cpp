@@ -71,4 +71,33 @@ TEST(MarkerSetTrackerModel, SetsThatCannotBeTrackedAreNamed) {
     EXPECT_NE(message(off_body).find("'tail'"), std::string::npos) << message(off_body);
 }
 
+// Each marker's parent is the marker on the nearest joint above it, on every set the capture
+// ships with colours: the chains the body check holds labels to.
+TEST(MarkerSetTrackerModel, ParentsFollowTheSkeleton) {
+    const MarkerColourSet colours = default_marker_colours();
+    for (const char* name : {"paper15", "limbs16"}) {
+        const TrackerModel model = tracker_model_from_marker_set(find_marker_set(name), colours);
+        auto parent_of = [&](const std::string& marker) {
+            for (const TrackerMarker& m : model.markers)
+                if (m.name == marker) return m.parent >= 0 ? model.markers[static_cast<std::size_t>(m.parent)].name : std::string("-");
+            return std::string("(absent)");
+        };
+        EXPECT_EQ(parent_of("pelvis"), "-") << name;
+        EXPECT_EQ(parent_of("chest"), "pelvis") << name;
+        EXPECT_EQ(parent_of("head"), "neck") << name;
+        EXPECT_EQ(parent_of("l_shoulder"), "chest") << name;
+        EXPECT_EQ(parent_of("l_wrist"), "l_elbow") << name;
+        EXPECT_EQ(parent_of("r_elbow"), "r_shoulder") << name;
+        EXPECT_EQ(parent_of("l_hip"), "pelvis") << name;
+        EXPECT_EQ(parent_of("r_ankle"), "r_knee") << name;
+        EXPECT_NO_THROW(model.validate());
+    }
+    const TrackerModel limbs = tracker_model_from_marker_set(find_marker_set("limbs16"), colours);
+    ASSERT_EQ(limbs.markers.size(), 16u);
+    // One colour along each arm: three markers share a class.
+    int red = 0;
+    for (const TrackerMarker& m : limbs.markers) red += m.colour_class == limbs.markers[4].colour_class;
+    EXPECT_EQ(red, 3);
+}
+
 }  // namespace

@@ -53,20 +53,28 @@ Cell run(const WalkSettings& s, const std::vector<int>& colours, bool body_check
 
 }  // namespace
 
+// Three colours (left side, right side, midline: skeletons/README.md's minimum) hold at 30 and
+// 10 frames per second; at 3 the bones alone cannot always tell an arm's three markers from
+// the same side's leg, so that rate is only printed.
 TEST(BodyCheck, LabelsHoldOnEverySchemeRateAndMotion) {
     struct Scheme {
         const char* name;
         std::vector<int> colours;
+        double slowest_rate;  // judged down to this rate
     };
-    const std::vector<Scheme> schemes = {{"paper15", paper15_colours()}, {"limbs16", limb_colours()}};
+    const std::vector<int> sides3 = {yellow, yellow, yellow, yellow, red,   red,   red,   green,
+                                     green,  green,  red,    red,    red,   green, green, green};
+    const std::vector<Scheme> schemes = {
+        {"paper15", paper15_colours(), 3.0}, {"limbs16", limb_colours(), 3.0}, {"sides3", sides3, 10.0}};
     std::printf("%-8s %5s %-10s %8s %8s %10s\n", "scheme", "fps", "motion", "wrong%", "found%", "swap>=fr");
     unsigned seed = 1;
     for (const Scheme& scheme : schemes)
-        for (double rate : {30.0, 10.0})
+        for (double rate : {30.0, 10.0, 3.0})
             for (const Motion& motion : motions(rate)) {
                 const Cell c = run(motion.settings, scheme.colours, true, ++seed);
                 std::printf("%-8s %5.0f %-10s %8.2f %8.2f %10d\n", scheme.name, rate, motion.name,
                             100 * c.mislabelled_fraction(), 100 * c.found_fraction(), c.score.longest_wrong_run);
+                if (rate < scheme.slowest_rate) continue;
                 const std::string cell = std::string(scheme.name) + " " + std::to_string(int(rate)) + " fps " + motion.name;
                 EXPECT_LE(c.mislabelled_fraction(), 0.005) << cell;
                 EXPECT_LE(c.score.longest_wrong_run, 3) << cell;
@@ -74,12 +82,12 @@ TEST(BodyCheck, LabelsHoldOnEverySchemeRateAndMotion) {
             }
 }
 
-// The case: a limb-colour suit, large arm movements sampled at a few frames per second.
+// The case: a limb-colour suit and large, fast arm movements at 10 frames per second.
 // Frame to frame, the elbow and wrist of one arm (one colour) are easily swapped; without the
 // body check the swap stays, with it the bones put it right.
 TEST(BodyCheck, SwitchedOffTheSwapStays) {
     WalkSettings s = motions(10.0)[1].settings;
-    const int frames = 200;
+    const int frames = 200;  // 20 seconds
     const Scenario sc = make_scenario(s, frames, {}, 5, limb_colours());
     TrackerOptions on, off;
     on.rate = off.rate = s.rate;

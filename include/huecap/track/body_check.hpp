@@ -35,12 +35,17 @@ struct BodyCheckOptions {
     double side_cost = 2.0;       // a sided marker on the wrong side of the midline
     // A marker given another point than the tracker's: how much better the body must fit for
     // the check to overrule the tracker (a swap of two markers costs twice this).
-    double change_cost = 1.0;
+    double change_cost = 0.4;
     // No point for a marker the tracker labelled: one it tracked steadily (in the last frame
     // too), one it just found again or kept by prediction alone.
     double steady_gap_cost = 6.0;
     double gap_cost = 3.0;
-    double lost_gap_cost = 1.6;   // no point for a marker the tracker could not find
+    double lost_gap_cost = 1.0;   // no point for a marker the tracker could not find
+    // Plus this per child marker: a gap leaves its children's bones unchecked, so without it
+    // dropping a pelvis would be a cheap way out of a swapped hip.
+    double child_gap_cost = 2.0;
+    // Solves tried while settling markers of one colour that the tree alone put on one point.
+    int max_conflict_solves = 64;
 };
 
 class BodyCheck {
@@ -89,6 +94,7 @@ private:
     TrackerModel model_;
     BodyCheckOptions options_;
     std::vector<int> grandparent_;     // per marker, or -1
+    std::vector<int> child_count_;     // per marker
     std::vector<int> side_;            // per marker: +1 left, -1 right, 0 not sided
     std::vector<int> midline_anchor_;  // per sided marker: the midline marker it hangs from
     std::vector<double> rest_length_;  // per marker: rest distance to its parent (NaN without one)

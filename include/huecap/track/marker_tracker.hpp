@@ -78,6 +78,8 @@ public:
 
     const TrackerModel& model() const { return model_; }
     int frames_tracked() const { return frame_; }
+    const BodyCheck& body_check() const { return body_check_; }
+    double body_scale() const { return scale_; }
 
 private:
     struct Track {
