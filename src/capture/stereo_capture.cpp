@@ -81,12 +81,14 @@ CaptureResult StereoCapture::result() const {
     const std::vector<std::string>& all = session_.sequence().names;
     for (const std::string& name : out.markers.names) {
         const auto m = static_cast<std::size_t>(std::find(all.begin(), all.end(), name) - all.begin());
+        if (m == all.size()) continue;  // an unlabelled trajectory (*1, *2, ...)
         MarkerCaptureReport r;
         r.name = name;
         r.missing = out.stats.missing[m];
         r.found = out.stats.frames - r.missing;
         r.gaps = out.stats.gaps[m];
         r.longest_gap = out.stats.longest_gap[m];
+        r.swaps_repaired = out.stats.repaired[m];
         out.report.push_back(r);
     }
     return out;

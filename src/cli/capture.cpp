@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "huecap/capture/debug_frames.hpp"
+#include "huecap/capture/label_report.hpp"
 #include "huecap/capture/stereo_capture.hpp"
 #include "huecap/detect/marker_colours_file.hpp"
 #include "huecap/error.hpp"
@@ -18,7 +19,7 @@ namespace {
 
 struct CaptureArgs {
     std::vector<std::string> views;
-    std::string left, right, rig, markerset = "paper15", colours, output, debug_dir;
+    std::string left, right, rig, markerset = "paper15", colours, output, debug_dir, report;
     std::string centres = "components", link = "optimal";
     double row_tolerance_px = 2.0;
     double max_size_ratio = CaptureOptions{}.max_size_ratio;
@@ -63,12 +64,15 @@ void print_summary(const CaptureResult& r, double rate) {
     std::printf("blobs per frame: left %.1f, right %.1f; 3-D points per frame %.1f (%.2f per frame dropped as merged or half hidden)\n",
                 double(st.left_blobs) / st.frames, double(st.right_blobs) / st.frames, double(st.points) / st.frames,
                 double(st.rejected_size) / st.frames);
-    std::printf("markers found per frame: %.1f of %d\n", st.markers_per_frame(), r.markers.marker_count());
+    std::printf("markers found per frame: %.1f of %zu; unlabelled points kept: %.2f per frame\n", st.markers_per_frame(),
+                r.report.size(), double(st.unlabelled) / st.frames);
     std::printf("mean row mismatch: %.3f px; mean depth resolution (eq. 11): %.0f mm\n", st.mean_row_mismatch_px(),
                 1000 * st.mean_depth_resolution_m());
-    std::printf("%-14s %8s %6s %12s\n", "marker", "found", "gaps", "longest gap");
+    std::printf("%-14s %8s %9s %11s %6s %12s %9s\n", "marker", "found", "labelled", "unlabelled", "gaps", "longest gap",
+                "repaired");
     for (const MarkerCaptureReport& m : r.report)
-        std::printf("%-14s %7.1f%% %6d %12d\n", m.name.c_str(), 100.0 * m.found_fraction(), m.gaps, m.longest_gap);
+        std::printf("%-14s %7.1f%% %9d %11d %6d %12d %9d\n", m.name.c_str(), 100.0 * m.found_fraction(), m.found, m.missing,
+                    m.gaps, m.longest_gap, m.swaps_repaired);
 }
 
 void run(const CaptureArgs& a) {
@@ -76,6 +80,7 @@ void run(const CaptureArgs& a) {
     const std::string ext = lower_extension(a.output);
     if (ext != ".trc" && ext != ".c3d" && ext != ".csv")
         throw Error(a.output + ": capture writes .trc, .c3d or .csv");
+    if (!a.report.empty() && lower_extension(a.report) != ".json") throw Error(a.report + ": --report writes .json");
     const StereoRig rig = load_rig(a.rig);
     const MarkerSet set = find_marker_set(a.markerset);
     const MarkerColourSet colours = a.colours.empty() ? default_marker_colours() : load_marker_colours(a.colours);
@@ -110,9 +115,11 @@ void run(const CaptureArgs& a) {
         std::fprintf(stderr, "note: the %s view has more frames; the extra ones were ignored\n", result.longer_view.c_str());
 
     write_markers(result.markers, a.output);
+    if (!a.report.empty()) write_label_report(result, rate, a.report);
     print_summary(result, rate);
-    std::printf("wrote %s (%d markers, %d frames)\n", a.output.c_str(), result.markers.marker_count(),
-                result.markers.frame_count());
+    std::printf("wrote %s (%zu markers and %d unlabelled trajectories, %d frames)\n", a.output.c_str(), result.report.size(),
+                result.markers.marker_count() - static_cast<int>(result.report.size()), result.markers.frame_count());
+    if (!a.report.empty()) std::printf("wrote %s (label report)\n", a.report.c_str());
 }
 
 }  // namespace
@@ -149,6 +156,7 @@ void add_capture_command(CLI::App& app) {
     cmd->add_option("--debug-frames", a->debug_dir, "Write class masks, detected centres and labels for a few frames here");
     cmd->add_option("--debug-count", a->debug_count, "How many frames --debug-frames writes (and as many with missing markers)")
         ->capture_default_str()->check(CLI::NonNegativeNumber);
+    cmd->add_option("--report", a->report, "Write the label report (per marker: frames labelled, unlabelled, repaired) as JSON");
     cmd->add_flag("-q,--quiet", a->quiet, "No progress bar");
     cmd->add_option("-o,--output", a->output, "Marker file to write: .trc, .c3d or .csv")->required();
     cmd->callback([a] {

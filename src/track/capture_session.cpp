@@ -17,6 +17,7 @@ CaptureSession::CaptureSession(StereoRig rig, TrackerModel model, CaptureOptions
     stats_.missing.assign(m.markers.size(), 0);
     stats_.gaps.assign(m.markers.size(), 0);
     stats_.longest_gap.assign(m.markers.size(), 0);
+    stats_.repaired.assign(m.markers.size(), 0);
     missing_run_.assign(m.markers.size(), 0);
 }
 
@@ -77,6 +78,14 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, con
     }
     frame_ = tracker_.track(points);
     append_frame(sequence_, frame_);
+    std::vector<char> taken(points.size(), 0);
+    for (int p : frame_.point_of_marker)
+        if (p >= 0) taken[static_cast<std::size_t>(p)] = 1;
+    std::vector<FramePoint> left_over;
+    for (std::size_t p = 0; p < points.size(); ++p)
+        if (!taken[p]) left_over.push_back(points[p]);
+    unlabelled_.add_frame(left_over);
+    stats_.unlabelled += static_cast<long>(left_over.size());
     ++stats_.frames;
     stats_.left_blobs += static_cast<long>(left.size());
     stats_.right_blobs += static_cast<long>(right.size());
@@ -91,11 +100,18 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, con
             ++stats_.labelled;
             missing_run_[m] = 0;
         }
+        if (frame_.repaired[m]) ++stats_.repaired[m];
     }
     return frame_;
 }
 
-MarkerSequence CaptureSession::result(const std::vector<std::string>& drop_if_never_seen) const {
+MarkerSequence CaptureSession::result(const std::vector<std::string>& drop_if_never_seen, bool with_unlabelled) const {
+    MarkerSequence out = labelled_result(drop_if_never_seen);
+    if (with_unlabelled) unlabelled_.append_to(out);
+    return out;
+}
+
+MarkerSequence CaptureSession::labelled_result(const std::vector<std::string>& drop_if_never_seen) const {
     std::vector<int> keep;
     for (int m = 0; m < sequence_.marker_count(); ++m) {
         const bool droppable = std::find(drop_if_never_seen.begin(), drop_if_never_seen.end(),

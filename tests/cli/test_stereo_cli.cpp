@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "huecap/atomic_file.hpp"
 #include "huecap/io/read.hpp"
 #include "support/test_support.hpp"
 
@@ -184,9 +185,14 @@ TEST_F(CaptureCli, LabelsTheSyntheticWalk) {
     const CommandResult r = run_command(huecap_cmd(
         "capture --left " + shell_quote((*take_ / "left").string()) + " --right " +
         shell_quote((*take_ / "right" / "*.png").string()) + " --rig " + shell_quote((*take_ / "rig.json").string()) +
-        " --markerset paper15 --debug-frames " + shell_quote(debug.string()) + " --debug-count 1 -o " +
-        shell_quote(markers.string())));
+        " --markerset paper15 --debug-frames " + shell_quote(debug.string()) + " --debug-count 1 --report " +
+        shell_quote((out / "report.json").string()) + " -o " + shell_quote(markers.string())));
     ASSERT_EQ(r.exit_code, 0) << r.output;
+    // The label report: one entry per marker worn, labelled + unlabelled frames = the take's.
+    const std::string report = huecap::read_file(out / "report.json");
+    EXPECT_NE(report.find("\"format\": \"huecap-label-report\""), std::string::npos) << report;
+    EXPECT_NE(report.find("\"swaps_repaired\""), std::string::npos) << report;
+    EXPECT_EQ(report.find("l_toe"), std::string::npos) << report;
     EXPECT_NE(r.output.find("frames: 16 at 30 frames/s"), std::string::npos) << r.output;
     double per_frame = 0;
     int of = 0;
@@ -209,7 +215,7 @@ TEST_F(CaptureCli, LabelsTheSyntheticWalk) {
     int n = 0, swapped = 0;
     for (int f = 0; f < got.frame_count(); ++f)
         for (int m = 0; m < got.marker_count(); ++m) {
-            if (got.is_missing(f, m)) continue;
+            if (got.is_missing(f, m) || got.names[static_cast<std::size_t>(m)][0] == '*') continue;  // unlabelled
             const int own = truth.find(got.names[static_cast<std::size_t>(m)]);
             ASSERT_GE(own, 0);
             const double e = (got.at(f, m) - truth.at(f, own)).norm();

@@ -31,13 +31,16 @@ struct MarkerCaptureReport {
     int missing = 0;      // frames without one
     int gaps = 0;         // runs of missing frames
     int longest_gap = 0;  // frames in the longest run
+    int swaps_repaired = 0;  // frames whose label the body check changed (a swap or a wrong point put right)
     double found_fraction() const { return found + missing > 0 ? double(found) / (found + missing) : 0.0; }
 };
 
 struct CaptureResult {
-    MarkerSequence markers;  // optional markers never seen are left out
+    // Optional markers never seen are left out; the points no marker took follow as unlabelled
+    // trajectories *1, *2, ... (stats.unlabelled points in all).
+    MarkerSequence markers;
     CaptureStats stats;      // per-marker vectors in the tracker model's order (all markers)
-    std::vector<MarkerCaptureReport> report;  // one per marker of `markers`, in its order
+    std::vector<MarkerCaptureReport> report;  // one per labelled marker of `markers`, in its order
     // capture_take only: "left" or "right" when that view had more frames (the extra ones are
     // ignored), else empty.
     std::string longer_view;

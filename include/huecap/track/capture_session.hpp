@@ -10,6 +10,7 @@
 #include "huecap/stereo/link.hpp"
 #include "huecap/stereo/rig.hpp"
 #include "huecap/track/marker_tracker.hpp"
+#include "huecap/track/unlabelled_points.hpp"
 
 namespace huecap {
 
@@ -38,6 +39,8 @@ struct CaptureStats {
     std::vector<int> missing;  // per marker: frames without a sample
     std::vector<int> gaps;     // per marker: runs of missing frames (leading and trailing included)
     std::vector<int> longest_gap;  // per marker: frames in its longest run of missing frames
+    std::vector<int> repaired;     // per marker: frames whose label the body check changed
+    long unlabelled = 0;           // points handed to the tracker that no marker took, summed
 
     double mean_row_mismatch_px() const { return points > 0 ? abs_row_mismatch_px / points : 0.0; }
     double mean_depth_resolution_m() const { return points > 0 ? depth_resolution_m / points : 0.0; }
@@ -60,10 +63,14 @@ public:
     const TrackerModel& model() const { return tracker_.model(); }
     const MarkerSequence& sequence() const { return sequence_; }
     // The take so far; markers in `drop_if_never_seen` (by name) that never got a sample are
-    // left out (optional markers the actor did not wear).
-    MarkerSequence result(const std::vector<std::string>& drop_if_never_seen = {}) const;
+    // left out (optional markers the actor did not wear). With `with_unlabelled`, the points no
+    // marker took follow as unlabelled trajectories *1, *2, ... (see UnlabelledPoints).
+    MarkerSequence result(const std::vector<std::string>& drop_if_never_seen = {}, bool with_unlabelled = true) const;
+    const UnlabelledPoints& unlabelled() const { return unlabelled_; }
 
 private:
+    MarkerSequence labelled_result(const std::vector<std::string>& drop_if_never_seen) const;
+
     StereoRig rig_;
     CaptureOptions options_;
     MarkerTracker tracker_;
@@ -72,6 +79,7 @@ private:
     std::vector<StereoLink> links_;
     TrackedFrame frame_;
     std::vector<int> missing_run_;  // per marker: frames missing since last seen
+    UnlabelledPoints unlabelled_;
 };
 
 }  // namespace huecap
