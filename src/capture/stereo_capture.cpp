@@ -109,6 +109,10 @@ CaptureResult capture_take(FrameSource& left, FrameSource& right, StereoCapture&
         ++index;
     }
     if (index == 0) throw Error("no frame could be read from both views");
+    if (capture.stats().labelled == 0)
+        throw Error("no marker was captured in " + std::to_string(index) +
+                    " frames: check that the rig file belongs to these views and that the marker colours (--colours) "
+                    "and the marker set match the suit");
     CaptureResult out = capture.result();
     if (left_ended != right_ended) out.longer_view = left_ended ? "right" : "left";
     return out;

@@ -111,8 +111,13 @@ void run(const CaptureArgs& a) {
         progress.update(frame.index + 1);
     }, a.max_frames);
     progress.finish();
-    if (!a.quiet && !result.longer_view.empty())
-        std::fprintf(stderr, "note: the %s view has more frames; the extra ones were ignored\n", result.longer_view.c_str());
+    // Views of different lengths are not two views of one take (or one was cut): refuse, write nothing.
+    if (!result.longer_view.empty()) {
+        const bool left_longer = result.longer_view == "left";
+        throw Error("the " + result.longer_view + " view (" + (left_longer ? a.left : a.right) + ") has more frames than the " +
+                    (left_longer ? "right" : "left") + " view (" + (left_longer ? a.right : a.left) + "), which ended after " +
+                    std::to_string(result.stats.frames) + ": give two views of one take, of the same length");
+    }
 
     write_markers(result.markers, a.output);
     if (!a.report.empty()) write_label_report(result, rate, a.report);

@@ -53,12 +53,12 @@ FfmpegDecoder::FfmpegDecoder(const std::filesystem::path& file, int width, int h
 }
 
 FfmpegDecoder::~FfmpegDecoder() {
+    // Stop ffmpeg before closing its pipe: closed first, ffmpeg's next write fails and it prints
+    // "Broken pipe" on the user's terminal.
+    if (child_ > 0) ::kill(child_, SIGTERM);
     if (pipe_) std::fclose(pipe_);
     pipe_ = nullptr;
-    if (child_ > 0) {
-        ::kill(child_, SIGTERM);
-        finish();
-    }
+    if (child_ > 0) finish();
 }
 
 int FfmpegDecoder::finish() {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -259,5 +260,29 @@ TEST_F(CaptureCli, BadInputsFailClearly) {
                                                       " -q -o " + shell_quote((out / "m.trc").string())));
     EXPECT_EQ(size.exit_code, 1);
     EXPECT_NE(size.output.find("but the rig is 320x240"), std::string::npos) << size.output;
+    EXPECT_FALSE(std::filesystem::exists(out / "m.trc"));
+    // Views of different lengths: both named, nothing written.
+    const auto short_left = out / "short_left";
+    std::filesystem::create_directories(short_left);
+    std::vector<std::filesystem::path> frames;
+    for (const auto& e : std::filesystem::directory_iterator(*take_ / "left")) frames.push_back(e.path());
+    std::sort(frames.begin(), frames.end());
+    ASSERT_GE(frames.size(), 3u);
+    for (std::size_t i = 0; i + 1 < frames.size(); ++i)
+        std::filesystem::copy_file(frames[i], short_left / frames[i].filename(), std::filesystem::copy_options::overwrite_existing);
+    const CommandResult lengths = run_command(huecap_cmd("capture --left " + shell_quote(short_left.string()) + " --right " +
+                                                         shell_quote((*take_ / "right").string()) + rig + " -q -o " +
+                                                         shell_quote((out / "m.trc").string())));
+    EXPECT_EQ(lengths.exit_code, 1);
+    EXPECT_NE(lengths.output.find("right view (" + (*take_ / "right").string() + ") has more frames"), std::string::npos)
+        << lengths.output;
+    EXPECT_NE(lengths.output.find(short_left.string()), std::string::npos) << lengths.output;
+    EXPECT_FALSE(std::filesystem::exists(out / "m.trc"));
+    // One view given twice: no disparity, no marker captured: an error, not an empty file.
+    const CommandResult none = run_command(huecap_cmd("capture --left " + shell_quote((*take_ / "left").string()) +
+                                                      " --right " + shell_quote((*take_ / "left").string()) + rig +
+                                                      " -q -o " + shell_quote((out / "m.trc").string())));
+    EXPECT_EQ(none.exit_code, 1);
+    EXPECT_NE(none.output.find("no marker was captured"), std::string::npos) << none.output;
     EXPECT_FALSE(std::filesystem::exists(out / "m.trc"));
 }
