@@ -89,7 +89,7 @@ SynthPlan plan_synth(const Clip& source, const SynthOptions& options) {
     }
     // Markers: the paper15 set's (non-optional) markers on the joints playing their roles.
     const SkeletonTemplate roles = template_from_skeleton(plan.motion.skeleton, "motion");
-    const MarkerSet set = find_marker_set("paper15");
+    const MarkerSet set = find_marker_set(options.marker_set);
     for (const auto& m : set.markers) {
         if (m.optional) continue;
         int joint = -1;
@@ -97,7 +97,7 @@ SynthPlan plan_synth(const Clip& source, const SynthOptions& options) {
             if (m.joint.empty() ? m.name == role_name(static_cast<Role>(r)) : m.joint == role_name(static_cast<Role>(r)))
                 joint = roles.roles[r];
         if (joint < 0) joint = plan.motion.skeleton.find(m.name);
-        if (joint < 0) throw Error("synth: no joint of the motion carries the paper15 marker '" + m.name + "'");
+        if (joint < 0) throw Error("synth: no joint of the motion carries the " + set.name + " marker '" + m.name + "'");
         plan.truth.names.push_back(m.name);
         plan.marker_joint.push_back(joint);
     }
@@ -166,7 +166,7 @@ SynthRenderer::SynthRenderer(const SynthPlan& plan, const SynthOptions& options)
     Extras& x = *extras_;
     x.left = camera_of(plan.rig, StereoSide::left);
     x.right = camera_of(plan.rig, StereoSide::right);
-    x.colours = marker_display_colours(plan.truth.names);
+    x.colours = marker_display_colours(plan.truth.names, options.marker_set);
     x.clearance.assign(plan.motion.joint_count(), 0.0);
     for (int j : plan.marker_joint) x.clearance[j] = options.marker_radius;
     if (options.clutter) {

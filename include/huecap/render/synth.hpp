@@ -34,6 +34,9 @@ struct SynthOptions {
     double near_m = 4.3, far_m = 8.0;
     double body_height = 1.75;   // a motion from another skeleton is scaled to this height
     double marker_radius = 0.045;
+    // The suit the actor wears: a marker set whose markers sit on body roles (paper15, limbs16),
+    // painted in its colours.
+    std::string marker_set = "paper15";
     double rate = 30.0;          // output frames per second (source frames are picked, not blended)
     double max_seconds = 0.0;    // 0: the whole motion
     // Image formation.
