@@ -9,8 +9,11 @@ packages=(
   libeigen3-dev libopencv-dev libassimp-dev libtinygltf-dev libosmesa6-dev libglm-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
   ffmpeg blender
+  zlib1g-dev  # compressed arrays in the FBX writer
+  godot3 xvfb xauth  # the game-engine import tests (Godot 3 imports GLB and FBX headless)
   clang libclang-rt-14-dev  # libFuzzer and the sanitizer runtimes (scripts/fuzz.sh, CI's fuzz smoke)
   python3-numpy  # Blender's glTF exporter imports numpy
+  slurm-wlm munge  # the Slurm job-array test starts a single-node cluster (scripts/slurm/local_cluster.sh)
 )
 
 missing=()
