@@ -92,12 +92,14 @@ CaptureResult StereoCapture::result() const {
     const std::vector<std::string>& all = session_.sequence().names;
     for (const std::string& name : out.markers.names) {
         const auto m = static_cast<std::size_t>(std::find(all.begin(), all.end(), name) - all.begin());
+        if (m == all.size()) continue;  // an unlabelled trajectory (*1, *2, ...)
         MarkerCaptureReport r;
         r.name = name;
         r.missing = out.stats.missing[m];
         r.found = out.stats.frames - r.missing;
         r.gaps = out.stats.gaps[m];
         r.longest_gap = out.stats.longest_gap[m];
+        r.swaps_repaired = out.stats.repaired[m];
         out.report.push_back(r);
     }
     return out;
@@ -118,6 +120,10 @@ CaptureResult capture_take(FrameSource& left, FrameSource& right, StereoCapture&
         ++index;
     }
     if (index == 0) throw Error("no frame could be read from both views");
+    if (capture.stats().labelled == 0)
+        throw Error("no marker was captured in " + std::to_string(index) +
+                    " frames: check that the rig file belongs to these views and that the marker colours (--colours) "
+                    "and the marker set match the suit");
     CaptureResult out = capture.result();
     if (left_ended != right_ended) out.longer_view = left_ended ? "right" : "left";
     return out;

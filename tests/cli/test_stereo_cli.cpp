@@ -2,11 +2,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include "huecap/atomic_file.hpp"
 #include "huecap/io/read.hpp"
 #include "support/test_support.hpp"
 
@@ -184,9 +186,14 @@ TEST_F(CaptureCli, LabelsTheSyntheticWalk) {
     const CommandResult r = run_command(huecap_cmd(
         "capture --left " + shell_quote((*take_ / "left").string()) + " --right " +
         shell_quote((*take_ / "right" / "*.png").string()) + " --rig " + shell_quote((*take_ / "rig.json").string()) +
-        " --markerset paper15 --debug-frames " + shell_quote(debug.string()) + " --debug-count 1 -o " +
-        shell_quote(markers.string())));
+        " --markerset paper15 --debug-frames " + shell_quote(debug.string()) + " --debug-count 1 --report " +
+        shell_quote((out / "report.json").string()) + " -o " + shell_quote(markers.string())));
     ASSERT_EQ(r.exit_code, 0) << r.output;
+    // The label report: one entry per marker worn, labelled + unlabelled frames = the take's.
+    const std::string report = huecap::read_file(out / "report.json");
+    EXPECT_NE(report.find("\"format\": \"huecap-label-report\""), std::string::npos) << report;
+    EXPECT_NE(report.find("\"swaps_repaired\""), std::string::npos) << report;
+    EXPECT_EQ(report.find("l_toe"), std::string::npos) << report;
     EXPECT_NE(r.output.find("frames: 16 at 30 frames/s"), std::string::npos) << r.output;
     double per_frame = 0;
     int of = 0;
@@ -209,7 +216,7 @@ TEST_F(CaptureCli, LabelsTheSyntheticWalk) {
     int n = 0, swapped = 0;
     for (int f = 0; f < got.frame_count(); ++f)
         for (int m = 0; m < got.marker_count(); ++m) {
-            if (got.is_missing(f, m)) continue;
+            if (got.is_missing(f, m) || got.names[static_cast<std::size_t>(m)][0] == '*') continue;  // unlabelled
             const int own = truth.find(got.names[static_cast<std::size_t>(m)]);
             ASSERT_GE(own, 0);
             const double e = (got.at(f, m) - truth.at(f, own)).norm();
@@ -253,5 +260,29 @@ TEST_F(CaptureCli, BadInputsFailClearly) {
                                                       " -q -o " + shell_quote((out / "m.trc").string())));
     EXPECT_EQ(size.exit_code, 1);
     EXPECT_NE(size.output.find("but the rig is 320x240"), std::string::npos) << size.output;
+    EXPECT_FALSE(std::filesystem::exists(out / "m.trc"));
+    // Views of different lengths: both named, nothing written.
+    const auto short_left = out / "short_left";
+    std::filesystem::create_directories(short_left);
+    std::vector<std::filesystem::path> frames;
+    for (const auto& e : std::filesystem::directory_iterator(*take_ / "left")) frames.push_back(e.path());
+    std::sort(frames.begin(), frames.end());
+    ASSERT_GE(frames.size(), 3u);
+    for (std::size_t i = 0; i + 1 < frames.size(); ++i)
+        std::filesystem::copy_file(frames[i], short_left / frames[i].filename(), std::filesystem::copy_options::overwrite_existing);
+    const CommandResult lengths = run_command(huecap_cmd("capture --left " + shell_quote(short_left.string()) + " --right " +
+                                                         shell_quote((*take_ / "right").string()) + rig + " -q -o " +
+                                                         shell_quote((out / "m.trc").string())));
+    EXPECT_EQ(lengths.exit_code, 1);
+    EXPECT_NE(lengths.output.find("right view (" + (*take_ / "right").string() + ") has more frames"), std::string::npos)
+        << lengths.output;
+    EXPECT_NE(lengths.output.find(short_left.string()), std::string::npos) << lengths.output;
+    EXPECT_FALSE(std::filesystem::exists(out / "m.trc"));
+    // One view given twice: no disparity, no marker captured: an error, not an empty file.
+    const CommandResult none = run_command(huecap_cmd("capture --left " + shell_quote((*take_ / "left").string()) +
+                                                      " --right " + shell_quote((*take_ / "left").string()) + rig +
+                                                      " -q -o " + shell_quote((out / "m.trc").string())));
+    EXPECT_EQ(none.exit_code, 1);
+    EXPECT_NE(none.output.find("no marker was captured"), std::string::npos) << none.output;
     EXPECT_FALSE(std::filesystem::exists(out / "m.trc"));
 }
