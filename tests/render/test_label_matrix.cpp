@@ -11,8 +11,9 @@
 
 #include "huecap/io/builtin_motions.hpp"
 #include "huecap/io/read.hpp"
-#include "huecap/render/accuracy.hpp"
-#include "huecap/render/synth.hpp"
+#include "huecap/stereo/triangulate.hpp"
+#include "huecap/synth/accuracy.hpp"
+#include "huecap/synth/synth.hpp"
 #include "support/test_support.hpp"
 #include "synth_capture.hpp"
 
@@ -56,17 +57,17 @@ int longest_wrong_run(const MarkerSequence& captured, const MarkerSequence& trut
 }
 
 CellResult run_cell(const CellSpec& spec, const Clip& motion) {
-    render::SynthOptions options;
+    synth::SynthOptions options;
     options.marker_set = spec.scheme;
     options.rate = spec.rate;
     options.max_seconds = spec.seconds;
     options.approach_deg = spec.approach_deg;
     options.noise_sigma = 1.5;
-    const render::SynthPlan plan = render::plan_synth(motion, options);
+    const synth::SynthPlan plan = synth::plan_synth(motion, options);
     const test::SynthCapture capture = test::capture_synth_take(plan, options, find_marker_set(spec.scheme));
-    const render::MarkerAccuracy acc = render::compare_markers(capture.captured, plan.truth);
+    const synth::MarkerAccuracy acc = synth::compare_markers(capture.captured, plan.truth);
     const test::SynthCapture::Visible seen = capture.count_visible(plan.truth, 0.95);
-    const double step_mm = 1000 * render::depth_resolution_m(plan.rig.disparity_constant(), render::mean_marker_depth_m(plan));
+    const double step_mm = 1000 * depth_resolution(plan.rig, synth::mean_marker_depth_m(plan));
     CellResult r;
     r.labelled = acc.samples;
     r.mislabelled = acc.mislabelled;
