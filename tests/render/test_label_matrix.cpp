@@ -66,7 +66,7 @@ CellResult run_cell(const CellSpec& spec, const Clip& motion) {
     const synth::SynthPlan plan = synth::plan_synth(motion, options);
     const test::SynthCapture capture = test::capture_synth_take(plan, options, find_marker_set(spec.scheme));
     const synth::MarkerAccuracy acc = synth::compare_markers(capture.captured, plan.truth);
-    const test::SynthCapture::Visible seen = capture.count_visible(plan.truth, 0.95);
+    const synth::VisibleCount seen = synth::count_visible(capture.captured, plan.truth, capture.seen, 0.95);
     const double step_mm = 1000 * depth_resolution(plan.rig, synth::mean_marker_depth_m(plan));
     CellResult r;
     r.labelled = acc.samples;
