@@ -27,7 +27,7 @@ if(HUECAP_BUILD_RENDER)
 endif()
 
 huecap_tests(install   huecap_core)
-foreach(t ${HUECAP_TESTS_install})
+foreach(t ${HUECAP_TESTS_install} test_batch_slurm)
   target_compile_definitions(${t} PRIVATE HUECAP_CMAKE="${CMAKE_COMMAND}" HUECAP_BUILD_TREE="${PROJECT_BINARY_DIR}")
 endforeach()
 

@@ -1,8 +1,10 @@
 // huecap batch on a real Slurm: the test starts a single-node cluster on this machine
 // (scripts/slurm/local_cluster.sh: munged, slurmctld, slurmd), submits a 3-task job array of
 // scripts/slurm/huecap_batch.sbatch over a small manifest of real recordings, waits for it and
-// checks the outputs are byte-identical to a local `--shard 0/1` run. Skips with a message where
-// Slurm cannot start (not root, not installed).
+// checks the outputs are byte-identical to a local `--shard 0/1` run. Both runs use huecap as
+// cluster nodes get it: installed into a prefix (`cmake --install`), finding its data in
+// <prefix>/share/huecap, with HUECAP_SKELETONS unset. Skips with a message where Slurm cannot
+// start (not root, not installed).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -19,6 +21,16 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string q(const fs::path& p) { return test::shell_quote(p.string()); }
+
+// huecap installed into a fresh prefix, as a cluster node has it.
+fs::path installed_huecap() {
+    const fs::path prefix = test::scratch_dir("batch_slurm_prefix");
+    const char* build = std::getenv("HUECAP_BUILD_DIR");
+    const auto r = test::run_command(q(HUECAP_CMAKE) + " --install " + q(build ? build : HUECAP_BUILD_TREE) +
+                                     " --prefix " + q(prefix));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return prefix / "bin" / "huecap";
+}
 
 std::map<std::string, std::string> outputs_under(const fs::path& dir) {
     std::map<std::string, std::string> files;
@@ -79,11 +91,13 @@ TEST(BatchSlurm, ThreeTaskArrayMatchesALocalRun) {
     const fs::path cluster_run = test::scratch_dir("batch_slurm_array"), local_run = test::scratch_dir("batch_slurm_local");
     write_file_atomically(cluster_run / "takes.csv", manifest);
     write_file_atomically(local_run / "takes.csv", manifest);
-    const auto local = test::run_command(q(test::huecap_exe()) + " batch " + q(local_run / "takes.csv") + " --shard 0/1");
+    const fs::path huecap = installed_huecap();
+    ASSERT_TRUE(fs::exists(huecap));
+    const auto local = test::run_command("env -u HUECAP_SKELETONS " + q(huecap) + " batch " + q(local_run / "takes.csv") + " --shard 0/1");
     ASSERT_EQ(local.exit_code, 0) << local.output;
 
     const auto start = std::chrono::steady_clock::now();
-    const std::string submit = slurm.env() + "HUECAP=" + q(test::huecap_exe()) + " sbatch --wait --array=0-2 --cpus-per-task=1" +
+    const std::string submit = slurm.env() + "HUECAP=" + q(huecap) + " env -u HUECAP_SKELETONS sbatch --wait --array=0-2 --cpus-per-task=1" +
                                " --chdir " + q(cluster_run) + " --output " + q(cluster_run / "task-%a.out") + " " +
                                q(test::scripts_dir() / "slurm/huecap_batch.sbatch") + " " + q(cluster_run / "takes.csv");
     const auto r = test::run_command(submit);
