@@ -232,7 +232,7 @@ void parse_motion_line(std::string_view line, std::size_t count, double* values,
         const char* b = p;
         if (*p == '+') ++p;
         double v;
-        const auto r = std::from_chars(p, end, v);
+        const auto r = parse_decimal(p, end, v);
         const char* stop = r.ptr;
         if (r.ec != std::errc() || (stop != end && !is_ws(*stop)) || !std::isfinite(v)) {
             const char* e = b;

@@ -1,5 +1,7 @@
 #include "text_scan.hpp"
 
+#include <type_traits>
+
 #include <cctype>
 #include <charconv>
 #include <cstring>
@@ -90,6 +92,38 @@ void split_tabs_or_spaces(std::string_view line, std::vector<std::string_view>& 
         split_whitespace(line, cells);
 }
 
+std::from_chars_result parse_decimal(const char* first, const char* last, double& value) {
+    static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                        1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    const auto digit = [](char c) { return c >= '0' && c <= '9'; };
+    const char* p = first;
+    const bool negative = p != last && *p == '-';
+    if (negative) ++p;
+    if (p == last || !digit(*p)) return std::from_chars(first, last, value);
+    unsigned long long mantissa = 0;
+    int significant = 0, exponent = 0;
+    const auto take = [&](char c) {
+        if (mantissa == 0 && c == '0') return true;  // leading zeros are not significant
+        if (++significant > 19) return false;
+        mantissa = mantissa * 10 + static_cast<unsigned>(c - '0');
+        return true;
+    };
+    for (; p != last && digit(*p); ++p)
+        if (!take(*p)) return std::from_chars(first, last, value);
+    if (p != last && *p == '.') {
+        if (p + 1 == last || !digit(p[1])) return std::from_chars(first, last, value);
+        for (++p; p != last && digit(*p); ++p) {
+            if (!take(*p)) return std::from_chars(first, last, value);
+            --exponent;
+        }
+    }
+    if ((p != last && (*p == 'e' || *p == 'E')) || mantissa > (1ull << 53) || exponent < -22)
+        return std::from_chars(first, last, value);
+    const double magnitude = static_cast<double>(mantissa) / kPow10[-exponent];
+    value = negative ? -magnitude : magnitude;
+    return {p, std::errc()};
+}
+
 namespace {
 // The whole cell as one number; a leading '+' is allowed (from_chars alone refuses it).
 template <class T>
@@ -98,7 +132,11 @@ bool parse_whole(std::string_view cell, T& value) {
     const char* e = b + cell.size();
     if (b != e && *b == '+') ++b;
     if (b == e) return false;
-    const auto r = std::from_chars(b, e, value);
+    std::from_chars_result r;
+    if constexpr (std::is_same_v<T, double>)
+        r = parse_decimal(b, e, value);
+    else
+        r = std::from_chars(b, e, value);
     return r.ec == std::errc() && r.ptr == e;
 }
 }  // namespace

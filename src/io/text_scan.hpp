@@ -2,6 +2,7 @@
 // Scanning text files without iostreams: a line cursor over a whole file held in memory,
 // field splitting for tab-, space- and comma-separated rows, and locale-free number parsing
 // with std::from_chars. Shared by the TRC, CSV and BVH readers.
+#include <charconv>
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -34,6 +35,12 @@ bool is_blank(std::string_view s);
 bool starts_with_nocase(std::string_view s, std::string_view prefix);
 bool equals_nocase(std::string_view a, std::string_view b);
 std::string upper(std::string_view s);  // ASCII letters only, as C3D names
+
+// std::from_chars for a double, same value and same end: the common case (an optional '-',
+// digits, an optional fraction, at most 19 significant digits, no exponent) by one exact IEEE
+// division (both operands exact, so the quotient is the correctly rounded value; Clinger's fast
+// path), everything else by std::from_chars. Motion files are mostly such numbers.
+std::from_chars_result parse_decimal(const char* first, const char* last, double& value);
 
 // Splits on `separator`, keeping empty cells, each cell trimmed of spaces and tabs.
 void split_on(std::string_view line, char separator, std::vector<std::string_view>& cells);
