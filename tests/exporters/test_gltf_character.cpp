@@ -480,7 +480,9 @@ std::optional<fs::path> blender_character(std::string& why) {
             reason = "blender is not installed (scripts/setup.sh installs it): Blender-made character skipped";
             return std::nullopt;
         }
-        const fs::path dir = test::scratch_dir("gltf_character_blender");
+        // One folder per test process: CTest may run two of these tests side by side.
+        const fs::path dir = test::scratch_dir(std::string("gltf_character_blender_") +
+                                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
         const auto r = test::run_command("blender -b --factory-startup --python " +
                                          test::shell_quote((test::scripts_dir() / "blender_make_rigs.py").string()) +
                                          " -- make " + test::shell_quote(dir.string()) + " --what character");
