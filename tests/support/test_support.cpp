@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <sys/wait.h>
 
+#include <gtest/gtest.h>
+
 namespace huecap::test {
 
 namespace fs = std::filesystem;
@@ -22,8 +24,17 @@ fs::path huecap_exe() { return HUECAP_EXE; }
 
 fs::path scratch_dir(const std::string& name) {
     const char* build = std::getenv("HUECAP_BUILD_DIR");
+    // Named after the running test too: CTest runs tests side by side, each in its own process,
+    // and two tests asking for the same name must not wipe each other's files.
+    std::string folder = name;
+    if (const auto* test = ::testing::UnitTest::GetInstance()->current_test_info()) {
+        std::string id = std::string(test->test_suite_name()) + "." + test->name();
+        for (char& c : id)
+            if (c == '/') c = '_';
+        folder += "@" + id;
+    }
     fs::path dir = fs::path(build && *build ? build : fs::temp_directory_path().string()) /
-                   "Testing" / "scratch" / name;
+                   "Testing" / "scratch" / folder;
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;
