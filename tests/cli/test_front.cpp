@@ -18,22 +18,18 @@ namespace {
 
 namespace fs = std::filesystem;
 using huecap::test::CommandResult;
+using huecap::test::huecap_command_line;
 using huecap::test::huecap_exe;
 using huecap::test::run_command;
 using huecap::test::shell_quote;
 
-std::string huecap_line(const std::vector<std::string>& args) {
-    std::string line = shell_quote(huecap_exe().string());
-    for (const std::string& a : args) line += " " + shell_quote(a);
-    return line;
-}
 
-CommandResult run_huecap(const std::vector<std::string>& args) { return run_command(huecap_line(args)); }
+CommandResult run_huecap(const std::vector<std::string>& args) { return run_command(huecap_command_line(args)); }
 
 // The shared libraries the dynamic loader initialised while the command ran (every process of
 // it: the front and the program it hands over to), one file name each.
 std::set<std::string> loaded_libraries(const std::vector<std::string>& args, int* exit_code = nullptr) {
-    const CommandResult r = run_command("{ LD_DEBUG=libs " + huecap_line(args) + " 2>&1 >/dev/null; }");
+    const CommandResult r = run_command("{ LD_DEBUG=libs " + huecap_command_line(args) + " 2>&1 >/dev/null; }");
     if (exit_code) *exit_code = r.exit_code;
     std::set<std::string> libs;
     std::istringstream lines(r.output);

@@ -16,21 +16,17 @@ namespace {
 
 namespace fs = std::filesystem;
 using huecap::test::CommandResult;
-using huecap::test::huecap_exe;
 using huecap::test::run_command;
-using huecap::test::shell_quote;
 
 CommandResult huecap(const std::vector<std::string>& args) {
-    std::string line = shell_quote(huecap_exe().string());
-    for (const std::string& a : args) line += " " + shell_quote(a);
-    return run_command(line);
+    return run_command(huecap::test::huecap_command_line(args));
 }
 
 // stdout only, for JSON (notes go to stderr).
 nlohmann::json info_json(const std::vector<std::string>& args) {
-    std::string line = shell_quote(huecap_exe().string()) + " info";
-    for (const std::string& a : args) line += " " + shell_quote(a);
-    const CommandResult r = run_command(line + " --json 2>/dev/null");
+    std::vector<std::string> command{"info"};
+    command.insert(command.end(), args.begin(), args.end());
+    const CommandResult r = run_command(huecap::test::huecap_command_line(command) + " --json 2>/dev/null");
     EXPECT_EQ(r.exit_code, 0) << r.output;
     return nlohmann::json::parse(r.output);
 }

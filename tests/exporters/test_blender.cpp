@@ -22,11 +22,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-#define HUECAP_REQUIRE_BLENDER()                                                            \
-    if (!test::have_blender())                                                              \
-    GTEST_SKIP() << "blender is not installed (Debian package 'blender', see scripts/setup.sh): " \
-                    "Blender import checks skipped"
-
 void report_match(const std::string& what, const test::BlenderMatch& m) {
     std::printf("[ blender  ] %s: %d joint positions, max error %.4f mm\n", what.c_str(), m.compared,
                 1000 * m.max_error_m);
@@ -48,7 +43,7 @@ Clip cmu_or_mixed(std::string& name) {
 // The CMU walk (31 joints, 994 frames at 120 Hz, mixed ZYX / ZXY orders) as BVH in metres and
 // as GLB with its body.
 TEST(Blender, ImportsTheCmuWalkAsBvhAndGlb) {
-    HUECAP_REQUIRE_BLENDER();
+    HUECAP_REQUIRE_BLENDER("Blender import checks");
     std::string name;
     const Clip clip = cmu_or_mixed(name);
     const fs::path dir = test::scratch_dir("blender_cmu");
@@ -71,7 +66,7 @@ TEST(Blender, ImportsTheCmuWalkAsBvhAndGlb) {
 // channels, a zero-length joint, sign-flipping quaternions): BVH in centimetres (Blender's
 // importer keeps the file's numbers, so one Blender unit is 1 cm) and .gltf without a body.
 TEST(Blender, ImportsMixedOrdersCentimetreBvhAndGltfWithoutBody) {
-    HUECAP_REQUIRE_BLENDER();
+    HUECAP_REQUIRE_BLENDER("Blender import checks");
     const Clip clip = test::make_mixed_clip(48, 30.0);
     const fs::path dir = test::scratch_dir("blender_mixed");
     const std::vector<int> frames{0, 1, 13, 30, 47};

@@ -20,11 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-#define HUECAP_REQUIRE_BLENDER()                                                            \
-    if (!test::have_blender())                                                              \
-    GTEST_SKIP() << "blender is not installed (Debian package 'blender', see scripts/setup.sh): " \
-                    "Blender FBX import checks skipped"
-
 // Blender imports `file` (an FBX of `clip`); checks rate, frame count and every joint.
 void expect_blender_matches(const fs::path& file, const Clip& clip) {
     const int n = clip.frame_count();
@@ -44,7 +39,7 @@ void expect_blender_matches(const fs::path& file, const Clip& clip) {
 }
 
 TEST(BlenderFbx, ImportsTheCmuWalkAt120Fps) {
-    HUECAP_REQUIRE_BLENDER();
+    HUECAP_REQUIRE_BLENDER("Blender FBX import checks");
     HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
     BvhReadOptions o;
     o.scale = *metres_per_unit("cmu");
@@ -56,7 +51,7 @@ TEST(BlenderFbx, ImportsTheCmuWalkAt120Fps) {
 }
 
 TEST(BlenderFbx, ImportsABandaiNamcoWalkAt30Fps) {
-    HUECAP_REQUIRE_BLENDER();
+    HUECAP_REQUIRE_BLENDER("Blender FBX import checks");
     HUECAP_REQUIRE_DATA(bvh, "bvh/bandai_dataset-2_walk-turn-left_normal_001.bvh");
     BvhReadOptions o;
     o.scale = 0.01;  // the Bandai-Namco files are in centimetres
@@ -69,7 +64,7 @@ TEST(BlenderFbx, ImportsABandaiNamcoWalkAt30Fps) {
 // A paper15 take through the whole solve command: markers -> `huecap solve -o take.fbx -o take.bvh`;
 // Blender's view of the FBX must match the forward kinematics of the solved take (its BVH).
 TEST(BlenderFbx, ImportsASolvedPaper15Take) {
-    HUECAP_REQUIRE_BLENDER();
+    HUECAP_REQUIRE_BLENDER("Blender FBX import checks");
     const fs::path dir = test::scratch_dir("blender_fbx_paper15");
     const Clip truth = test::synthetic_clip(find_skeleton_template("paper15"), 90, 30.0, 7);
     write_trc(test::joints_as_markers(truth), dir / "markers.trc");

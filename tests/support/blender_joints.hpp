@@ -18,6 +18,13 @@ namespace huecap::test {
 
 inline bool have_blender() { return run_command("command -v blender").exit_code == 0; }
 
+// Skips the current test with a visible message when Blender is not installed; `what` names
+// the checks skipped.
+#define HUECAP_REQUIRE_BLENDER(what)                                                              \
+    if (!huecap::test::have_blender())                                                            \
+    GTEST_SKIP() << "blender is not installed (Debian package 'blender', see scripts/setup.sh): " \
+                 << what << " skipped"
+
 // Runs scripts/blender_joints.py on `file` at `frames` and returns its JSON report (null, with a
 // test failure, when Blender fails).
 inline nlohmann::json blender_heads(const std::filesystem::path& file, const std::vector<int>& frames) {

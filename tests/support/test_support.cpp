@@ -22,6 +22,12 @@ fs::path scripts_dir() { return HUECAP_SCRIPTS_DIR; }
 
 fs::path huecap_exe() { return HUECAP_EXE; }
 
+std::string huecap_command_line(const std::vector<std::string>& args) {
+    std::string line = shell_quote(huecap_exe().string());
+    for (const std::string& a : args) line += " " + shell_quote(a);
+    return line;
+}
+
 fs::path scratch_dir(const std::string& name) {
     const char* build = std::getenv("HUECAP_BUILD_DIR");
     // Named after the running test too: CTest runs tests side by side, each in its own process,

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace huecap::test {
 
@@ -24,6 +25,8 @@ struct CommandResult {
 CommandResult run_command(const std::string& command_line);
 // Quotes one argument for the shell.
 std::string shell_quote(const std::string& arg);
+// The shell command line running the built huecap with `args`, each quoted.
+std::string huecap_command_line(const std::vector<std::string>& args);
 
 }  // namespace huecap::test
 
