@@ -3,16 +3,18 @@
 // knows and the solver weighs its targets by, without either knowing the other.
 //
 // A point X in the rig frame (origin between the cameras, z along the optical axes) at depth z
-// comes from a disparity D = f b / z px: a disparity error dD moves it along its own ray by
-// |X| dD / D, and an error in the mean image position moves it across by z / f per pixel. With
-// independent pixel noise sigma in each view, the disparity has sigma sqrt(2) and the mean image
-// position sigma / sqrt(2):
-//     along the ray:  |X| z sqrt(2) sigma / (f b)      (the eq. 11 depth step times sqrt(2) sigma)
+// comes from a disparity D = f b / z px: a disparity error dD moves its depth by the eq. 11 step
+// (depth_step_m) and the point along its own ray by |X| / z times that, and an error in the mean
+// image position moves it across by z / f per pixel. With independent pixel noise sigma in each
+// view, the disparity has sigma sqrt(2) and the mean image position sigma / sqrt(2):
+//     along the ray:  |X| / z * depth_step_m(f b, z, sqrt(2) sigma)   (about |X| z sqrt(2) sigma / (f b))
 //     across it:      z sigma / (sqrt(2) f)
 // For the paper's rig at 6 m the first is about 50 times the second (60 mm against 1.2 mm at
 // 0.3 px); an isotropic part for what the disparity does not explain is added to both.
 #include <Eigen/Core>
 #include <cmath>
+
+#include "huecap/depth_step.hpp"
 
 namespace huecap {
 
@@ -34,7 +36,7 @@ struct StereoUncertainty {
         Eigen::Vector3d x = rig_to_world.transpose() * (world - rig_origin);
         const double z = std::max(x.z(), 0.01);
         const Eigen::Vector3d ray = x.normalized();
-        const double along = x.norm() * z * std::sqrt(2.0) * pixel_sigma / (focal_px * baseline_m);
+        const double along = x.norm() / z * depth_step_m(focal_px * baseline_m, z, std::sqrt(2.0) * pixel_sigma);
         const double across = z * pixel_sigma / (std::sqrt(2.0) * focal_px);
         const Eigen::Matrix3d rig = across * across * (Eigen::Matrix3d::Identity() - ray * ray.transpose()) +
                                     along * along * ray * ray.transpose();

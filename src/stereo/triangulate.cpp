@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "huecap/depth_step.hpp"
 #include "huecap/error.hpp"
 
 namespace huecap {
@@ -50,8 +51,7 @@ int pixel_disparity(const StereoRig& rig, double depth_m) {
 }
 
 double depth_resolution(const StereoRig& rig, double depth_m) {
-    // z(D) - z(D+1) = K/D - K/(D+1) = z^2 / (K + z) for a one-pixel step.
-    return depth_m * depth_m / (rig.disparity_constant() + depth_m);
+    return depth_step_m(rig.disparity_constant(), depth_m);
 }
 
 std::vector<DepthTableRow> depth_table(const StereoRig& rig, int first_px, int last_px) {
