@@ -58,7 +58,7 @@ include(cmake/HuecapPrograms.cmake)
 # assimp and ffmpeg are linked only by the programs whose subcommands use them, never by the
 # front (bin/huecap).
 huecap_library(huecap_core      src/core    Eigen3::Eigen Threads::Threads)
-huecap_library(huecap_io        src/io      huecap_core)
+huecap_library(huecap_io        src/io      huecap_core nlohmann_json::nlohmann_json)
 huecap_library(huecap_colour    src/colour  huecap_core)
 huecap_library(huecap_detect    src/detect  huecap_colour nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 huecap_library(huecap_stereo    src/stereo  huecap_io nlohmann_json::nlohmann_json ${OpenCV_LIBS})
@@ -68,7 +68,7 @@ huecap_library(huecap_track     src/track   huecap_stereo huecap_detect)
 huecap_library(huecap_capture   src/capture huecap_track huecap_solve)
 # TinyGLTF before assimp: assimp pulls in libdraco, which carries another copy of tinygltf.
 huecap_library(huecap_exporters exporters   huecap_io TinyGLTF::TinyGLTF nlohmann_json::nlohmann_json ZLIB::ZLIB)
-# src/import: name maps and retargeting need no assimp (huecap_import_core); the readers that
+# src/import: joint pairing and retargeting need no assimp (huecap_import_core); the readers that
 # do are huecap_import. The front links their stand-ins instead (huecap_import_handoff), which
 # hand a command naming an FBX, Collada, glTF... file over to huecap-import.
 set(HUECAP_ASSIMP_READERS src/import/assimp_scene.cpp src/import/animation.cpp src/import/character.cpp

@@ -3,7 +3,7 @@
 #include "huecap/error.hpp"
 #include "huecap/import/assimp_scene.hpp"
 #include "huecap/import/character.hpp"
-#include "huecap/import/name_map.hpp"
+#include "huecap/import/joint_pairing.hpp"
 #include "huecap/io/read.hpp"
 
 namespace huecap {

@@ -1,14 +1,15 @@
 #include "huecap/solve/skeleton_template.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <map>
+#include <set>
 
 #include "huecap/atomic_file.hpp"
 #include "huecap/io/bvh.hpp"
+#include "huecap/io/name_map.hpp"
 #include "huecap/io/read.hpp"
 #include "huecap/io/units.hpp"
-#include "huecap/solve/marker_set.hpp"
+#include "huecap/data_folder.hpp"
 #include "json_fields.hpp"
 
 namespace huecap {
@@ -24,65 +25,42 @@ const char* role_name(Role role) {
     return names[static_cast<int>(role)];
 }
 
-// Lower case, letters and digits only: "Left_Up-Leg" -> "leftupleg".
-static std::string normalised(const std::string& name) {
-    std::string out;
-    for (char c : strip_subject_prefix(name))
-        if (std::isalnum(static_cast<unsigned char>(c)))
-            out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
-    return out;
+// The Role a canonical joint name plays, -1 for spine and clavicles (no role).
+static int role_of(const std::string& canonical) {
+    for (int r = 0; r < kRoleCount; ++r)
+        if (canonical == role_name(static_cast<Role>(r))) return r;
+    return -1;
 }
 
-// Spellings of each limb role for the left side, most specific first ("LeftArm" before
-// "LeftShoulder", which is the clavicle in CMU and Mixamo rigs).
-static const std::map<Role, std::vector<std::string>>& left_spellings() {
-    static const std::map<Role, std::vector<std::string>> m = {
-        {Role::LeftShoulder, {"leftarm", "leftupperarm", "lupperarm", "lshoulder", "leftshoulder", "lhumerus", "humerusl"}},
-        {Role::LeftElbow, {"leftforearm", "lforearm", "leftelbow", "lelbow", "llowerarm", "leftlowerarm", "lradius", "radiusl"}},
-        {Role::LeftWrist, {"lefthand", "lhand", "leftwrist", "lwrist", "handl"}},
-        {Role::LeftHip, {"leftupleg", "leftthigh", "lthigh", "lefthip", "lhip", "lfemur", "femurl", "leftupperleg"}},
-        {Role::LeftKnee, {"leftleg", "leftknee", "lknee", "lshin", "leftshin", "lcalf", "ltibia", "tibial", "leftlowerleg"}},
-        {Role::LeftAnkle, {"leftfoot", "leftankle", "lankle", "lfoot", "ltalus", "talusl"}},
-        {Role::LeftToe, {"lefttoebase", "lefttoe", "ltoe", "ltoes", "toesl", "lefttoes"}},
-    };
-    return m;
-}
-
-static std::string to_right(const std::string& s) {
-    if (s.rfind("left", 0) == 0) return "right" + s.substr(4);
-    if (s.rfind("l", 0) == 0) return "r" + s.substr(1);
-    if (!s.empty() && s.back() == 'l') return s.substr(0, s.size() - 1) + "r";
-    return s;
-}
-
-static Role right_of(Role left) {
-    return static_cast<Role>(static_cast<int>(left) +
-                             (left >= Role::LeftHip ? 4 : 3));  // enum layout: l_* then r_*
-}
-
+// Roles not set explicitly, from the joint name maps (skeletons/maps): the maps in order of fit
+// to the rig, each role from the first map that names one of the rig's joints for it (a joint
+// plays one role). Rigs that mix schemes (L_Thigh with l_knee) resolve through several maps.
 static void guess_roles(SkeletonTemplate& t) {
-    std::map<std::string, int> by_name;
-    for (int i = 0; i < t.skeleton.joint_count(); ++i) by_name.emplace(normalised(t.skeleton.joints[i].name), i);
-    auto first_of = [&](const std::vector<std::string>& spellings) {
-        for (const auto& s : spellings)
-            if (const auto it = by_name.find(s); it != by_name.end()) return it->second;
-        return -1;
-    };
-    auto set = [&](Role r, int joint) {
-        if (t.roles[static_cast<int>(r)] < 0) t.roles[static_cast<int>(r)] = joint;
-    };
-    set(Role::Pelvis, first_of({"pelvis", "hips", "hip", "root"}));
-    set(Role::Pelvis, 0);
-    set(Role::Neck, first_of({"neck", "neck1", "lowerneck"}));
-    set(Role::Head, first_of({"head"}));
-    set(Role::Chest, first_of({"chest", "thorax", "upperchest", "torso"}));
-    if (t.role(Role::Chest) < 0 && t.role(Role::Neck) > 0)
-        set(Role::Chest, t.skeleton.joints[t.role(Role::Neck)].parent);
-    for (const auto& [role, spellings] : left_spellings()) {
-        set(role, first_of(spellings));
-        std::vector<std::string> right;
-        for (const auto& s : spellings) right.push_back(to_right(s));
-        set(right_of(role), first_of(right));
+    const std::vector<bool> explicit_role = [&] {
+        std::vector<bool> e(kRoleCount);
+        for (int r = 0; r < kRoleCount; ++r) e[r] = t.roles[r] >= 0;
+        return e;
+    }();
+    std::set<int> taken(t.roles.begin(), t.roles.end());
+    for (const NameMap* map : name_maps_by_fit(t.skeleton, shipped_name_maps())) {
+        for (const auto& [canonical, joint] : match_joints(t.skeleton, *map)) {
+            const int r = role_of(canonical);
+            if (r < 0 || t.roles[r] >= 0 || taken.count(joint)) continue;
+            t.roles[r] = joint;
+            taken.insert(joint);
+        }
+    }
+    auto parent = [&](int joint) { return t.skeleton.joints[joint].parent; };
+    if (t.roles[static_cast<int>(Role::Pelvis)] < 0) t.roles[static_cast<int>(Role::Pelvis)] = 0;
+    // The chest is the spine joint the neck hangs from: where a rig has more spine joints than
+    // its scheme names (Spine1 named, the neck below Spine3), or none named, that joint.
+    const int neck = t.role(Role::Neck);
+    int& chest = t.roles[static_cast<int>(Role::Chest)];
+    if (neck > 0 && !explicit_role[static_cast<int>(Role::Chest)]) {
+        bool below_chest = false;
+        for (int j = parent(neck); chest >= 0 && j != kNoParent && !below_chest; j = parent(j))
+            below_chest = parent(j) == chest;
+        if (chest < 0 || below_chest) chest = parent(neck);
     }
 }
 
@@ -177,9 +155,7 @@ SkeletonTemplate parse_skeleton_template(const std::string& text, const std::str
     if (const auto roles = doc.find("roles"); roles != doc.end()) {
         if (!roles->is_object()) fail(source, "roles", "expected {\"l_knee\": \"LeftLeg\", ...}");
         for (auto it = roles->begin(); it != roles->end(); ++it) {
-            int r = -1;
-            for (int k = 0; k < kRoleCount; ++k)
-                if (it.key() == role_name(static_cast<Role>(k))) r = k;
+            const int r = role_of(it.key());
             if (r < 0) fail(source, "roles." + it.key(), "unknown role (pelvis, chest, neck, head, l_knee, ...)");
             const int joint = it.value().is_string() ? t.skeleton.find(it.value().get<std::string>()) : -1;
             if (joint < 0) fail(source, "roles." + it.key(), "names no joint of this skeleton: " + it.value().dump());

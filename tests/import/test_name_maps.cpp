@@ -6,7 +6,7 @@
 #include <set>
 
 #include "huecap/error.hpp"
-#include "huecap/import/name_map.hpp"
+#include "huecap/import/joint_pairing.hpp"
 #include "support/test_support.hpp"
 
 namespace {

@@ -6,7 +6,7 @@
 
 #include "blender_rigs.hpp"
 #include "huecap/import/character.hpp"
-#include "huecap/import/name_map.hpp"
+#include "huecap/import/joint_pairing.hpp"
 #include "huecap/import/retarget.hpp"
 #include "huecap/io/read.hpp"
 #include "huecap/io/units.hpp"

@@ -2,7 +2,7 @@
 // Retargeting: a motion on one skeleton (the solver's output, a BVH, an FBX take) played by a rig
 // with other joint names, proportions and rest pose (T-pose versus A-pose).
 //
-// - Joints are paired by name maps (name_map.hpp); unpaired target joints stay at rest relative
+// - Joints are paired by name maps (joint_pairing.hpp); unpaired target joints stay at rest relative
 //   to their parent.
 // - Rotations are transferred in world space relative to each rig's rest pose, after aligning the
 //   rests bone by bone: for a paired target joint, the rotation A that turns its rest bone
@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "huecap/clip.hpp"
-#include "huecap/import/name_map.hpp"
+#include "huecap/import/joint_pairing.hpp"
 
 namespace huecap {
 

@@ -45,14 +45,17 @@ struct SkeletonTemplate {
 // Parses a skeleton template document; throws ParseError naming `source` and the place.
 SkeletonTemplate parse_skeleton_template(const std::string& json_text, const std::string& source);
 // A .skeleton.json / .json file, or a .bvh file (read with read_motion; no hinges, roles guessed
-// from common joint names).
+// as template_from_skeleton does).
 SkeletonTemplate load_skeleton_template(const std::filesystem::path& file);
 // A shipped template by name ("paper15", "body", "gait2392") or a path.
 SkeletonTemplate find_skeleton_template(const std::string& name_or_path);
 std::vector<std::string> shipped_skeleton_templates();
 
-// A template around a plain skeleton (from a BVH): roles guessed from joint names (CMU, Mixamo,
-// paper15 and common spellings), no hinges.
+// A template around a plain skeleton (from a BVH): no hinges, roles guessed from the joint name
+// maps (skeletons/maps, huecap/io/name_map.hpp): the maps in order of fit to the rig, each role
+// from the first map that names one of its joints; the pelvis is joint 0 when no map names one,
+// the chest the joint the neck hangs from when none is named or the neck hangs lower. Throws
+// Error when the maps folder is missing.
 SkeletonTemplate template_from_skeleton(const Skeleton& skeleton, const std::string& name);
 
 }  // namespace huecap

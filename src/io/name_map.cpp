@@ -1,14 +1,14 @@
-#include "huecap/import/name_map.hpp"
-#include "huecap/data_folder.hpp"
+#include "huecap/io/name_map.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cctype>
-#include <cstdlib>
+#include <mutex>
 #include <set>
 
 #include "huecap/atomic_file.hpp"
+#include "huecap/data_folder.hpp"
 #include "huecap/error.hpp"
 
 namespace huecap {
@@ -16,15 +16,6 @@ namespace huecap {
 namespace fs = std::filesystem;
 
 namespace {
-
-// "mixamorig:LeftArm" -> "leftarm"; "Armature|Hips" -> "hips".
-std::string short_name(const std::string& name) {
-    const std::size_t cut = name.find_last_of(":|");
-    std::string s = cut == std::string::npos ? name : name.substr(cut + 1);
-    std::transform(s.begin(), s.end(), s.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return s;
-}
 
 // "mixamorig1:Hips" -> "mixamorig" (namespace without trailing digits), "" without one.
 std::string name_prefix(const std::string& name) {
@@ -66,6 +57,17 @@ const std::vector<std::string>& canonical_joint_names() {
     return names;
 }
 
+std::string joint_name_key(std::string_view name) {
+    const std::size_t cut = name.find_last_of(":|");
+    if (cut != std::string_view::npos) name.remove_prefix(cut + 1);
+    std::string out;
+    out.reserve(name.size());
+    for (char c : name)
+        if (std::isalnum(static_cast<unsigned char>(c)))
+            out.push_back(static_cast<char>(std::tolower(static_cast<unsigned char>(c))));
+    return out;
+}
+
 NameMap parse_name_map(const std::string& text, const std::string& origin) {
     const nlohmann::json j = parse_json(text, origin);
     if (!j.is_object() || !j.contains("joints") || !j["joints"].is_object())
@@ -86,9 +88,7 @@ NameMap parse_name_map(const std::string& text, const std::string& origin) {
 
 NameMap read_name_map(const fs::path& path) { return parse_name_map(read_file(path), path.string()); }
 
-fs::path name_maps_dir() {
-    return skeletons_dir() / "maps";
-}
+fs::path name_maps_dir() { return skeletons_dir() / "maps"; }
 
 std::vector<NameMap> builtin_name_maps() {
     const fs::path dir = name_maps_dir();
@@ -103,17 +103,27 @@ std::vector<NameMap> builtin_name_maps() {
     return maps;
 }
 
+const std::vector<NameMap>& shipped_name_maps() {
+    static std::mutex mutex;
+    static std::map<fs::path, std::vector<NameMap>> by_dir;  // never erased: references stay valid
+    const std::lock_guard<std::mutex> lock(mutex);
+    const fs::path dir = name_maps_dir();
+    auto it = by_dir.find(dir);
+    if (it == by_dir.end()) it = by_dir.emplace(dir, builtin_name_maps()).first;
+    return it->second;
+}
+
 std::map<std::string, int> match_joints(const Skeleton& skeleton, const NameMap& map) {
-    std::map<std::string, int> by_short;
-    for (int j = 0; j < skeleton.joint_count(); ++j) by_short.emplace(short_name(skeleton.joints[j].name), j);
+    std::map<std::string, int> by_key;
+    for (int j = 0; j < skeleton.joint_count(); ++j) by_key.emplace(joint_name_key(skeleton.joints[j].name), j);
     std::map<std::string, int> out;
     std::set<int> taken;
     for (const auto& canonical : canonical_joint_names()) {
         auto it = map.joints.find(canonical);
         if (it == map.joints.end()) continue;
         for (const auto& alternative : it->second) {
-            auto found = by_short.find(short_name(alternative));
-            if (found != by_short.end() && taken.insert(found->second).second) {
+            auto found = by_key.find(joint_name_key(alternative));
+            if (found != by_key.end() && taken.insert(found->second).second) {
                 out[canonical] = found->second;
                 break;
             }
@@ -125,7 +135,7 @@ std::map<std::string, int> match_joints(const Skeleton& skeleton, const NameMap&
 int name_map_score(const Skeleton& skeleton, const NameMap& map) {
     int score = static_cast<int>(match_joints(skeleton, map).size());
     for (const auto& prefix : map.prefixes) {
-        const std::string p = short_name(prefix);
+        const std::string p = name_prefix(prefix + ":");  // compared as the namespace it is
         const bool uses = std::any_of(skeleton.joints.begin(), skeleton.joints.end(),
                                       [&](const Joint& j) { return name_prefix(j.name) == p; });
         if (uses) score += 100;
@@ -133,83 +143,26 @@ int name_map_score(const Skeleton& skeleton, const NameMap& map) {
     return score;
 }
 
-const NameMap& detect_name_map(const Skeleton& skeleton, const std::vector<NameMap>& maps) {
-    const NameMap* best = nullptr;
-    int best_score = 0;
+std::vector<const NameMap*> name_maps_by_fit(const Skeleton& skeleton, const std::vector<NameMap>& maps) {
+    std::vector<std::pair<int, const NameMap*>> scored;
     for (const auto& m : maps)
-        if (const int s = name_map_score(skeleton, m); s > best_score) best = &m, best_score = s;
-    if (!best || match_joints(skeleton, *best).size() < 4) {
+        if (const int s = name_map_score(skeleton, m); s > 0) scored.emplace_back(s, &m);
+    std::stable_sort(scored.begin(), scored.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    std::vector<const NameMap*> out;
+    for (const auto& [score, m] : scored) out.push_back(m);
+    return out;
+}
+
+const NameMap& detect_name_map(const Skeleton& skeleton, const std::vector<NameMap>& maps) {
+    const auto fits = name_maps_by_fit(skeleton, maps);
+    if (fits.empty() || match_joints(skeleton, *fits.front()).size() < 4) {
         std::string names;
         for (int j = 0; j < std::min(skeleton.joint_count(), 8); ++j) names += (j ? ", " : "") + skeleton.joints[j].name;
         throw Error("no joint name map fits this skeleton (joints " + names +
                     (skeleton.joint_count() > 8 ? ", ..." : "") +
                     "): give one with --map (see skeletons/maps/README.md)");
     }
-    return *best;
-}
-
-int JointPairing::mapped_count() const {
-    return static_cast<int>(std::count_if(source_of_target.begin(), source_of_target.end(), [](int s) { return s >= 0; }));
-}
-
-JointPairing pair_joints(const Skeleton& source, const Skeleton& target, const std::vector<NameMap>& maps) {
-    const NameMap& sm = detect_name_map(source, maps);
-    const NameMap& tm = detect_name_map(target, maps);
-    const auto s = match_joints(source, sm);
-    const auto t = match_joints(target, tm);
-    JointPairing out;
-    out.source_scheme = sm.name;
-    out.target_scheme = tm.name;
-    out.source_of_target.assign(target.joint_count(), -1);
-    for (const auto& [canonical, tj] : t)
-        if (auto it = s.find(canonical); it != s.end()) {
-            out.source_of_target[tj] = it->second;
-            out.canonical[canonical] = {it->second, tj};
-        }
-    return out;
-}
-
-JointPairing pair_joints(const Skeleton& source, const Skeleton& target,
-                         const std::map<std::string, std::string>& pairs) {
-    JointPairing out;
-    out.source_scheme = out.target_scheme = "explicit";
-    out.source_of_target.assign(target.joint_count(), -1);
-    for (const auto& [s, t] : pairs) {
-        const int si = source.find(s), ti = target.find(t);
-        if (si < 0) throw Error("joint map: the source skeleton has no joint '" + s + "'");
-        if (ti < 0) throw Error("joint map: the target rig has no joint '" + t + "'");
-        out.source_of_target[ti] = si;
-    }
-    // Canonical roles still help (leg length, feet): take them from the best-fitting maps.
-    try {
-        const auto maps = builtin_name_maps();
-        const auto sc = match_joints(source, detect_name_map(source, maps));
-        const auto tc = match_joints(target, detect_name_map(target, maps));
-        for (const auto& [canonical, tj] : tc)
-            if (auto it = sc.find(canonical); it != sc.end() && out.source_of_target[tj] == it->second)
-                out.canonical[canonical] = {it->second, tj};
-    } catch (const Error&) {
-        // No scheme fits: retargeting falls back to the rest heights for scale.
-    }
-    return out;
-}
-
-JointPairing pair_joints_with_map_file(const Skeleton& source, const Skeleton& target, const fs::path& map_file) {
-    const std::string text = read_file(map_file);
-    const nlohmann::json j = parse_json(text, map_file.string());
-    if (j.is_object() && j.contains("pairs")) {
-        if (!j["pairs"].is_object())
-            throw ParseError(map_file.string(), "", "\"pairs\" must be an object {source joint: target joint}");
-        std::map<std::string, std::string> pairs;
-        for (const auto& [s, t] : j["pairs"].items()) {
-            if (!t.is_string()) throw ParseError(map_file.string(), "", "pairs." + s + ": expected a joint name");
-            pairs[s] = t.get<std::string>();
-        }
-        return pair_joints(source, target, pairs);
-    }
-    std::vector<NameMap> maps{parse_name_map(text, map_file.string())};
-    for (auto& m : builtin_name_maps()) maps.push_back(std::move(m));
-    return pair_joints(source, target, maps);
+    return *fits.front();
 }
 
 }  // namespace huecap
