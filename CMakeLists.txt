@@ -39,9 +39,14 @@ find_package(CLI11 REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(assimp REQUIRED)
 find_package(ZLIB REQUIRED)  # compressed arrays in FBX files
+find_package(PkgConfig REQUIRED)
+# Video is decoded in-process (src/stereo/ffmpeg_decoder.cpp).
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
+# The OpenCV modules the capture chain uses. Each module more costs a capture's start-up the
+# libraries it loads (videoio alone pulls in about a hundred: GStreamer, ffmpeg, ...).
+set(HUECAP_OPENCV_VISION opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs)
 if(HUECAP_BUILD_RENDER)
   find_package(glm REQUIRED)
-  find_package(PkgConfig REQUIRED)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
   # OSMesa exports the GL API itself.
   add_compile_definitions(GL_GLEXT_PROTOTYPES HUECAP_HAVE_RENDER=1)
@@ -60,8 +65,9 @@ include(cmake/HuecapPrograms.cmake)
 huecap_library(huecap_core      src/core    Eigen3::Eigen Threads::Threads)
 huecap_library(huecap_io        src/io      huecap_core)
 huecap_library(huecap_colour    src/colour  huecap_core)
-huecap_library(huecap_detect    src/detect  huecap_colour nlohmann_json::nlohmann_json ${OpenCV_LIBS})
-huecap_library(huecap_stereo    src/stereo  huecap_io nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+huecap_library(huecap_detect    src/detect  huecap_colour nlohmann_json::nlohmann_json ${HUECAP_OPENCV_VISION})
+huecap_library(huecap_stereo    src/stereo  huecap_io nlohmann_json::nlohmann_json ${HUECAP_OPENCV_VISION}
+  PkgConfig::FFMPEG)
 huecap_library(huecap_solve     src/solve   huecap_io nlohmann_json::nlohmann_json)
 huecap_library(huecap_track     src/track   huecap_stereo huecap_detect)
 # The capture chain (frame sources -> detect -> link -> track) and marker sets as tracker models.

@@ -34,6 +34,6 @@ set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)  # Depends: from the shared libraries the programs load,
-set(CPACK_DEBIAN_PACKAGE_DEPENDS ffmpeg)  # and the ffmpeg program that decodes video
+set(CPACK_DEBIAN_PACKAGE_DEPENDS ffmpeg)  # and the ffmpeg program that encodes rendered video
 set(CPACK_DEB_COMPONENT_INSTALL OFF)    # one package: programs, data, headers, CMake package
 include(CPack)

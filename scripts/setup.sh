@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libopencv-dev libassimp-dev libtinygltf-dev libosmesa6-dev libglm-dev
   libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev
   ffmpeg blender
+  libavformat-dev libavcodec-dev libswscale-dev libavutil-dev  # capture decodes video in-process
   zlib1g-dev  # compressed arrays in the FBX writer
   godot3 xvfb xauth  # the game-engine import tests (Godot 3 imports GLB and FBX headless)
   clang libclang-rt-14-dev  # libFuzzer and the sanitizer runtimes (scripts/fuzz.sh, CI's fuzz smoke)

@@ -1,47 +1,68 @@
 #pragma once
-// Video decoding through the ffmpeg command-line tool, with the colour planes interpolated to
-// full resolution. Camera video stores colour at half resolution (4:2:0); OpenCV's decoder
-// repeats each colour sample over 2 x 2 pixels, which turns a marker's round edge into steps and
-// moves its centre by tenths of a pixel, a different amount in each view. Interpolated colour
-// keeps the edge smooth (demo take: 3-D marker RMS 27 -> 20 mm). ffmpeg hands over the 4:2:0
-// planes as decoded and huecap interpolates and converts them (yuv420_to_bgr.hpp): ffmpeg's own
-// full-chroma conversion to BGR cost three times the decoding. Frames of odd width or height
-// still come from ffmpeg as BGR.
+// Video decoding in-process with ffmpeg's libraries (libavformat, libavcodec), with the colour
+// planes interpolated to full resolution. Camera video stores colour at half resolution (4:2:0);
+// OpenCV's decoder repeats each colour sample over 2 x 2 pixels, which turns a marker's round
+// edge into steps and moves its centre by tenths of a pixel, a different amount in each view.
+// Interpolated colour keeps the edge smooth (demo take: 3-D marker RMS 27 -> 20 mm). The
+// decoder's own 4:2:0 planes are converted straight to BGR (yuv420_to_bgr.hpp), without a copy
+// or a pipe in between; other pixel formats are first brought to video-range yuv420p by
+// libswscale, and frames of odd width or height to BGR (bicubic, full chroma). One process
+// opens, probes and decodes: no ffmpeg program is started, and nothing of ffmpeg's reaches the
+// terminal (its messages go into the Error a failure throws).
 #include <cstdint>
-#include <cstdio>
 #include <filesystem>
 #include <opencv2/core/mat.hpp>
-#include <sys/types.h>
+#include <string>
 #include <vector>
 
 #include "huecap/stereo/yuv420_to_bgr.hpp"
+
+struct AVFormatContext;
+struct AVCodecContext;
+struct AVPacket;
+struct AVFrame;
+struct SwsContext;
 
 namespace huecap {
 
 class FfmpegDecoder {
 public:
-    // Whether `ffmpeg` can be run (looked up once).
-    static bool available();
-    // Starts decoding `file` to width x height BGR frames. Throws Error when ffmpeg cannot start.
-    FfmpegDecoder(const std::filesystem::path& file, int width, int height);
+    // Opens `file` and reads its header. `threads`: decoder threads (1 decodes on the caller's
+    // thread; 0 lets ffmpeg choose). Throws Error naming the file when it holds no video ffmpeg
+    // decodes.
+    explicit FfmpegDecoder(const std::filesystem::path& file, int threads = 1);
     ~FfmpegDecoder();
     FfmpegDecoder(const FfmpegDecoder&) = delete;
     FfmpegDecoder& operator=(const FfmpegDecoder&) = delete;
 
-    // The next frame; false at the end of the video. Throws Error when ffmpeg stops mid-frame
-    // or fails.
+    int width() const { return width_; }
+    int height() const { return height_; }
+    // From the container: frames (-1 when it does not say) and frames per second (0 unknown).
+    int frame_count() const { return frame_count_; }
+    double fps() const { return fps_; }
+
+    // The next frame as width x height 8-bit BGR; false at the end of the video. Throws Error
+    // naming the file when the video cannot be decoded.
     bool read(cv::Mat& bgr);
 
 private:
-    int finish();  // waits for ffmpeg; its wait status (0 when it was not running)
+    bool next_frame();  // the next decoded frame into frame_; false at the end
+    void release();     // frees whatever is open
+    [[noreturn]] void fail(const std::string& what, int code) const;
 
     std::filesystem::path file_;
-    int width_, height_;
-    bool planar_;                      // 4:2:0 planes from ffmpeg (even sizes), else BGR
-    std::vector<std::uint8_t> planes_;  // one 4:2:0 frame as read
+    int width_ = 0, height_ = 0, frame_count_ = -1;
+    double fps_ = 0.0;
+    int stream_ = -1;
+    bool flushed_ = false, ended_ = false;
+    AVFormatContext* format_ = nullptr;
+    AVCodecContext* codec_ = nullptr;
+    AVPacket* packet_ = nullptr;
+    AVFrame* frame_ = nullptr;
+    SwsContext* convert_ = nullptr;     // for frames not in yuv420p (or of odd size)
+    int convert_from_ = -1;             // the pixel format convert_ was made for
+    std::vector<std::uint8_t> planes_;  // one converted 4:2:0 frame
     Yuv420Scratch scratch_;
-    pid_t child_ = -1;
-    std::FILE* pipe_ = nullptr;
 };
 
 }  // namespace huecap

@@ -5,7 +5,6 @@
 #include <glob.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "ffmpeg_decoder.hpp"
 #include "prefetched_frames.hpp"
@@ -84,44 +83,24 @@ private:
 
 class VideoSource : public FrameSource {
 public:
-    explicit VideoSource(const fs::path& file) : file_(file) {
-        if (!capture_.open(file.string(), cv::CAP_FFMPEG) && !capture_.open(file.string()))
-            throw Error("cannot open video " + file.string() + " (not a video OpenCV's FFmpeg backend reads)");
-        // OpenCV reads the video's size, rate and length; ffmpeg, when there, decodes the
-        // frames with the colour interpolated (see ffmpeg_decoder.hpp).
-        const int width = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_WIDTH));
-        const int height = static_cast<int>(capture_.get(cv::CAP_PROP_FRAME_HEIGHT));
-        const double n = capture_.get(cv::CAP_PROP_FRAME_COUNT);
-        frame_count_ = n > 0 ? static_cast<int>(n) : -1;
-        const double f = capture_.get(cv::CAP_PROP_FPS);
-        fps_ = f > 0 && f < 10000 ? f : 0.0;
-        if (FfmpegDecoder::available() && width > 0 && height > 0) {
-            decoder_ = std::make_unique<FfmpegDecoder>(file, width, height);
-            capture_.release();  // its decoder would only hold memory
-        }
-    }
+    // One decoder thread: the two views decode side by side, each on its reader thread, next to
+    // the detection of the frame before, which keeps two cores busy without frame threading's
+    // extra copies and latency.
+    explicit VideoSource(const fs::path& file) : file_(file), decoder_(file, 1) {}
     bool read(cv::Mat& bgr) override {
-        if (decoder_) {
-            if (!decoder_->read(bgr)) return false;
-        } else if (!capture_.read(bgr) || bgr.empty()) {
-            return false;
-        }
+        if (!decoder_.read(bgr)) return false;
         ++frames_read_;
-        to_bgr(bgr);
         return true;
     }
-    int frame_count() const override { return frame_count_; }
-    double fps() const override { return fps_; }
+    int frame_count() const override { return decoder_.frame_count(); }
+    double fps() const override { return decoder_.fps(); }
     std::string last_frame_name() const override {
         return file_.filename().string() + " frame " + std::to_string(frames_read_ - 1);
     }
 
 private:
     fs::path file_;
-    cv::VideoCapture capture_;
-    std::unique_ptr<FfmpegDecoder> decoder_;
-    int frame_count_ = -1;
-    double fps_ = 0.0;
+    FfmpegDecoder decoder_;
     int frames_read_ = 0;
 };
 

@@ -1,6 +1,6 @@
 #pragma once
-// Where camera frames come from: a video file (decoded by the ffmpeg tool with full-resolution
-// colour when it is installed, else by OpenCV's FFmpeg backend), a folder of images or a glob
+// Where camera frames come from: a video file (decoded in-process by ffmpeg's libraries with
+// full-resolution colour, ffmpeg_decoder.hpp), a folder of images or a glob
 // of images. Frames are decoded a few ahead on a thread of their own (overlapping with the
 // caller's work on the current one); memory does not grow with the take.
 #include <filesystem>
