@@ -42,9 +42,10 @@ find_package(ZLIB REQUIRED)  # compressed arrays in FBX files
 find_package(PkgConfig REQUIRED)
 # Video is decoded in-process (src/stereo/ffmpeg_decoder.cpp).
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libswscale libavutil)
-# The OpenCV modules the capture chain uses. Each module more costs a capture's start-up the
-# libraries it loads (videoio alone pulls in about a hundred: GStreamer, ffmpeg, ...).
-set(HUECAP_OPENCV_VISION opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs)
+# The OpenCV modules the capture chain links. Each module more costs a capture's start-up the
+# libraries it loads: videoio and imgcodecs pull in about 220 (GStreamer, GDAL, ...); image files
+# go through a module loaded on first use instead (huecap_image_files below).
+set(HUECAP_OPENCV_VISION opencv_core opencv_imgproc opencv_calib3d)
 if(HUECAP_BUILD_RENDER)
   find_package(glm REQUIRED)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
@@ -56,7 +57,7 @@ include(cmake/HuecapTargets.cmake)
 include(cmake/HuecapPrograms.cmake)
 
 # Dependencies run one way: a target includes and links only targets defined above it here,
-#   core <- io, colour <- detect, stereo, solve, exporters, import_core
+#   core <- io, colour, image_files <- detect, stereo, solve, exporters, import_core
 #   <- track (stereo, detect) <- capture (track, and the solver's marker sets as tracker models),
 #      import (the assimp readers) <- render <- the programs (src/cli/); batch needs only core.
 # The maths never includes an exporter or the renderer; the renderer only draws; OpenCV, OSMesa,
@@ -65,9 +66,22 @@ include(cmake/HuecapPrograms.cmake)
 huecap_library(huecap_core      src/core    Eigen3::Eigen Threads::Threads)
 huecap_library(huecap_io        src/io      huecap_core)
 huecap_library(huecap_colour    src/colour  huecap_core)
-huecap_library(huecap_detect    src/detect  huecap_colour nlohmann_json::nlohmann_json ${HUECAP_OPENCV_VISION})
-huecap_library(huecap_stereo    src/stereo  huecap_io nlohmann_json::nlohmann_json ${HUECAP_OPENCV_VISION}
-  PkgConfig::FFMPEG)
+# Image files through OpenCV's imgcodecs, in a module (huecap-image-codecs.so) that
+# huecap_image_files loads the first time an image is read or written (image_files.hpp).
+add_library(huecap_image_codecs MODULE src/image_files/opencv_image_codecs.cpp)
+target_link_libraries(huecap_image_codecs PRIVATE opencv_imgcodecs)
+set_target_properties(huecap_image_codecs PROPERTIES PREFIX "" OUTPUT_NAME huecap-image-codecs
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS huecap_image_codecs LIBRARY DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/huecap COMPONENT runtime)
+huecap_library(huecap_image_files src/image_files huecap_core opencv_core ${CMAKE_DL_LIBS}
+  EXCLUDE src/image_files/opencv_image_codecs.cpp)
+target_compile_definitions(huecap_image_files PRIVATE HUECAP_IMAGE_CODECS_BUILT="$<TARGET_FILE:huecap_image_codecs>"
+  HUECAP_IMAGE_CODECS_INSTALLED="${CMAKE_INSTALL_FULL_LIBEXECDIR}/huecap/huecap-image-codecs.so")
+add_dependencies(huecap_image_files huecap_image_codecs)
+huecap_library(huecap_detect    src/detect  huecap_colour huecap_image_files nlohmann_json::nlohmann_json
+  ${HUECAP_OPENCV_VISION})
+huecap_library(huecap_stereo    src/stereo  huecap_io huecap_image_files nlohmann_json::nlohmann_json
+  ${HUECAP_OPENCV_VISION} PkgConfig::FFMPEG)
 huecap_library(huecap_solve     src/solve   huecap_io nlohmann_json::nlohmann_json)
 huecap_library(huecap_track     src/track   huecap_stereo huecap_detect)
 # The capture chain (frame sources -> detect -> link -> track) and marker sets as tracker models.

@@ -13,11 +13,11 @@ huecap_tests(io        huecap_io huecap_exporters)
 # TinyGLTF before assimp (see the top-level CMakeLists.txt): the tests read glTF with both.
 huecap_tests(exporters huecap_exporters huecap_io huecap_solve TinyGLTF::TinyGLTF assimp::assimp)
 huecap_tests(colour    huecap_colour)
-huecap_tests(detect    huecap_detect huecap_stereo)
-# The video test compares with OpenCV's own decoder (videoio).
+# Tests that make image and video fixtures themselves use OpenCV's imgcodecs and videoio.
+huecap_tests(detect    huecap_detect huecap_stereo ${OpenCV_LIBS})
 huecap_tests(stereo    huecap_stereo huecap_detect ${OpenCV_LIBS})
 huecap_tests(track     huecap_track)
-huecap_tests(capture   huecap_capture)
+huecap_tests(capture   huecap_capture ${OpenCV_LIBS})
 huecap_tests(solve     huecap_solve huecap_exporters)
 huecap_tests(import    huecap_exporters huecap_import)
 huecap_tests(cli       huecap_io huecap_exporters)

@@ -2,11 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "huecap/detect/debug_images.hpp"
 #include "huecap/error.hpp"
+#include "huecap/image_files.hpp"
 
 namespace huecap {
 
@@ -47,7 +47,7 @@ void DebugFrameWriter::operator()(const CaptureFrameView& frame) {
     write_detection_debug_images(dir_, std::string(stem) + "_left", frame.left, frame.capture.left_blobs(), detector);
     write_detection_debug_images(dir_, std::string(stem) + "_right", frame.right, frame.capture.right_blobs(), detector);
     const fs::path file = dir_ / (std::string(stem) + "_labels.png");
-    if (!cv::imwrite(file.string(), draw_labels(frame.left, frame.capture))) throw Error("cannot write " + file.string());
+    write_image(file, draw_labels(frame.left, frame.capture));
     ++(first ? first_written_ : trouble_written_);
 }
 

@@ -2,10 +2,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
 
 #include "commands.hpp"
 #include "huecap/error.hpp"
+#include "huecap/image_files.hpp"
 #include "huecap/stereo/calibrate.hpp"
 #include "huecap/stereo/frame_source.hpp"
 
@@ -17,11 +17,7 @@ struct CalibrateArgs {
     std::string left, right, board = "9x6", square, output;
 };
 
-cv::Mat read_grey(const std::filesystem::path& file) {
-    cv::Mat grey = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
-    if (grey.empty()) throw Error("cannot decode image " + file.string());
-    return grey;
-}
+cv::Mat read_grey(const std::filesystem::path& file) { return read_image(file, ImageRead::grey); }
 
 void run(const CalibrateArgs& a) {
     const ChessboardSpec board = parse_board(a.board, a.square);

@@ -1,12 +1,12 @@
 #include "huecap/detect/debug_images.hpp"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
 
 #include "huecap/detect/class_runs.hpp"
 #include "huecap/error.hpp"
+#include "huecap/image_files.hpp"
 
 namespace huecap {
 
@@ -53,18 +53,8 @@ void write_detection_debug_images(const std::filesystem::path& dir, const std::s
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) throw Error("cannot create debug folder " + dir.string() + ": " + ec.message());
-    const auto write = [&](const std::string& suffix, const cv::Mat& image) {
-        const std::filesystem::path file = dir / (stem + suffix);
-        bool ok = false;
-        try {
-            ok = cv::imwrite(file.string(), image);
-        } catch (const cv::Exception& e) {
-            throw Error("cannot write " + file.string() + ": " + e.what());
-        }
-        if (!ok) throw Error("cannot write " + file.string());
-    };
-    write("_classes.png", draw_class_mask(bgr, detector));
-    write("_centres.png", draw_detections(bgr, blobs, detector));
+    write_image(dir / (stem + "_classes.png"), draw_class_mask(bgr, detector));
+    write_image(dir / (stem + "_centres.png"), draw_detections(bgr, blobs, detector));
 }
 
 }  // namespace huecap

@@ -27,7 +27,7 @@ thread_local std::string last_ffmpeg_message;
 void keep_errors(void* context, int level, const char* format, va_list args) {
     if (level > AV_LOG_ERROR) return;
     char line[512];
-    int prefix = 1;
+    int prefix = 0;  // no "[h264 @ 0x...]"
     av_log_format_line2(context, level, format, args, line, sizeof line, &prefix);
     std::string text(line);
     while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();

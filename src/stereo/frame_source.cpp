@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cctype>
 #include <glob.h>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "ffmpeg_decoder.hpp"
 #include "prefetched_frames.hpp"
 #include "huecap/error.hpp"
+#include "huecap/image_files.hpp"
 
 namespace huecap {
 
@@ -65,8 +65,7 @@ public:
     bool read(cv::Mat& bgr) override {
         if (next_ >= files_.size()) return false;
         const fs::path& file = files_[next_++];
-        bgr = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
-        if (bgr.empty()) throw Error("cannot decode image " + file.string());
+        bgr = read_image(file);
         to_bgr(bgr);
         return true;
     }

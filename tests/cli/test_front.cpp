@@ -153,6 +153,34 @@ TEST(Front, ProgramsLoadOnlyWhatTheirSubcommandsUse) {
                                                                                             << onto.output;
 }
 
+TEST(Front, CaptureFromVideoLoadsNoImageCodecsAndNoOpenCvVideo) {
+#ifndef HUECAP_HAVE_RENDER
+    GTEST_SKIP() << "huecap synth (which films the take) is not in this build";
+#endif
+    // Video is decoded by ffmpeg's libraries in-process; OpenCV's imgcodecs (GDAL, ...) and
+    // videoio (GStreamer, ...) are loaded only when an image file is read or written.
+    const fs::path dir = huecap::test::scratch_dir("front_capture_video");
+    ASSERT_EQ(run_huecap({"synth", "builtin:walk", "--seconds", "0.2", "-o", (dir / "take").string()}).exit_code, 0);
+    int rc = -1;
+    const auto video = loaded_libraries({"capture", "--left", (dir / "take/left.mp4").string(), "--right",
+                                         (dir / "take/right.mp4").string(), "--rig", (dir / "take/rig.json").string(),
+                                         "--frames", "1", "-q", "-o", (dir / "m.trc").string()},
+                                        &rc);
+    EXPECT_EQ(rc, 0);
+    EXPECT_TRUE(any_loaded(video, "libavcodec"));
+    expect_none_heavy(video, {"libopencv_imgcodecs", "libopencv_videoio", "libgdal", "libgstreamer", "libOSMesa",
+                              "libLLVM", "libassimp"});
+    // Debug images are image files: the module with the codecs is loaded for them.
+    const auto debug = loaded_libraries({"capture", "--left", (dir / "take/left.mp4").string(), "--right",
+                                         (dir / "take/right.mp4").string(), "--rig", (dir / "take/rig.json").string(),
+                                         "--frames", "1", "-q", "--debug-frames", (dir / "debug").string(), "-o",
+                                         (dir / "m.trc").string()},
+                                        &rc);
+    EXPECT_EQ(rc, 0);
+    EXPECT_TRUE(any_loaded(debug, "libopencv_imgcodecs"));
+    EXPECT_TRUE(fs::exists(dir / "debug" / "frame00001_labels.png"));
+}
+
 TEST(Front, AFrontWithoutItsProgramsNamesTheMissingOne) {
     const fs::path dir = huecap::test::scratch_dir("front_alone");
     fs::copy_file(huecap_exe(), dir / "huecap");

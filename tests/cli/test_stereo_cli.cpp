@@ -286,3 +286,81 @@ TEST_F(CaptureCli, BadInputsFailClearly) {
     EXPECT_NE(none.output.find("no marker was captured"), std::string::npos) << none.output;
     EXPECT_FALSE(std::filesystem::exists(out / "m.trc"));
 }
+
+// huecap capture from MP4 views (decoded in-process, ffmpeg_decoder.hpp): the take's markers
+// found as from its frames, views of different lengths refused, a broken file named, and
+// nothing of ffmpeg's own on the terminal.
+class CaptureVideoCli : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        take_ = new std::filesystem::path(scratch_dir("capture_video_take_" + std::to_string(::getpid())));
+        short_ = new std::filesystem::path(*take_ / "short_right.mp4");  // the first 10 frames of the right view
+        synth_ok_ = run_command(huecap_cmd("synth builtin:walk --seconds 0.5 -o " + shell_quote(take_->string()))).exit_code == 0 &&
+                    run_command("ffmpeg -nostdin -loglevel error -y -i " + shell_quote((*take_ / "right.mp4").string()) +
+                                " -frames:v 10 -c copy " + shell_quote(short_->string())).exit_code == 0;
+    }
+    static void TearDownTestSuite() {
+        delete take_;
+        delete short_;
+        take_ = short_ = nullptr;
+    }
+    void SetUp() override {
+#ifdef HUECAP_HAVE_RENDER
+        ASSERT_TRUE(synth_ok_) << "huecap synth failed";
+#else
+        if (!synth_ok_) GTEST_SKIP() << "huecap synth is not in this build (HUECAP_BUILD_RENDER=OFF)";
+#endif
+    }
+    // The take, filmed by synth: 16 frames.
+    static std::string views(const std::filesystem::path& left, const std::filesystem::path& right) {
+        return " --left " + shell_quote(left.string()) + " --right " + shell_quote(right.string()) + " --rig " +
+               shell_quote((*take_ / "rig.json").string());
+    }
+    static std::filesystem::path* take_;
+    static std::filesystem::path* short_;
+    static bool synth_ok_;
+};
+std::filesystem::path* CaptureVideoCli::take_ = nullptr;
+std::filesystem::path* CaptureVideoCli::short_ = nullptr;
+bool CaptureVideoCli::synth_ok_ = false;
+
+TEST_F(CaptureVideoCli, CapturesTheTakeWithProgress) {
+    const auto out = scratch_dir("capture_video_out") / "markers.trc";
+    const CommandResult r = run_command(huecap_cmd("capture" + views(*take_ / "left.mp4", *take_ / "right.mp4") + " -o " +
+                                                   shell_quote(out.string())));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("frames: 16 at 30 frames/s"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("16/16 frames"), std::string::npos) << "no progress bar:\n" << r.output;
+    double per_frame = 0;
+    const auto at = r.output.find("markers found per frame: ");
+    ASSERT_NE(at, std::string::npos) << r.output;
+    std::sscanf(r.output.c_str() + at, "markers found per frame: %lf", &per_frame);
+    EXPECT_GE(per_frame, 14.0) << r.output;
+    const huecap::MarkerSequence got = huecap::read_markers(out);
+    EXPECT_EQ(got.frame_count(), 16);
+}
+
+TEST_F(CaptureVideoCli, ViewsOfDifferentLengthsAndBrokenFilesFailClearly) {
+    const auto dir = scratch_dir("capture_video_bad");
+    const auto out = dir / "m.trc";
+    const CommandResult lengths = run_command(huecap_cmd("capture" + views(*take_ / "left.mp4", *short_) +
+                                                         " -q -o " + shell_quote(out.string())));
+    EXPECT_EQ(lengths.exit_code, 1);
+    EXPECT_NE(lengths.output.find("left view (" + (*take_ / "left.mp4").string() + ") has more frames"), std::string::npos)
+        << lengths.output;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    // Not a video, and a video cut short: one line, ours, naming the file.
+    std::ofstream(dir / "text.mp4") << "this is not a video";
+    const std::string whole = huecap::read_file(*take_ / "right.mp4");
+    std::ofstream(dir / "cut.mp4", std::ios::binary) << whole.substr(0, whole.size() / 3);
+    for (const char* broken : {"text.mp4", "cut.mp4"}) {
+        SCOPED_TRACE(broken);
+        const CommandResult r = run_command(huecap_cmd("capture" + views(*take_ / "left.mp4", dir / broken) + " -q -o " +
+                                                       shell_quote(out.string())));
+        EXPECT_EQ(r.exit_code, 1) << r.output;
+        EXPECT_EQ(r.output.rfind("huecap: error: ", 0), 0u) << r.output;
+        EXPECT_NE(r.output.find((dir / broken).string()), std::string::npos) << r.output;
+        EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << "more than our error line:\n" << r.output;
+        EXPECT_FALSE(std::filesystem::exists(out));
+    }
+}
