@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "background_job.hpp"
+#include "detecting_reader.hpp"
 #include "huecap/capture/marker_set_tracker_model.hpp"
 #include "huecap/error.hpp"
 
@@ -107,16 +108,18 @@ CaptureResult StereoCapture::result() const {
 
 CaptureResult capture_take(FrameSource& left, FrameSource& right, StereoCapture& capture,
                            const CaptureFrameCallback& on_frame, int max_frames) {
-    cv::Mat l, r;
+    // Each view is read and detected ahead on a thread of its own; this thread links and tracks.
+    DetectingReader left_frames(left, capture.detector(), max_frames), right_frames(right, capture.detector(), max_frames);
+    DetectedFrame l, r;
     bool left_ended = false, right_ended = false;
     int index = 0;
     while (max_frames <= 0 || index < max_frames) {
-        left_ended = !left.read(l);
-        right_ended = !right.read(r);
+        left_ended = !left_frames.next(l);
+        right_ended = !right_frames.next(r);
         if (left_ended || right_ended) break;
-        check_frame_sizes(capture.rig(), l, r, index, left.last_frame_name(), right.last_frame_name());
-        capture.add_frame(l, r);
-        if (on_frame) on_frame(CaptureFrameView{index, l, r, capture});
+        check_frame_sizes(capture.rig(), l.image, r.image, index, l.name, r.name);
+        capture.add_blobs(l.blobs, r.blobs);
+        if (on_frame) on_frame(CaptureFrameView{index, l.image, r.image, capture});
         ++index;
     }
     if (index == 0) throw Error("no frame could be read from both views");
