@@ -81,8 +81,12 @@ if "$huecap" synth builtin:walk -o "$take" --seconds 0.2 >/dev/null 2>&1; then
         XDG_CACHE_HOME="$scratch/warm" micros "${capture[@]}" >>"$scratch/warm_times"
         rm -rf "$scratch/cold$i"
     done
-    echo "  one-frame capture, cold cache $(ms "$(median "$scratch/cold")")"
-    echo "  one-frame capture, warm cache $(ms "$(median "$scratch/warm_times")")"
+    # CPU time as well: on a loaded machine wall time shows the load as much as huecap.
+    wc="$(XDG_CACHE_HOME="$scratch/warm" cpu_micros "$rounds" "${capture[@]}")"
+    cc="$(XDG_CACHE_HOME="$scratch/cold_cpu" cpu_micros 1 "${capture[@]}")"
+    echo "  one-frame capture, cold cache $(ms "$(median "$scratch/cold")") wall, $(ms "$cc") CPU"
+    echo "  one-frame capture, warm cache $(ms "$(median "$scratch/warm_times")") wall, $(ms "$wc") CPU"
+    echo "  (load average while measuring: $(cut -d ' ' -f 1-3 /proc/loadavg) on $(nproc) cores)"
 else
     echo "  one-frame capture: skipped (huecap synth failed; built without the renderer?)"
 fi
