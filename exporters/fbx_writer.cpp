@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "fbx_binary.hpp"
@@ -18,8 +19,6 @@ using export_detail::fbx_name_class;
 namespace {
 
 constexpr double kCentimetresPerMetre = 100.0;
-// FBX's default rotation order, eEulerXYZ: R = Rz * Ry * Rx, which is huecap's order Z, Y, X.
-constexpr RotationOrder kFbxEulerXYZ{Axis::Z, Axis::Y, Axis::X};
 // Linear keys with FBX's default tangent flags, as Autodesk's tools and Blender write them.
 constexpr std::int32_t kLinearKeyFlags = (1 << 2) | (1 << 8) | (1 << 13) | (1 << 14);
 constexpr int kModelVersion = 232;
@@ -39,16 +38,16 @@ std::int64_t fbx_time(int frame, double rate) {
     return static_cast<std::int64_t>(std::llround(frame / rate * static_cast<double>(export_detail::kFbxTicksPerSecond)));
 }
 
-// The rotation of every frame of one joint as FBX Euler XYZ degrees (x, y, z), each frame the
-// equivalent nearest the previous one.
-std::vector<Eigen::Vector3d> euler_track(const Clip& clip, int joint) {
+// The rotation of every frame of one joint as Euler degrees about X, Y and Z in the joint's own
+// order, each frame the equivalent nearest the previous one.
+std::vector<Eigen::Vector3d> euler_track(const Clip& clip, int joint, const RotationOrder& order) {
     std::vector<Eigen::Vector3d> out(clip.frame_count());
     Eigen::Vector3d previous = Eigen::Vector3d::Zero();
     for (int f = 0; f < clip.frame_count(); ++f) {
-        Eigen::Vector3d zyx = quaternion_to_euler(kFbxEulerXYZ, clip.rotation(f, joint).normalized());
-        if (f > 0) zyx = nearest_equivalent_euler(zyx, previous);
-        previous = zyx;
-        out[f] = Eigen::Vector3d(zyx[2], zyx[1], zyx[0]);
+        Eigen::Vector3d angles = quaternion_to_euler(order, clip.rotation(f, joint).normalized());
+        if (f > 0) angles = nearest_equivalent_euler(angles, previous);
+        previous = angles;
+        for (int k = 0; k < 3; ++k) out[f][static_cast<int>(order[k])] = angles[k];
     }
     return out;
 }
@@ -72,9 +71,10 @@ enum ObjectType { kModel, kNodeAttribute, kAnimationStack, kAnimationLayer, kCur
 const std::array<const char*, 7> kObjectTypes{"Model", "NodeAttribute", "AnimationStack", "AnimationLayer",
                                               "AnimationCurveNode", "AnimationCurve", "GlobalSettings"};
 
-// A LimbNode model and its node attribute; returns the model's id.
+// A LimbNode model and its node attribute; returns the model's id. `order`: the order its
+// rotation curves compose in (nullopt for a joint without them: End Sites).
 std::int64_t add_limb(Scene& s, const std::string& name, const Eigen::Vector3d& rest_cm, std::int64_t parent,
-                      bool translation_animated, bool rotation_animated) {
+                      bool translation_animated, bool rotation_animated, const std::optional<RotationOrder>& order) {
     const std::int64_t attribute = s.id(), model = s.id();
     FbxNode& attr = s.objects.add_child("NodeAttribute");
     attr.add_int64(attribute).add_string(fbx_name_class(name, "NodeAttribute")).add_string("LimbNode");
@@ -91,6 +91,11 @@ std::int64_t add_limb(Scene& s, const std::string& name, const Eigen::Vector3d& 
     vector_property(props, "Lcl Scaling", Eigen::Vector3d::Ones(), "A");
     property(props, "DefaultAttributeIndex", "int", "Integer").add_int32(0);
     property(props, "InheritType", "enum", "").add_int32(1);  // eInheritRSrs: scale does not shear children
+    if (order) {
+        // Blender's importer reads RotationOrder only when RotationActive is set.
+        property(props, "RotationActive", "bool", "").add_int32(1);
+        property(props, "RotationOrder", "enum", "").add_int32(fbx_rotation_order(*order));
+    }
     m.add_child("MultiLayer").add_int32(0);
     m.add_child("MultiTake").add_int32(0);
     m.add_child("Shading").add_bool(true);
@@ -235,6 +240,17 @@ constexpr double kSameRate = 1e-5;
 
 }  // namespace
 
+int fbx_rotation_order(const RotationOrder& order) {
+    // FBX names the axes in the order they apply to a vector (eEulerXYZ: R = Rz Ry Rx), huecap's
+    // order in the order of the product (R = R(order[0]) R(order[1]) R(order[2])): reversed.
+    static const std::pair<const char*, int> kOrders[] = {{"XYZ", 0}, {"XZY", 1}, {"YZX", 2},
+                                                          {"YXZ", 3}, {"ZXY", 4}, {"ZYX", 5}};
+    const std::string applied{axis_letter(order[2]), axis_letter(order[1]), axis_letter(order[0])};
+    for (const auto& [name, value] : kOrders)
+        if (applied == name) return value;
+    throw Error("rotation order " + order_name(order) + " repeats an axis: FBX has no such Euler order");
+}
+
 int fbx_time_mode(double rate) {
     for (const auto& [r, mode] : kTimeModes)
         if (std::abs(rate - r) <= kSameRate * r) return mode;
@@ -281,10 +297,11 @@ std::string fbx_to_bytes(const Clip& clip, const FbxWriteOptions& options) {
     for (int j = 0; j < skel.joint_count(); ++j) {
         const Joint& joint = skel.joints[j];
         const bool moves = frames > 0 && translation_moves(clip, j);
+        const RotationOrder order = joint.rotation_order();
         model[j] = add_limb(s, joint.name, kCentimetresPerMetre * joint.offset,
-                            joint.parent == kNoParent ? 0 : model[joint.parent], moves, frames > 0);
+                            joint.parent == kNoParent ? 0 : model[joint.parent], moves, frames > 0, order);
         if (frames > 0) {
-            add_curves(s, layer, model[j], "R", "Lcl Rotation", euler_track(clip, j), times);
+            add_curves(s, layer, model[j], "R", "Lcl Rotation", euler_track(clip, j, order), times);
             if (moves) {
                 std::vector<Eigen::Vector3d> t(frames);
                 for (int f = 0; f < frames; ++f) t[f] = kCentimetresPerMetre * clip.translation(f, j);
@@ -295,7 +312,7 @@ std::string fbx_to_bytes(const Clip& clip, const FbxWriteOptions& options) {
             std::string name = joint.name + "_End";
             for (int k = 1; names.count(name); ++k) name = joint.name + "_End" + std::to_string(k);
             names.insert(name);
-            add_limb(s, name, kCentimetresPerMetre * *joint.end_site, model[j], false, false);
+            add_limb(s, name, kCentimetresPerMetre * *joint.end_site, model[j], false, false, std::nullopt);
         }
     }
     s.counts[kGlobalSettings] = 1;

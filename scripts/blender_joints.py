@@ -1,8 +1,10 @@
 # Reads a take into Blender the way a user would and writes where Blender puts every joint.
 #
-#   blender -b --factory-startup --python scripts/blender_joints.py -- IN.(bvh|glb|gltf|fbx) OUT.json
-#           [--frames 0,10,...] [--fps RATE]
+#   blender -b --factory-startup --python scripts/blender_joints.py -- IN.(bvh|glb|gltf|fbx) [IN2 ...] OUT.json
+#           [--frames 0,10,...] [--fps RATE] [--meshes]
 #
+# Several inputs are read one after the other into an emptied scene, in one Blender process;
+# OUT.json then holds {"reports": [one report per input, in order]}.
 # --frames lists take frames counted from 0 (the first frame of the file is 0; default: 0).
 # BVH goes through Blender's BVH importer with its defaults (global_scale 1, frame_start 1,
 # forward -Z, up Y), so take frame k is Blender frame 1 + k. glTF goes through Blender's glTF
@@ -16,7 +18,11 @@
 # OUT.json: {"input", "importer", "rate", "scene_fps", "bones": [names], "frame_range": [first, last],
 #            "frames": [{"frame": k, "blender_frame": b, "heads": {name: [x, y, z]}}]}
 # heads are world positions of the pose bones' heads (armature matrix_world @ pose_bone.head) in
-# Blender's Z-up world, in Blender units. Exits 1 on any failure.
+# Blender's Z-up world, in Blender units. With --meshes the report adds "meshes": per mesh
+# object {"name", "vertices": [[x, y, z]] (world, undeformed: the rest surface), "polygons",
+# "materials": [{"name", "colour": [r, g, b, a]}], "polygon_materials": [index per polygon],
+# "uv_layers", "weights": [{group: weight} per vertex], "armature": the deforming armature's name}.
+# Exits 1 on any failure.
 import json
 import math
 import os
@@ -32,11 +38,14 @@ def parse_args(argv):
     import argparse
 
     parser = argparse.ArgumentParser(prog="blender_joints.py")
-    parser.add_argument("input")
-    parser.add_argument("output")
+    parser.add_argument("paths", nargs="+", help="inputs, then the output")
     parser.add_argument("--frames", default="0", help="take frames counted from 0, comma separated")
     parser.add_argument("--fps", type=float, default=None, help="glTF: the take's frame rate")
+    parser.add_argument("--meshes", action="store_true", help="report mesh objects too")
     args = parser.parse_args(argv)
+    if len(args.paths) < 2:
+        parser.error("expected at least one input and the output")
+    args.inputs, args.output = args.paths[:-1], args.paths[-1]
     try:
         args.frames = [int(f) for f in args.frames.split(",") if f.strip()]
     except ValueError:
@@ -140,10 +149,39 @@ def import_fbx(path):
     return rate, fps, to_blender
 
 
-def main():
-    args = parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
+def material_colour(material):
+    if material is None:
+        return None
+    if material.use_nodes and material.node_tree:
+        bsdf = material.node_tree.nodes.get("Principled BSDF")
+        if bsdf:
+            return list(bsdf.inputs["Base Color"].default_value)
+    return list(material.diffuse_color)
+
+
+def mesh_report(obj):
+    me = obj.data
+    world = obj.matrix_world
+    groups = [g.name for g in obj.vertex_groups]
+    armature = None
+    for mod in obj.modifiers:
+        if mod.type == "ARMATURE" and mod.object:
+            armature = mod.object.name
+    return {
+        "name": obj.name,
+        "vertices": [list(world @ v.co) for v in me.vertices],
+        "polygons": len(me.polygons),
+        "materials": [{"name": m.name if m else "", "colour": material_colour(m)} for m in me.materials],
+        "polygon_materials": [p.material_index for p in me.polygons],
+        "uv_layers": len(me.uv_layers),
+        "weights": [{groups[g.group]: g.weight for g in v.groups if g.weight > 0} for v in me.vertices],
+        "armature": armature,
+    }
+
+
+def read_one(path, args):
     started = time.time()
-    path = os.path.abspath(args.input)
+    path = os.path.abspath(path)
     ext = os.path.splitext(path)[1].lower()
     if ext == ".bvh":
         importer = "bvh"
@@ -155,13 +193,13 @@ def main():
         importer = "fbx"
         rate, fps, to_blender = import_fbx(path)
     else:
-        raise RuntimeError("expected a .bvh, .glb, .gltf or .fbx file, got " + args.input)
+        raise RuntimeError("expected a .bvh, .glb, .gltf or .fbx file, got " + path)
     imported = time.time()
 
     scene = bpy.context.scene
     armatures = [o for o in scene.objects if o.type == "ARMATURE"]
     if not armatures:
-        raise RuntimeError("no armature after importing " + args.input)
+        raise RuntimeError("no armature after importing " + path)
     names = []
     for arma in armatures:
         names += [pb.name for pb in arma.pose.bones]
@@ -188,7 +226,7 @@ def main():
         frames.append({"frame": k, "blender_frame": whole + sub, "heads": heads})
 
     out = {
-        "input": args.input,
+        "input": path,
         "importer": importer,
         "rate": rate,
         "scene_fps": fps,
@@ -197,11 +235,25 @@ def main():
         "frames": frames,
         "seconds": {"import": imported - started, "sample": time.time() - imported},
     }
+    if args.meshes:
+        out["meshes"] = [mesh_report(o) for o in scene.objects if o.type == "MESH"]
+    print("blender_joints: %d bones, %d frames from %s" % (len(names), len(frames), path))
+    return out
+
+
+def main():
+    args = parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
+    reports = []
+    for i, path in enumerate(args.inputs):
+        if i > 0:
+            bpy.ops.wm.read_factory_settings(use_empty=True)
+        reports.append(read_one(path, args))
+    out = reports[0] if len(reports) == 1 else {"reports": reports}
     tmp = args.output + ".tmp"
     with open(tmp, "w") as f:
         json.dump(out, f)
     os.replace(tmp, args.output)
-    print("blender_joints: %d bones, %d frames from %s -> %s" % (len(names), len(frames), args.input, args.output))
+    print("blender_joints: wrote " + args.output)
 
 
 try:

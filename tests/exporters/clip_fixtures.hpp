@@ -3,6 +3,7 @@
 // exporters must carry (mixed rotation orders, a 6-channel root, a non-root joint with position
 // channels, a zero-length helper joint, End Sites) and a long chain.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
@@ -69,6 +70,47 @@ inline Clip first_frames(Clip clip, int frames) {
     const std::size_t n = static_cast<std::size_t>(frames) * clip.joint_count();
     clip.translations.resize(n);
     clip.rotations.resize(n);
+    return clip;
+}
+
+// The six Euler orders a BVH CHANNELS line can list.
+inline const std::array<RotationOrder, 6>& all_rotation_orders() {
+    static const std::array<RotationOrder, 6> orders{
+        RotationOrder{Axis::X, Axis::Y, Axis::Z}, RotationOrder{Axis::X, Axis::Z, Axis::Y},
+        RotationOrder{Axis::Y, Axis::X, Axis::Z}, RotationOrder{Axis::Y, Axis::Z, Axis::X},
+        RotationOrder{Axis::Z, Axis::X, Axis::Y}, RotationOrder{Axis::Z, Axis::Y, Axis::X}};
+    return orders;
+}
+
+// One of a family of rigs (variant 0..5) whose joints use every rotation order: joint j has
+// order (j + variant) mod 6, so across the family every joint has every order. Bones point
+// along all three axes and every joint turns by tens of degrees about all three at once, so
+// reading any joint's angles in the wrong order moves the joints below it by centimetres.
+inline Clip make_rotation_order_clip(int variant, int frames = 30, double rate = 30.0) {
+    const auto& orders = all_rotation_orders();
+    auto order = [&](int j) { return orders[(j + variant) % orders.size()]; };
+    Clip clip;
+    auto& joints = clip.skeleton.joints;
+    joints.push_back(make_joint("Root", kNoParent, {0, 0, 0}, default_channels(true, order(0))));
+    joints.push_back(make_joint("Spine", 0, {0, 0.25, 0.02}, default_channels(false, order(1))));
+    joints.push_back(make_joint("Chest", 1, {0.01, 0.25, -0.03}, default_channels(false, order(2))));
+    joints.push_back(make_joint("Arm", 2, {0.3, 0.05, 0.0}, default_channels(false, order(3))));
+    joints.push_back(make_joint("Forearm", 3, {0.0, -0.05, 0.28}, default_channels(false, order(4))));
+    joints.back().end_site = Eigen::Vector3d(0.2, 0.0, 0.05);
+    joints.push_back(make_joint("Leg", 0, {-0.1, -0.05, 0}, default_channels(false, order(5))));
+    joints.push_back(make_joint("Shin", 5, {0.0, -0.4, 0.05}, default_channels(false, order(6))));
+    joints.back().end_site = Eigen::Vector3d(0.0, -0.05, 0.15);
+    clip.rate = rate;
+    clip.resize(frames);
+    for (int f = 0; f < frames; ++f) {
+        const double t = f / rate;
+        clip.translation(f, 0) = Eigen::Vector3d(0.2 * t, 1.0 + 0.02 * std::sin(5 * t), -0.3 * t);
+        for (int j = 0; j < clip.joint_count(); ++j) {
+            const Eigen::Vector3d degrees(50 * std::sin(1.7 * t + j + variant), 35 + 30 * std::cos(2.3 * t + 0.4 * j),
+                                          -45 + 40 * std::sin(1.1 * t - 0.7 * j));
+            clip.rotation(f, j) = euler_to_quaternion(joints[j].rotation_order(), degrees);
+        }
+    }
     return clip;
 }
 

@@ -2,10 +2,12 @@
 // joint and End Site within 1 mm of huecap's forward kinematics at several frames, the take's
 // rate taken from the FBX time mode and its frame count from the keys. On the CMU walk at
 // 120 fps, a Bandai-Namco walk at 30 fps (both a few seconds) and a take `huecap solve` fitted
-// to paper15 markers and wrote as FBX. Skips with a message without Blender. ~3 Blender runs.
+// to paper15 markers and wrote as FBX, and a family of BVH rigs of every rotation order. Skips
+// with a message without Blender. 4 Blender runs.
 #include <cstdio>
 
 #include "clip_fixtures.hpp"
+#include "huecap/exporters/bvh_writer.hpp"
 #include "huecap/exporters/fbx_writer.hpp"
 #include "huecap/exporters/marker_writers.hpp"
 #include "huecap/io/bvh.hpp"
@@ -59,6 +61,33 @@ TEST(BlenderFbx, ImportsABandaiNamcoWalkAt30Fps) {
     const fs::path file = test::scratch_dir("blender_fbx_bandai") / "bandai_walk.fbx";
     write_fbx(clip, file);
     expect_blender_matches(file, clip);
+}
+
+// A family of BVH rigs whose joints use all six rotation orders (make_rotation_order_clip),
+// read by huecap's BVH reader and written as FBX: Blender, reading each joint's RotationOrder,
+// puts every joint where huecap's forward kinematics does. All six in one Blender process.
+TEST(BlenderFbx, ImportsBvhRigsOfEveryRotationOrder) {
+    HUECAP_REQUIRE_BLENDER("Blender FBX import checks");
+    const fs::path dir = test::scratch_dir("blender_fbx_orders");
+    std::vector<Clip> clips;
+    std::vector<fs::path> files;
+    for (int v = 0; v < 6; ++v) {
+        const fs::path bvh = dir / ("orders_" + std::to_string(v) + ".bvh");
+        write_bvh(test::make_rotation_order_clip(v, 30, 30.0), bvh);
+        clips.push_back(read_bvh(bvh));
+        files.push_back(dir / ("orders_" + std::to_string(v) + ".fbx"));
+        write_fbx(clips.back(), files.back());
+    }
+    const std::vector<int> frames{0, 9, 17, 29};
+    const auto reports = test::blender_reports(files, frames);
+    ASSERT_EQ(reports.size(), files.size());
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        SCOPED_TRACE(files[i].filename().string());
+        const test::BlenderMatch m = test::compare_with_blender(reports[i], clips[i], frames, 1.0, true);
+        EXPECT_EQ(m.compared, (clips[i].joint_count() + 2) * static_cast<int>(frames.size()));
+        std::printf("[ blender  ] %s: %d joint positions, max error %.4f mm\n", files[i].filename().string().c_str(),
+                    m.compared, 1000 * m.max_error_m);
+    }
 }
 
 // A paper15 take through the whole solve command: markers -> `huecap solve -o take.fbx -o take.bvh`;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <set>
 
 #include "clip_fixtures.hpp"
 #include "fbx_inspect.hpp"
@@ -44,6 +46,103 @@ TEST(FbxWriter, TimeModeOfEveryRate) {
     EXPECT_EQ(fbx_time_mode(29.0), 14);
     EXPECT_EQ(fbx_frame_rate(1.0 / 0.0333333), 30.0);
     EXPECT_EQ(fbx_frame_rate(37.5), 37.5);
+}
+
+TEST(FbxWriter, RotationOrderEnumOfEveryAxisSequence) {
+    // huecap lists the axes as the product (BVH's CHANNELS order), FBX as they apply: reversed.
+    EXPECT_EQ(fbx_rotation_order({Axis::Z, Axis::Y, Axis::X}), 0);  // eEulerXYZ (CMU)
+    EXPECT_EQ(fbx_rotation_order({Axis::Y, Axis::Z, Axis::X}), 1);  // eEulerXZY
+    EXPECT_EQ(fbx_rotation_order({Axis::X, Axis::Z, Axis::Y}), 2);  // eEulerYZX
+    EXPECT_EQ(fbx_rotation_order({Axis::Z, Axis::X, Axis::Y}), 3);  // eEulerYXZ (Bandai-Namco, huecap's default)
+    EXPECT_EQ(fbx_rotation_order({Axis::Y, Axis::X, Axis::Z}), 4);  // eEulerZXY
+    EXPECT_EQ(fbx_rotation_order({Axis::X, Axis::Y, Axis::Z}), 5);  // eEulerZYX
+    EXPECT_THROW(fbx_rotation_order({Axis::X, Axis::X, Axis::Z}), Error);
+}
+
+// The family of rigs of every rotation order, written as BVH and read back by huecap's BVH
+// reader: the rigs as a BVH file gives them to the FBX writer.
+std::vector<Clip> rotation_order_rigs_through_bvh(const fs::path& dir) {
+    std::vector<Clip> out;
+    for (int v = 0; v < 6; ++v) {
+        const fs::path bvh = dir / ("orders_" + std::to_string(v) + ".bvh");
+        write_bvh(test::make_rotation_order_clip(v), bvh);
+        out.push_back(read_bvh(bvh));
+    }
+    return out;
+}
+
+// huecap's order for an FBX RotationOrder enum value: the inverse of fbx_rotation_order.
+RotationOrder order_of_fbx_enum(int value) {
+    for (const RotationOrder& o : test::all_rotation_orders())
+        if (fbx_rotation_order(o) == value) return o;
+    ADD_FAILURE() << "RotationOrder " << value << " is not an Euler order";
+    return kOrderZXY;
+}
+
+// Each joint's RotationOrder property and its X, Y, Z curves, found through the connections
+// as an importer finds them, compose back into the clip's rotation at every frame; read as
+// eEulerXYZ (the order ignored) they do not.
+TEST(FbxWriter, CurvesComposeInEachJointsOwnRotationOrder) {
+    if (!test::have_fbx2json()) GTEST_SKIP() << "Blender's io_scene_fbx (Debian package 'blender') is absent: FBX record checks skipped";
+    const fs::path dir = test::scratch_dir("fbx_rotation_orders");
+    std::set<int> enums_seen;
+    int wrong_if_xyz = 0, compared = 0;
+    double worst = 0;
+    int variant = 0;
+    for (const Clip& clip : rotation_order_rigs_through_bvh(dir)) {
+        const fs::path file = dir / ("orders_" + std::to_string(variant++) + ".fbx");
+        write_fbx(clip, file);
+        const nlohmann::json top = test::fbx_records(file);
+        const nlohmann::json objects = test::fbx_first(top, "Objects")[3];
+        std::map<std::int64_t, std::string> model_name;
+        std::map<std::int64_t, int> model_order;
+        for (const auto& m : test::fbx_find(objects, "Model")) {
+            const std::string full = m[1][1];
+            model_name[m[1][0]] = full.substr(0, std::min(full.find('\0'), full.find("::")));  // name\0\1class
+            const nlohmann::json props = test::fbx_first(m[3], "Properties70");
+            for (const auto& p : props[3])
+                if (p[1][0] == "RotationOrder") model_order[m[1][0]] = p[1][4];
+        }
+        std::map<std::int64_t, std::vector<float>> curve_keys;
+        for (const auto& c : test::fbx_find(objects, "AnimationCurve"))
+            curve_keys[c[1][0]] = test::fbx_first(c[3], "KeyValueFloat")[1][0].get<std::vector<float>>();
+        std::map<std::int64_t, std::int64_t> rotation_node_model;  // curve node -> model
+        std::map<std::int64_t, std::map<char, std::int64_t>> node_curves;
+        const nlohmann::json connections = test::fbx_first(top, "Connections");
+        for (const auto& c : test::fbx_find(connections[3], "C")) {
+            if (c[1][0] != "OP") continue;
+            const std::string prop = c[1][3];
+            if (prop == "Lcl Rotation") rotation_node_model[c[1][1]] = c[1][2];
+            if (prop.rfind("d|", 0) == 0) node_curves[c[1][2]][prop[2]] = c[1][1];
+        }
+        ASSERT_EQ(rotation_node_model.size(), static_cast<std::size_t>(clip.joint_count()));
+        for (const auto& [node, model] : rotation_node_model) {
+            const int j = clip.skeleton.find(model_name.at(model));
+            ASSERT_GE(j, 0) << model_name.at(model);
+            ASSERT_TRUE(model_order.count(model)) << "no RotationOrder on " << model_name.at(model);
+            enums_seen.insert(model_order.at(model));
+            const RotationOrder order = order_of_fbx_enum(model_order.at(model));
+            EXPECT_EQ(order, clip.skeleton.joints[j].rotation_order()) << model_name.at(model);
+            const auto& axes = node_curves.at(node);
+            for (int f = 0; f < clip.frame_count(); ++f) {
+                Eigen::Vector3d xyz;
+                for (int k = 0; k < 3; ++k) xyz[k] = curve_keys.at(axes.at("XYZ"[k]))[f];
+                const Eigen::Vector3d in_order(xyz[static_cast<int>(order[0])], xyz[static_cast<int>(order[1])],
+                                               xyz[static_cast<int>(order[2])]);
+                const Eigen::Quaterniond want = clip.rotation(f, j);
+                const double e = euler_to_quaternion(order, in_order).angularDistance(want);
+                worst = std::max(worst, e);
+                ++compared;
+                const Eigen::Quaterniond as_xyz = euler_to_quaternion({Axis::Z, Axis::Y, Axis::X},
+                                                                      Eigen::Vector3d(xyz[2], xyz[1], xyz[0]));
+                wrong_if_xyz += as_xyz.angularDistance(want) > 0.1 ? 1 : 0;
+            }
+        }
+    }
+    EXPECT_EQ(enums_seen, (std::set<int>{0, 1, 2, 3, 4, 5})) << "every FBX Euler order written";
+    EXPECT_LT(worst, 1e-5) << "radians between the curves' rotation and the clip's";
+    // Only the joints whose order is eEulerXYZ (one in six) must agree when the order is ignored.
+    EXPECT_GT(wrong_if_xyz, compared * 2 / 3) << "the fixture must make ignoring the order visible";
 }
 
 // Blender's parser reads every record; global settings, objects, curves and keys are as written.
@@ -122,6 +221,11 @@ std::vector<NamedClip> test_clips() {
     std::vector<NamedClip> out{{"mixed30", test::make_mixed_clip(48, 30.0)},
                                {"mixed37_5", test::make_mixed_clip(40, 37.5)},
                                {"chain24", test::make_chain_clip(40, 12, 24.0)}};
+    // Rigs of every rotation order, as their BVH file gives them.
+    const fs::path bvh_dir = test::scratch_dir("fbx_test_clips");
+    int variant = 0;
+    for (Clip& c : rotation_order_rigs_through_bvh(bvh_dir))
+        out.push_back({"orders_" + std::to_string(variant++), std::move(c)});
     const auto data = test::shared_data_dir();
     if (data && fs::exists(*data / "bvh/cmu_131_01.bvh")) {
         BvhReadOptions cmu;

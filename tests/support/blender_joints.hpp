@@ -25,19 +25,32 @@ inline bool have_blender() { return run_command("command -v blender").exit_code 
     GTEST_SKIP() << "blender is not installed (Debian package 'blender', see scripts/setup.sh): " \
                  << what << " skipped"
 
-// Runs scripts/blender_joints.py on `file` at `frames` and returns its JSON report (null, with a
-// test failure, when Blender fails).
-inline nlohmann::json blender_heads(const std::filesystem::path& file, const std::vector<int>& frames) {
+// Runs scripts/blender_joints.py on `files` at `frames` in one Blender process and returns one
+// JSON report per file (empty, with a test failure, when Blender fails). `meshes` adds the
+// mesh objects to each report (the script's --meshes).
+inline std::vector<nlohmann::json> blender_reports(const std::vector<std::filesystem::path>& files,
+                                                   const std::vector<int>& frames, bool meshes = false) {
     std::string list;
     for (int f : frames) list += (list.empty() ? "" : ",") + std::to_string(f);
-    const std::filesystem::path out = std::filesystem::path(file.string() + ".blender.json");
-    const std::string cmd = "blender -b --factory-startup --python " +
-                            shell_quote((scripts_dir() / "blender_joints.py").string()) + " -- " +
-                            shell_quote(file.string()) + " " + shell_quote(out.string()) + " --frames " + list;
+    if (files.empty()) return {};
+    const std::filesystem::path out = std::filesystem::path(files[0].string() + ".blender.json");
+    std::string cmd = "blender -b --factory-startup --python " +
+                      shell_quote((scripts_dir() / "blender_joints.py").string()) + " --";
+    for (const auto& f : files) cmd += " " + shell_quote(f.string());
+    cmd += " " + shell_quote(out.string()) + " --frames " + list + (meshes ? " --meshes" : "");
     const auto result = run_command(cmd);
     EXPECT_EQ(result.exit_code, 0) << cmd << "\n" << result.output;
     if (result.exit_code != 0 || !std::filesystem::exists(out)) return {};
-    return nlohmann::json::parse(read_file(out));
+    const nlohmann::json report = nlohmann::json::parse(read_file(out));
+    if (files.size() == 1) return {report};
+    return report.at("reports").get<std::vector<nlohmann::json>>();
+}
+
+// Runs scripts/blender_joints.py on `file` at `frames` and returns its JSON report (null, with a
+// test failure, when Blender fails).
+inline nlohmann::json blender_heads(const std::filesystem::path& file, const std::vector<int>& frames) {
+    const auto reports = blender_reports({file}, frames);
+    return reports.empty() ? nlohmann::json() : reports[0];
 }
 
 struct BlenderMatch {

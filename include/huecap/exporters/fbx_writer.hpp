@@ -11,7 +11,8 @@
 //   in the skeleton, its rest transform the joint's offset (Lcl Translation, cm) with no
 //   rotation; End Sites as leaf LimbNodes "<joint>_End" (option end_sites);
 // - for a clip with frames: one AnimationStack and AnimationLayer "Take"; per joint an
-//   "Lcl Rotation" curve node (X, Y, Z curves, Euler XYZ degrees, unwrapped frame to frame)
+//   "Lcl Rotation" curve node (X, Y, Z curves, Euler degrees in the joint's own order, its
+//   BVH channel order (Joint::rotation_order), set as the model's RotationOrder; unwrapped frame to frame)
 //   and, where the translation moves (translation_moves: the root, joints with position
 //   channels), an "Lcl Translation" one; key k at k / rate seconds (fbx_frame_rate), linear;
 //   the stack spans (frames - 1) / rate.
@@ -25,6 +26,11 @@ namespace huecap {
 struct FbxWriteOptions {
     bool end_sites = true;  // End Sites as leaf joints "<joint>_End"
 };
+
+// FBX's RotationOrder enum (0 eEulerXYZ ... 5 eEulerZYX) for a huecap order: {Z, X, Y} (BVH
+// "Zrotation Xrotation Yrotation", R = Rz Rx Ry) is eEulerYXZ (3). Throws Error for an order that
+// repeats an axis.
+int fbx_rotation_order(const RotationOrder& order);
 
 // FBX time mode for a rate (frames per second): its own mode where FBX has one (within 1e-5 of
 // it: BVH frame times carry about six digits), else 14 (custom).
