@@ -32,6 +32,18 @@ void set_bind_pose(CharacterMesh& mesh, const Skeleton& skeleton) {
     }
 }
 
+std::vector<Eigen::Isometry3d> skeleton_bind_world(const Skeleton& skeleton, const CharacterMesh* character) {
+    const auto rest = skeleton.rest_positions();
+    std::vector<Eigen::Isometry3d> out(rest.size(), Eigen::Isometry3d::Identity());
+    for (std::size_t j = 0; j < rest.size(); ++j) out[j].translation() = rest[j];
+    if (character)
+        for (std::size_t k = 0; k < character->joint_names.size() && k < character->bind_world.size(); ++k) {
+            const int j = skeleton.find(character->joint_names[k]);
+            if (j >= 0) out[j] = character->bind_world[k];
+        }
+    return out;
+}
+
 namespace {
 
 std::string where(const CharacterMeshPart& part, std::size_t vertex) {

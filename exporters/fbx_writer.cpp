@@ -7,6 +7,8 @@
 #include <set>
 
 #include "fbx_binary.hpp"
+#include "fbx_character.hpp"
+#include "fbx_scene.hpp"
 #include "huecap/atomic_file.hpp"
 #include "huecap/error.hpp"
 #include "huecap/rotation.hpp"
@@ -15,24 +17,13 @@ namespace huecap {
 
 using export_detail::FbxNode;
 using export_detail::fbx_name_class;
+using namespace export_detail;
 
 namespace {
 
-constexpr double kCentimetresPerMetre = 100.0;
 // Linear keys with FBX's default tangent flags, as Autodesk's tools and Blender write them.
 constexpr std::int32_t kLinearKeyFlags = (1 << 2) | (1 << 8) | (1 << 13) | (1 << 14);
-constexpr int kModelVersion = 232;
 const std::string kTakeName = "Take";
-
-// One Properties70 "P" record: name, type, label, flags; the caller appends the values.
-FbxNode& property(FbxNode& props, const std::string& name, const std::string& type, const std::string& label,
-                  const std::string& flags = "") {
-    return props.add_child("P").add_string(name).add_string(type).add_string(label).add_string(flags);
-}
-
-void vector_property(FbxNode& props, const std::string& name, const Eigen::Vector3d& v, const std::string& flags) {
-    property(props, name, name, "", flags).add_double(v.x()).add_double(v.y()).add_double(v.z());
-}
 
 std::int64_t fbx_time(int frame, double rate) {
     return static_cast<std::int64_t>(std::llround(frame / rate * static_cast<double>(export_detail::kFbxTicksPerSecond)));
@@ -52,55 +43,34 @@ std::vector<Eigen::Vector3d> euler_track(const Clip& clip, int joint, const Rota
     return out;
 }
 
-struct Scene {
-    std::int64_t next_id = 1000000;
-    FbxNode objects{"Objects"};
-    FbxNode connections{"Connections"};
-    std::array<int, 7> counts{};  // per object type, in the order of kObjectTypes
-
-    std::int64_t id() { return next_id++; }
-    void connect(std::int64_t child, std::int64_t parent) {
-        connections.add_child("C").add_string("OO").add_int64(child).add_int64(parent);
-    }
-    void connect_property(std::int64_t child, std::int64_t parent, const std::string& property_name) {
-        connections.add_child("C").add_string("OP").add_int64(child).add_int64(parent).add_string(property_name);
-    }
-};
-
-enum ObjectType { kModel, kNodeAttribute, kAnimationStack, kAnimationLayer, kCurveNode, kCurve, kGlobalSettings };
-const std::array<const char*, 7> kObjectTypes{"Model", "NodeAttribute", "AnimationStack", "AnimationLayer",
-                                              "AnimationCurveNode", "AnimationCurve", "GlobalSettings"};
-
 // A LimbNode model and its node attribute; returns the model's id. `order`: the order its
 // rotation curves compose in (nullopt for a joint without them: End Sites).
-std::int64_t add_limb(Scene& s, const std::string& name, const Eigen::Vector3d& rest_cm, std::int64_t parent,
+std::int64_t add_limb(FbxScene& s, const std::string& name, const Eigen::Vector3d& rest_cm, std::int64_t parent,
                       bool translation_animated, bool rotation_animated, const std::optional<RotationOrder>& order) {
     const std::int64_t attribute = s.id(), model = s.id();
-    FbxNode& attr = s.objects.add_child("NodeAttribute");
+    FbxNode& attr = s.add_object(kNodeAttribute);
     attr.add_int64(attribute).add_string(fbx_name_class(name, "NodeAttribute")).add_string("LimbNode");
-    property(attr.add_child("Properties70"), "Size", "double", "Number").add_double(1.0);
+    fbx_property(attr.add_child("Properties70"), "Size", "double", "Number").add_double(1.0);
     attr.add_child("TypeFlags").add_string("Skeleton");
-    ++s.counts[kNodeAttribute];
 
-    FbxNode& m = s.objects.add_child("Model");
+    FbxNode& m = s.add_object(kModel);
     m.add_int64(model).add_string(fbx_name_class(name, "Model")).add_string("LimbNode");
-    m.add_child("Version").add_int32(kModelVersion);
+    m.add_child("Version").add_int32(kFbxModelVersion);
     FbxNode& props = m.add_child("Properties70");
-    vector_property(props, "Lcl Translation", rest_cm, translation_animated ? "A+" : "A");
-    vector_property(props, "Lcl Rotation", Eigen::Vector3d::Zero(), rotation_animated ? "A+" : "A");
-    vector_property(props, "Lcl Scaling", Eigen::Vector3d::Ones(), "A");
-    property(props, "DefaultAttributeIndex", "int", "Integer").add_int32(0);
-    property(props, "InheritType", "enum", "").add_int32(1);  // eInheritRSrs: scale does not shear children
+    fbx_vector_property(props, "Lcl Translation", rest_cm, translation_animated ? "A+" : "A");
+    fbx_vector_property(props, "Lcl Rotation", Eigen::Vector3d::Zero(), rotation_animated ? "A+" : "A");
+    fbx_vector_property(props, "Lcl Scaling", Eigen::Vector3d::Ones(), "A");
+    fbx_property(props, "DefaultAttributeIndex", "int", "Integer").add_int32(0);
+    fbx_property(props, "InheritType", "enum", "").add_int32(1);  // eInheritRSrs: scale does not shear children
     if (order) {
         // Blender's importer reads RotationOrder only when RotationActive is set.
-        property(props, "RotationActive", "bool", "").add_int32(1);
-        property(props, "RotationOrder", "enum", "").add_int32(fbx_rotation_order(*order));
+        fbx_property(props, "RotationActive", "bool", "").add_int32(1);
+        fbx_property(props, "RotationOrder", "enum", "").add_int32(fbx_rotation_order(*order));
     }
     m.add_child("MultiLayer").add_int32(0);
     m.add_child("MultiTake").add_int32(0);
     m.add_child("Shading").add_bool(true);
     m.add_child("Culling").add_string("CullingOff");
-    ++s.counts[kModel];
 
     s.connect(attribute, model);
     s.connect(model, parent);
@@ -108,16 +78,15 @@ std::int64_t add_limb(Scene& s, const std::string& name, const Eigen::Vector3d& 
 }
 
 // One curve node ("T" or "R") on a model's property, with an X, Y and Z curve keyed every frame.
-void add_curves(Scene& s, std::int64_t layer, std::int64_t model, const std::string& node_name,
+void add_curves(FbxScene& s, std::int64_t layer, std::int64_t model, const std::string& node_name,
                 const std::string& model_property, const std::vector<Eigen::Vector3d>& values,
                 const std::vector<std::int64_t>& times) {
     const std::int64_t node_id = s.id();
-    FbxNode& node = s.objects.add_child("AnimationCurveNode");
+    FbxNode& node = s.add_object(kCurveNode);
     node.add_int64(node_id).add_string(fbx_name_class(node_name, "AnimCurveNode")).add_string("");
     FbxNode& props = node.add_child("Properties70");
     static const char* const kAxes[3] = {"X", "Y", "Z"};
-    for (int k = 0; k < 3; ++k) property(props, std::string("d|") + kAxes[k], "Number", "", "A").add_double(values[0][k]);
-    ++s.counts[kCurveNode];
+    for (int k = 0; k < 3; ++k) fbx_property(props, std::string("d|") + kAxes[k], "Number", "", "A").add_double(values[0][k]);
     s.connect(node_id, layer);
     s.connect_property(node_id, model, model_property);
 
@@ -125,7 +94,7 @@ void add_curves(Scene& s, std::int64_t layer, std::int64_t model, const std::str
         const std::int64_t curve_id = s.id();
         std::vector<float> keys(values.size());
         for (std::size_t f = 0; f < values.size(); ++f) keys[f] = static_cast<float>(values[f][k]);
-        FbxNode& curve = s.objects.add_child("AnimationCurve");
+        FbxNode& curve = s.add_object(kCurve);
         curve.add_int64(curve_id).add_string(fbx_name_class("", "AnimCurve")).add_string("");
         curve.add_child("Default").add_double(values[0][k]);
         curve.add_child("KeyVer").add_int32(4008);
@@ -134,7 +103,6 @@ void add_curves(Scene& s, std::int64_t layer, std::int64_t model, const std::str
         curve.add_child("KeyAttrFlags").add_int32_array({kLinearKeyFlags});
         curve.add_child("KeyAttrDataFloat").add_float_array({0.0f, 0.0f, 0.0f, 0.0f});
         curve.add_child("KeyAttrRefCount").add_int32_array({static_cast<std::int32_t>(values.size())});
-        ++s.counts[kCurve];
         s.connect_property(curve_id, node_id, std::string("d|") + kAxes[k]);
     }
 }
@@ -160,8 +128,8 @@ FbxNode header_extension() {
     for (const char* field : {"Title", "Subject", "Author", "Keywords", "Revision", "Comment"})
         meta.add_child(field).add_string("");
     FbxNode& props = info.add_child("Properties70");
-    property(props, "Original|ApplicationVendor", "KString", "").add_string("huecap");
-    property(props, "Original|ApplicationName", "KString", "").add_string("huecap");
+    fbx_property(props, "Original|ApplicationVendor", "KString", "").add_string("huecap");
+    fbx_property(props, "Original|ApplicationName", "KString", "").add_string("huecap");
     return h;
 }
 
@@ -173,16 +141,16 @@ FbxNode global_settings(const Clip& clip) {
     for (const auto& [name, value] : {std::pair{"UpAxis", 1}, {"UpAxisSign", 1}, {"FrontAxis", 2}, {"FrontAxisSign", 1},
                                       {"CoordAxis", 0}, {"CoordAxisSign", 1}, {"OriginalUpAxis", 1},
                                       {"OriginalUpAxisSign", 1}})
-        property(props, name, "int", "Integer").add_int32(value);
-    property(props, "UnitScaleFactor", "double", "Number").add_double(1.0);  // centimetres
-    property(props, "OriginalUnitScaleFactor", "double", "Number").add_double(1.0);
-    property(props, "AmbientColor", "ColorRGB", "Color").add_double(0).add_double(0).add_double(0);
-    property(props, "DefaultCamera", "KString", "").add_string("Producer Perspective");
+        fbx_property(props, name, "int", "Integer").add_int32(value);
+    fbx_property(props, "UnitScaleFactor", "double", "Number").add_double(1.0);  // centimetres
+    fbx_property(props, "OriginalUnitScaleFactor", "double", "Number").add_double(1.0);
+    fbx_property(props, "AmbientColor", "ColorRGB", "Color").add_double(0).add_double(0).add_double(0);
+    fbx_property(props, "DefaultCamera", "KString", "").add_string("Producer Perspective");
     const double rate = fbx_frame_rate(clip.rate > 0 ? clip.rate : 30.0);
-    property(props, "TimeMode", "enum", "").add_int32(fbx_time_mode(rate));
-    property(props, "TimeSpanStart", "KTime", "Time").add_int64(0);
-    property(props, "TimeSpanStop", "KTime", "Time").add_int64(fbx_time(std::max(clip.frame_count() - 1, 0), rate));
-    property(props, "CustomFrameRate", "double", "Number").add_double(rate);
+    fbx_property(props, "TimeMode", "enum", "").add_int32(fbx_time_mode(rate));
+    fbx_property(props, "TimeSpanStart", "KTime", "Time").add_int64(0);
+    fbx_property(props, "TimeSpanStop", "KTime", "Time").add_int64(fbx_time(std::max(clip.frame_count() - 1, 0), rate));
+    fbx_property(props, "CustomFrameRate", "double", "Number").add_double(rate);
     return g;
 }
 
@@ -192,22 +160,22 @@ FbxNode documents(std::int64_t id) {
     FbxNode& doc = d.add_child("Document");
     doc.add_int64(id).add_string("Scene").add_string("Scene");
     FbxNode& props = doc.add_child("Properties70");
-    property(props, "SourceObject", "object", "");
-    property(props, "ActiveAnimStackName", "KString", "").add_string(kTakeName);
+    fbx_property(props, "SourceObject", "object", "");
+    fbx_property(props, "ActiveAnimStackName", "KString", "").add_string(kTakeName);
     doc.add_child("RootNode").add_int64(0);
     return d;
 }
 
-FbxNode definitions(const Scene& s) {
+FbxNode definitions(const FbxScene& s) {
     FbxNode d("Definitions");
     d.add_child("Version").add_int32(100);
     int total = 0;
     for (int c : s.counts) total += c;
     d.add_child("Count").add_int32(total);
-    for (std::size_t t = 0; t < kObjectTypes.size(); ++t) {
+    for (std::size_t t = 0; t < kFbxObjectTypes.size(); ++t) {
         if (s.counts[t] == 0) continue;
         FbxNode& type = d.add_child("ObjectType");
-        type.add_string(kObjectTypes[t]);
+        type.add_string(kFbxObjectTypes[t]);
         type.add_child("Count").add_int32(s.counts[t]);
     }
     return d;
@@ -268,7 +236,7 @@ std::string fbx_to_bytes(const Clip& clip, const FbxWriteOptions& options) {
     const Skeleton& skel = clip.skeleton;
     const int frames = clip.frame_count();
     const double rate = frames > 0 ? fbx_frame_rate(clip.rate) : 0.0;
-    Scene s;
+    FbxScene s;
     const std::int64_t document = s.id();
 
     std::int64_t stack = 0, layer = 0;
@@ -276,15 +244,13 @@ std::string fbx_to_bytes(const Clip& clip, const FbxWriteOptions& options) {
         stack = s.id();
         layer = s.id();
         const std::int64_t stop = fbx_time(frames - 1, rate);
-        FbxNode& st = s.objects.add_child("AnimationStack");
+        FbxNode& st = s.add_object(kAnimationStack);
         st.add_int64(stack).add_string(fbx_name_class(kTakeName, "AnimStack")).add_string("");
         FbxNode& props = st.add_child("Properties70");
-        for (const char* name : {"LocalStart", "ReferenceStart"}) property(props, name, "KTime", "Time").add_int64(0);
-        for (const char* name : {"LocalStop", "ReferenceStop"}) property(props, name, "KTime", "Time").add_int64(stop);
-        ++s.counts[kAnimationStack];
-        FbxNode& la = s.objects.add_child("AnimationLayer");
+        for (const char* name : {"LocalStart", "ReferenceStart"}) fbx_property(props, name, "KTime", "Time").add_int64(0);
+        for (const char* name : {"LocalStop", "ReferenceStop"}) fbx_property(props, name, "KTime", "Time").add_int64(stop);
+        FbxNode& la = s.add_object(kAnimationLayer);
         la.add_int64(layer).add_string(fbx_name_class(kTakeName, "AnimLayer")).add_string("");
-        ++s.counts[kAnimationLayer];
         s.connect(layer, stack);
     }
 
@@ -315,6 +281,7 @@ std::string fbx_to_bytes(const Clip& clip, const FbxWriteOptions& options) {
             add_limb(s, name, kCentimetresPerMetre * *joint.end_site, model[j], false, false, std::nullopt);
         }
     }
+    if (options.character) add_fbx_character(s, *options.character, skel, model);
     s.counts[kGlobalSettings] = 1;
 
     std::vector<FbxNode> top;

@@ -129,12 +129,9 @@ JointNodes add_joint_nodes(tinygltf::Model& model, const Skeleton& skeleton, boo
 std::vector<Eigen::Isometry3d> inverse_bind_matrices(const Skeleton& skeleton, const JointNodes& joints,
                                                      const CharacterMesh* character) {
     std::vector<Eigen::Isometry3d> out(joints.nodes.size(), Eigen::Isometry3d::Identity());
-    for (std::size_t i = 0; i < out.size(); ++i) out[i].translation() = -joints.rest_world[i];
-    if (character)
-        for (std::size_t k = 0; k < character->joint_names.size() && k < character->bind_world.size(); ++k) {
-            const int j = skeleton.find(character->joint_names[k]);
-            if (j >= 0) out[j] = character->bind_world[k].inverse();
-        }
+    for (std::size_t i = 0; i < out.size(); ++i) out[i].translation() = -joints.rest_world[i];  // End Sites
+    const auto bind = skeleton_bind_world(skeleton, character);
+    for (std::size_t j = 0; j < bind.size() && j < out.size(); ++j) out[j] = bind[j].inverse();
     return out;
 }
 

@@ -24,7 +24,11 @@ void write_motion(const Clip& clip, const std::filesystem::path& path, const Mot
     const std::string ext = lower_extension(path);
     if (ext == ".bvh") return write_bvh(clip, path, options.bvh);
     if (ext == ".csv") return write_joints_csv(clip, path);
-    if (ext == ".fbx") return write_fbx(clip, path, options.fbx);
+    if (ext == ".fbx") {
+        FbxWriteOptions fbx = options.fbx;
+        if (options.character) fbx.character = options.character;
+        return write_fbx(clip, path, fbx);
+    }
     GltfWriteOptions gltf = options.gltf;
     gltf.binary = ext == ".glb";
     if (options.character) gltf.character = options.character;

@@ -66,9 +66,6 @@ void convert_motion(const ConvertArgs& a, const Clip& clip) {
         o.gltf.mesh_style = parse_body_mesh_style(a.mesh);
         o.gltf.mesh = o.gltf.mesh_style != BodyMeshStyle::None;
     }
-    if (character && ext == ".fbx")
-        std::fprintf(stderr, "huecap: note: %s gets the retargeted skeleton and animation; huecap writes the character's "
-                             "mesh to .glb/.gltf only\n", a.out.c_str());
     write_motion(clip, a.out, o);
     std::printf("wrote %s: %d joints, %d frames at %g Hz\n", a.out.c_str(), clip.joint_count(), clip.frame_count(),
                 clip.rate);

@@ -101,9 +101,6 @@ void run(const SolveArgs& a) {
     MotionWriteOptions write;
     write.character = character ? &*character : nullptr;
     for (const auto& out : a.outputs) {
-        if (character && lower_extension(out) == ".fbx")
-            std::fprintf(stderr, "huecap: note: %s gets the retargeted skeleton and animation; huecap writes the "
-                                 "character's mesh to .glb/.gltf only\n", out.c_str());
         write_motion(animation, out, write);
         if (!a.quiet) std::printf("wrote %s\n", out.c_str());
     }

@@ -44,6 +44,11 @@ struct CharacterMesh {
 // world transforms, ready for CharacterMesh::joint_names and bind_world.
 void set_bind_pose(CharacterMesh& mesh, const Skeleton& skeleton);
 
+// The world transform of every joint of `skeleton` at the bind pose, as the glTF and FBX writers
+// bind the mesh: the character's `bind_world` for the joints it names, the rest pose
+// (world-aligned, identity rotation) for the others; all rest poses without a character.
+std::vector<Eigen::Isometry3d> skeleton_bind_world(const Skeleton& skeleton, const CharacterMesh* character);
+
 // One part made ready for the file, with joint indices into `skeleton`: at most four influences
 // per vertex (the strongest; repeated joints merged), renormalised so the float32 weights sum to
 // 1; normals of unit length (a zero or non-finite normal is replaced by the vertex's area-weighted

@@ -15,16 +15,26 @@
 //   BVH channel order (Joint::rotation_order), set as the model's RotationOrder; unwrapped frame to frame)
 //   and, where the translation moves (translation_moves: the root, joints with position
 //   channels), an "Lcl Translation" one; key k at k / rate seconds (fbx_frame_rate), linear;
-//   the stack spans (frames - 1) / rate.
+//   the stack spans (frames - 1) / rate;
+// - given a character (FbxWriteOptions::character, what `--onto RIG` reads from the rig), its
+//   skinned meshes: a Mesh model at the origin per mesh name with its Geometry (control points
+//   in world space at the bind pose, cm; triangles; normals by polygon vertex; a material per
+//   polygon), Phong materials with the parts' base colours, a Skin with one Cluster per
+//   weighted joint (at most four influences per vertex, as pack_character_part packs them) and
+//   a BindPose (see fbx_character.hpp).
 #include <filesystem>
 #include <string>
 
 #include "huecap/clip.hpp"
+#include "huecap/exporters/character_mesh.hpp"
 
 namespace huecap {
 
 struct FbxWriteOptions {
     bool end_sites = true;  // End Sites as leaf joints "<joint>_End"
+    // A user's skinned character, bound to the clip's joints by name. Not owned; must outlive
+    // the call.
+    const CharacterMesh* character = nullptr;
 };
 
 // FBX's RotationOrder enum (0 eEulerXYZ ... 5 eEulerZYX) for a huecap order: {Z, X, Y} (BVH
@@ -39,7 +49,8 @@ int fbx_time_mode(double rate);
 // k / fbx_frame_rate(rate) seconds.
 double fbx_frame_rate(double rate);
 
-// Written to a temporary file and renamed into place. Throws Error as Clip::validate says.
+// Written to a temporary file and renamed into place. Throws Error as Clip::validate says, and
+// for a character mesh as pack_character_part says.
 void write_fbx(const Clip& clip, const std::filesystem::path& path, const FbxWriteOptions& options = {});
 // The file's bytes.
 std::string fbx_to_bytes(const Clip& clip, const FbxWriteOptions& options = {});
