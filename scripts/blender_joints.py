@@ -21,7 +21,8 @@
 # Blender's Z-up world, in Blender units. With --meshes the report adds "meshes": per mesh
 # object {"name", "vertices": [[x, y, z]] (world, undeformed: the rest surface), "polygons",
 # "materials": [{"name", "colour": [r, g, b, a]}], "polygon_materials": [index per polygon],
-# "uv_layers", "weights": [{group: weight} per vertex], "armature": the deforming armature's name}.
+# "uv_layers", "weights": [{group: weight} per vertex], "armature": the deforming armature's name},
+# and each frame "deformed": {mesh name: [[x, y, z]] per vertex, world, as the armature poses it}.
 # Exits 1 on any failure.
 import json
 import math
@@ -223,7 +224,18 @@ def read_one(path, args):
             for pb in arma.pose.bones:
                 p = arma.matrix_world @ pb.head
                 heads[pb.name] = [p.x, p.y, p.z]
-        frames.append({"frame": k, "blender_frame": whole + sub, "heads": heads})
+        frame = {"frame": k, "blender_frame": whole + sub, "heads": heads}
+        if args.meshes:
+            # Each mesh as the armature deforms it at this frame, world space.
+            depsgraph = bpy.context.evaluated_depsgraph_get()
+            frame["deformed"] = {}
+            for o in scene.objects:
+                if o.type == "MESH":
+                    evaluated = o.evaluated_get(depsgraph)
+                    me = evaluated.to_mesh()
+                    frame["deformed"][o.name] = [list(evaluated.matrix_world @ v.co) for v in me.vertices]
+                    evaluated.to_mesh_clear()
+        frames.append(frame)
 
     out = {
         "input": path,
@@ -244,9 +256,9 @@ def read_one(path, args):
 def main():
     args = parse_args(sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else [])
     reports = []
-    for i, path in enumerate(args.inputs):
-        if i > 0:
-            bpy.ops.wm.read_factory_settings(use_empty=True)
+    for path in args.inputs:
+        # An empty scene for each input: no factory cube among the meshes, nothing of the last file.
+        bpy.ops.wm.read_factory_settings(use_empty=True)
         reports.append(read_one(path, args))
     out = reports[0] if len(reports) == 1 else {"reports": reports}
     tmp = args.output + ".tmp"

@@ -35,9 +35,10 @@ endforeach()
 foreach(t ${HUECAP_TESTS_cli} ${HUECAP_TESTS_import} ${HUECAP_TESTS_render} ${HUECAP_TESTS_batch} ${HUECAP_TESTS_install})
   add_dependencies(${t} huecap)
 endforeach()
-# The glTF character tests run `huecap convert --onto`; the FBX tests `huecap convert` and `solve`.
+# The glTF and FBX character tests run `huecap convert --onto`; the FBX tests `huecap convert` and `solve`.
 add_dependencies(test_exporters_gltf_character huecap)
 add_dependencies(test_exporters_fbx_writer huecap)
+add_dependencies(test_exporters_fbx_character huecap)
 add_dependencies(test_exporters_fbx_blender huecap)
 add_dependencies(test_exporters_godot huecap)
 # The solver's real-data tests run `huecap solve`.
