@@ -5,7 +5,7 @@
 # Reads res://requests.json: [{"file": "take.glb", "times": [seconds, ...], "joints": [names]}]
 # and writes res://results.json: [{"file", "animations": [names], "length", "tracks",
 # "key_step" (time of a track's second key), "meshes" (MeshInstance count), "skinned" (meshes
-# with a skin or skeleton), "positions": [{joint: [x, y, z]} per time]}]. Joints are found as
+# with a skin or skeleton), "vertices" (of all their surfaces), "positions": [{joint: [x, y, z]} per time]}]. Joints are found as
 # Skeleton bones (glTF; Godot renames them in snake case) or as nodes (FBX), positions are global.
 extends SceneTree
 
@@ -18,10 +18,14 @@ func find_all(n, cls, out):
 	return out
 
 
-# Godot's glTF importer renames bones in snake case ("UpperArm_L" -> "upper_arm_l"): compare
-# names without case and underscores.
+# Godot's glTF importer renames bones in snake case ("UpperArm_L" -> "upper_arm_l") and node
+# names lose the characters Godot reserves (":" in "mixamorig:Hips"): compare names without
+# case, underscores and those characters.
 func bone_key(name):
-	return name.to_lower().replace("_", "")
+	var key = name.to_lower()
+	for c in ["_", ":", ".", "@", "/", "%", "\""]:
+		key = key.replace(c, "")
+	return key
 
 
 func joint_positions(inst, joints):
@@ -32,12 +36,15 @@ func joint_positions(inst, joints):
 			found[bone_key(sk.get_bone_name(i))] = [p.x, p.y, p.z]
 	var out = {}
 	for j in joints:
-		var n = inst.find_node(j, true, false)
+		var n = inst.find_node(j, true, false) if j.find(":") < 0 else null
 		if n and n is Spatial:
 			var p = n.global_transform.origin
 			out[j] = [p.x, p.y, p.z]
 		elif found.has(bone_key(j)):
 			out[j] = found[bone_key(j)]
+		elif found.has(bone_key(j.split(":")[-1])):
+			# Godot's FBX importer drops a namespace ("mixamorig:Hips" -> "Hips").
+			out[j] = found[bone_key(j.split(":")[-1])]
 	return out
 
 
@@ -53,10 +60,15 @@ func check(request):
 	var meshes = find_all(inst, "MeshInstance", [])
 	result["meshes"] = meshes.size()
 	var skinned = 0
+	var vertices = 0
 	for m in meshes:
+		if m.mesh != null:
+			for s in range(m.mesh.get_surface_count()):
+				vertices += m.mesh.surface_get_array_len(s)
 		if m.skin != null or str(m.skeleton) != "":
 			skinned += 1
 	result["skinned"] = skinned
+	result["vertices"] = vertices
 	result["animations"] = []
 	if players.empty():
 		return result

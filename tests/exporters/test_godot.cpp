@@ -1,13 +1,17 @@
 // A game engine reads what huecap writes: Godot 3.2 (headless) imports GLB and FBX files of
 // built-in, real (CMU at 120 fps, Bandai-Namco at 30 fps, a few seconds each) and solved
-// (`huecap solve` on paper15 markers) takes, all in one project and one import run. Each must
-// give one animation of (frames - 1) / rate seconds with keys one frame apart, one track per
-// animated joint, the body mesh skinned in GLB files, and every joint at three frames within
-// 1 mm of huecap's forward kinematics. Skipped with a message where Godot cannot start.
+// (`huecap solve` on paper15 markers) takes and the CMU walk onto the Blender-made character
+// (`huecap convert --onto`), all in one project and one import run. Each must give one
+// animation of (frames - 1) / rate seconds with keys one frame apart, one track per animated
+// joint, the body mesh skinned in GLB files and the character's mesh skinned in both of its
+// files, and every joint at three frames within 1 mm of huecap's forward kinematics. Skipped
+// with a message where Godot cannot start.
 // About 30-60 s (two Godot runs).
 #include <cstdio>
 
 #include "clip_fixtures.hpp"
+#include "import/blender_rigs.hpp"
+#include "huecap/exporters/bvh_writer.hpp"
 #include "huecap/exporters/fbx_writer.hpp"
 #include "huecap/exporters/gltf_writer.hpp"
 #include "huecap/exporters/marker_writers.hpp"
@@ -26,6 +30,7 @@ namespace fs = std::filesystem;
 struct Take {
     std::string name;
     Clip clip;
+    bool character = false;  // written with --onto's skinned character mesh
 };
 
 std::vector<int> three_frames(const Clip& clip) { return {0, clip.frame_count() / 2, clip.frame_count() - 1}; }
@@ -37,7 +42,8 @@ TEST(Godot, ImportsEveryGlbAndFbxWithTheirAnimationAndJoints) {
     const fs::path dir = test::scratch_dir("godot_files");
     std::vector<Take> takes{{"mixed", test::make_mixed_clip(48, 30.0)}};
     const auto data = test::shared_data_dir();
-    if (data && fs::exists(*data / "bvh/cmu_131_01.bvh")) {
+    const bool have_data = data && fs::exists(*data / "bvh/cmu_131_01.bvh");
+    if (have_data) {
         BvhReadOptions cmu;
         cmu.scale = *metres_per_unit("cmu");
         takes.push_back({"cmu_131_01", test::first_frames(read_bvh(*data / "bvh/cmu_131_01.bvh", cmu), 240)});
@@ -61,6 +67,24 @@ TEST(Godot, ImportsEveryGlbAndFbxWithTheirAnimationAndJoints) {
                                      test::shell_quote((dir / "paper15.bvh").string()));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     takes.push_back({"paper15", read_bvh(dir / "paper15.bvh")});
+    // The CMU walk onto the Blender-made character (`huecap convert --onto`): GLB and FBX with
+    // the character's skinned mesh, and BVH for huecap's own forward kinematics.
+    std::string why;
+    const auto rigs = have_data ? test::make_blender_rigs("character", why) : std::nullopt;
+    if (rigs) {
+        write_bvh(takes[1].clip, dir / "cmu_cut.bvh");  // the CMU walk's first 2 s
+        for (const char* ext : {".glb", ".fbx", ".bvh"}) {
+            const auto c = test::run_command(test::shell_quote(test::huecap_exe().string()) + " convert " +
+                                             test::shell_quote((dir / "cmu_cut.bvh").string()) + " " +
+                                             test::shell_quote((dir / (std::string("onto_character") + ext)).string()) +
+                                             " --onto " + test::shell_quote((*rigs / "character.fbx").string()));
+            ASSERT_EQ(c.exit_code, 0) << c.output;
+        }
+        takes.push_back({"onto_character", read_bvh(dir / "onto_character.bvh"), true});
+    } else {
+        std::printf("[ godot    ] no Blender-made character (%s): --onto takes skipped\n",
+                    why.empty() ? "shared data not found" : why.c_str());
+    }
 
     test::GodotProject project("godot_project");
     for (const Take& t : takes) {
@@ -87,8 +111,9 @@ TEST(Godot, ImportsEveryGlbAndFbxWithTheirAnimationAndJoints) {
             EXPECT_NEAR(g["length"].get<double>(), (clip.frame_count() - 1) / clip.rate, 1e-3);
             EXPECT_NEAR(g["key_step"].get<double>(), 1.0 / clip.rate, 1e-4);
             EXPECT_EQ(g["tracks"], clip.joint_count());
-            if (ext == ".glb") {
-                EXPECT_GE(g["skinned"].get<int>(), 1) << "the body mesh, skinned";
+            if (ext == ".glb" || t.character) {
+                EXPECT_GE(g["skinned"].get<int>(), 1) << (t.character ? "the character's mesh, skinned" : "the body mesh, skinned");
+                EXPECT_GT(g["vertices"].get<int>(), 0);
             } else {
                 EXPECT_EQ(g["meshes"], 0);
             }
@@ -113,8 +138,9 @@ TEST(Godot, ImportsEveryGlbAndFbxWithTheirAnimationAndJoints) {
                                        << ", huecap " << expected[j].transpose();
                 }
             }
-            std::printf("[ godot    ] %s: %.4f s, %d tracks, %d joint positions, max error %.4f mm\n", file.c_str(),
-                        g["length"].get<double>(), g["tracks"].get<int>(), compared, 1000 * worst);
+            std::printf("[ godot    ] %s: %.4f s, %d tracks, %d skinned meshes (%d vertices), %d joint positions, max error %.4f mm\n",
+                        file.c_str(), g["length"].get<double>(), g["tracks"].get<int>(), g["skinned"].get<int>(),
+                        g["vertices"].get<int>(), compared, 1000 * worst);
         }
     }
 }
