@@ -6,6 +6,7 @@
 
 #include "huecap/detect/blob_measure.hpp"
 #include "huecap/detect/class_runs.hpp"
+#include "huecap/detect/merged_blob_split.hpp"
 #include "huecap/colour/marker_class_lut_cache.hpp"
 #include "huecap/error.hpp"
 
@@ -190,6 +191,26 @@ void MarkerDetector::detect_components(const cv::Mat& bgr, std::vector<Blob>& bl
         const CoverageShape shape = coverage_shape(sums);
         if (!(shape.weight > 0.0)) continue;
         const bool clipped = c.x0 == 0 || c.y0 == 0 || c.x1 == bgr.cols - 1 || c.y1 == bgr.rows - 1;
+        // Two markers of this colour merged into one blob: one blob per disc (merged_blob_split.hpp).
+        if (!clipped && shape.roundness < options_.merged_split_max_roundness) {
+            const MergedSplit split = split_merged_blob(window, sums, shape, ws, options_.merged_split);
+            if (split.ok) {
+                for (std::size_t k = 0; k < 2; ++k) {
+                    Blob blob;
+                    blob.centre = split.centre[k];
+                    blob.radius = split.radius[k];
+                    blob.area = split.area[k];
+                    blob.visible_fraction = std::min(1.0, split.area[k] / (kPi * split.radius[k] * split.radius[k]));
+                    blob.colour_class = c.colour_class;
+                    blob.roundness = shape.roundness;
+                    blob.split = true;
+                    blob.confidence = std::min(1.0, static_cast<double>(c.count) / (8.0 * std::max(1.0, options_.min_area))) *
+                                      (1.0 - 0.5 * split.rms_px / options_.merged_split.max_rms_px);
+                    blobs.push_back(blob);
+                }
+                continue;
+            }
+        }
         if (!clipped && shape.roundness < options_.min_roundness) continue;
 
         Blob blob;

@@ -18,6 +18,8 @@ struct Blob {
     double roundness = 0.0;
     // The blob reaches the image border: part of the marker is outside, so its centre is biased.
     bool clipped = false;
+    // One of two same-colour markers that were merged into one blob, separated by shape.
+    bool split = false;
 };
 
 }  // namespace huecap

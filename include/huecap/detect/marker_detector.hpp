@@ -24,6 +24,7 @@
 
 #include "huecap/colour/marker_class_lut.hpp"
 #include "huecap/detect/blob.hpp"
+#include "huecap/detect/merged_blob_split.hpp"
 #include "huecap/detect/marker_colours_file.hpp"
 
 namespace huecap {
@@ -48,6 +49,11 @@ struct DetectorOptions {
     // Only blobs less round than this (or at the image border) are tried: a disc with 2% hidden
     // has roundness 0.97 and its centroid 0.02 radii off, with 5% hidden 0.92 and 0.05 radii.
     double partial_disc_max_roundness = 0.97;
+    // A blob less round than this (not at the border) is tried as two merged markers of its
+    // colour, split by shape into two discs when the union of two fits (merged_blob_split.hpp);
+    // 0 turns splitting off.
+    double merged_split_max_roundness = 0.95;
+    MergedSplitOptions merged_split;
     // The paper's method.
     int paper_window = 3;                       // n of the n x n neighbourhood (odd)
     double paper_distance_threshold_px = 16.0;  // d_thr: see paper_distance_threshold()

@@ -1,0 +1,195 @@
+#include "huecap/detect/merged_blob_split.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+namespace huecap {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kSplitOutlineRays = 96;  // a merged blob is long: more rays than one disc needs
+
+struct Circle {
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    double radius = 0.0;
+};
+
+// Signed distance of p to the edge of a disc (negative inside).
+double edge_distance(const Eigen::Vector2d& p, const Circle& c) { return (p - c.centre).norm() - c.radius; }
+
+// The best single circle through the outline (algebraic fit, then Gauss-Newton on the
+// geometric distance): what the blob would be as one marker.
+double single_circle_rms(const std::vector<OutlinePoint>& outline) {
+    Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+    for (const OutlinePoint& p : outline) {
+        const Eigen::Vector3d row(p.at.x(), p.at.y(), 1.0);
+        a += row * row.transpose();
+        b += row * p.at.squaredNorm();
+    }
+    const Eigen::Vector3d s = a.ldlt().solve(b);  // x^2 + y^2 = s0 x + s1 y + s2
+    Circle c{Eigen::Vector2d(0.5 * s.x(), 0.5 * s.y()), 0.0};
+    c.radius = std::sqrt(std::max(0.0, s.z() + c.centre.squaredNorm()));
+    for (int it = 0; it < 5; ++it) {
+        Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
+        for (const OutlinePoint& p : outline) {
+            const Eigen::Vector2d d = p.at - c.centre;
+            const double len = d.norm();
+            if (len < 1e-9) continue;
+            const Eigen::Vector3d j(-d.x() / len, -d.y() / len, -1.0);
+            jtj += j * j.transpose();
+            jtr += j * (len - c.radius);
+        }
+        const Eigen::Vector3d step = jtj.ldlt().solve(-jtr);
+        if (!step.allFinite()) break;
+        c.centre += step.head<2>();
+        c.radius += step.z();
+    }
+    double sum = 0.0;
+    for (const OutlinePoint& p : outline) sum += edge_distance(p.at, c) * edge_distance(p.at, c);
+    return std::sqrt(sum / static_cast<double>(outline.size()));
+}
+
+// Runs (cyclic, in outline order) of outline points well inside a circle: where something hides it.
+int hidden_runs(const std::vector<OutlinePoint>& outline, const DiscFit& disc, const DiscFitOptions& options) {
+    const double depth = options.hidden_depth_px + options.hidden_depth_of_radius * disc.radius;
+    const auto hidden = [&](std::size_t i) { return (outline[i].at - disc.centre).norm() < disc.radius - depth; };
+    int runs = 0;
+    for (std::size_t i = 0; i < outline.size(); ++i)
+        runs += hidden(i) && !hidden((i + outline.size() - 1) % outline.size());
+    return runs;
+}
+
+}  // namespace
+
+double disc_overlap_area(const Eigen::Vector2d& c1, double r1, const Eigen::Vector2d& c2, double r2) {
+    const double d = (c1 - c2).norm();
+    if (d >= r1 + r2) return 0.0;
+    if (d <= std::abs(r1 - r2)) return kPi * std::min(r1, r2) * std::min(r1, r2);
+    const double a1 = std::acos(std::clamp((d * d + r1 * r1 - r2 * r2) / (2 * d * r1), -1.0, 1.0));
+    const double a2 = std::acos(std::clamp((d * d + r2 * r2 - r1 * r1) / (2 * d * r2), -1.0, 1.0));
+    const double k = (-d + r1 + r2) * (d + r1 - r2) * (d - r1 + r2) * (d + r1 + r2);
+    return r1 * r1 * a1 + r2 * r2 * a2 - 0.5 * std::sqrt(std::max(0.0, k));
+}
+
+MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen::Vector2d& centroid,
+                          const Eigen::Vector2d& major_axis, double weight, const MergedSplitOptions& options) {
+    MergedSplit out;
+    if (outline.size() < 16 || !(weight > 0)) return out;
+    // Start: two discs as wide as the blob, touching its two ends along the long axis.
+    const Eigen::Vector2d u = major_axis.normalized(), v(-u.y(), u.x());
+    double hi = -1e300, lo = 1e300, half_width = 0.0;
+    for (const OutlinePoint& p : outline) {
+        const Eigen::Vector2d d = p.at - centroid;
+        hi = std::max(hi, d.dot(u));
+        lo = std::min(lo, d.dot(u));
+        half_width = std::max(half_width, std::abs(d.dot(v)));
+    }
+    if (!(half_width > 0.5)) return out;
+    std::array<Circle, 2> c{Circle{centroid + (hi - half_width) * u, half_width},
+                            Circle{centroid + (lo + half_width) * u, half_width}};
+    // Gauss-Newton (lightly damped) on the distance to the union's edge; outliers left out after
+    // the first rounds, once the discs are near.
+    using Vector6d = Eigen::Matrix<double, 6, 1>;
+    using Matrix6d = Eigen::Matrix<double, 6, 6>;
+    for (int it = 0; it < options.rounds; ++it) {
+        Matrix6d jtj = Matrix6d::Zero();
+        Vector6d jtr = Vector6d::Zero();
+        std::array<int, 2> used{0, 0};
+        for (const OutlinePoint& p : outline) {
+            const double e0 = edge_distance(p.at, c[0]), e1 = edge_distance(p.at, c[1]);
+            const int k = e0 <= e1 ? 0 : 1;
+            const double r = std::min(e0, e1);
+            if (it >= 3 && std::abs(r) > options.outlier_px) continue;
+            const Eigen::Vector2d d = p.at - c[static_cast<std::size_t>(k)].centre;
+            const double len = d.norm();
+            if (len < 1e-9) continue;
+            Vector6d j = Vector6d::Zero();
+            j.segment<3>(3 * k) = Eigen::Vector3d(-d.x() / len, -d.y() / len, -1.0);
+            jtj += j * j.transpose();
+            jtr += j * r;
+            ++used[static_cast<std::size_t>(k)];
+        }
+        if (used[0] < 4 || used[1] < 4) return out;  // one disc explains no part of the outline
+        jtj.diagonal().array() += 1e-3 * (1.0 + jtj.diagonal().array());
+        const Vector6d step = jtj.ldlt().solve(-jtr);
+        if (!step.allFinite()) return out;
+        for (int k = 0; k < 2; ++k) {
+            c[static_cast<std::size_t>(k)].centre += step.segment<2>(3 * k);
+            c[static_cast<std::size_t>(k)].radius += step(3 * k + 2);
+        }
+        if (!(c[0].radius > 0.5 && c[1].radius > 0.5)) return out;
+        if (step.norm() < 1e-4) break;
+    }
+    double sum = 0.0;
+    std::array<std::array<bool, 72>, 2> bins{};  // 5 degrees each, around each disc's centre
+    for (const OutlinePoint& p : outline) {
+        const double e0 = edge_distance(p.at, c[0]), e1 = edge_distance(p.at, c[1]);
+        const double r = std::min({e0, e1, options.outlier_px});
+        sum += r * r;
+        if (std::abs(r) >= options.outlier_px) continue;
+        const std::size_t k = e0 <= e1 ? 0 : 1;
+        const Eigen::Vector2d d = p.at - c[k].centre;
+        bins[k][static_cast<std::size_t>(std::min(71.0, (std::atan2(d.y(), d.x()) + kPi) / (2 * kPi) * 72))] = true;
+    }
+    for (std::size_t k = 0; k < 2; ++k) {
+        int longest_gap = 0;
+        for (std::size_t start = 0; start < 72; ++start) {
+            int gap = 0;
+            while (gap < 72 && !bins[k][(start + static_cast<std::size_t>(gap)) % 72]) ++gap;
+            longest_gap = std::max(longest_gap, gap);
+        }
+        out.arc_deg[k] = 5.0 * (72 - longest_gap);
+    }
+    out.rms_px = std::sqrt(sum / static_cast<double>(outline.size()));
+    out.single_rms_px = single_circle_rms(outline);
+    const double overlap = disc_overlap_area(c[0].centre, c[0].radius, c[1].centre, c[1].radius);
+    const double union_area = kPi * (c[0].radius * c[0].radius + c[1].radius * c[1].radius) - overlap;
+    for (std::size_t k = 0; k < 2; ++k) {
+        out.centre[k] = c[k].centre;
+        out.radius[k] = c[k].radius;
+        out.area[k] = kPi * c[k].radius * c[k].radius - 0.5 * overlap;
+    }
+    const double small = std::min(c[0].radius, c[1].radius), large = std::max(c[0].radius, c[1].radius);
+    const double separation = (c[0].centre - c[1].centre).norm();
+    out.ok = out.rms_px <= options.max_rms_px && out.single_rms_px >= options.min_improvement * out.rms_px &&
+             small >= options.min_radius_ratio * large && separation >= options.min_separation_of_radius * large &&
+             separation < c[0].radius + c[1].radius && std::min(out.arc_deg[0], out.arc_deg[1]) >= options.min_arc_deg &&
+             std::abs(union_area - weight) <= options.max_area_error * weight;
+    return out;
+}
+
+Eigen::Vector2d major_axis(const CoverageSums& s) {
+    if (!(s.sw > 0)) return Eigen::Vector2d::UnitX();
+    const double cx = s.sx / s.sw, cy = s.sy / s.sw;
+    const double vxx = s.sxx / s.sw - cx * cx, vyy = s.syy / s.sw - cy * cy, vxy = s.sxy / s.sw - cx * cy;
+    const double angle = 0.5 * std::atan2(2 * vxy, vxx - vyy);
+    return {std::cos(angle), std::sin(angle)};
+}
+
+MergedSplit split_merged_outline(const std::vector<OutlinePoint>& outline, const Eigen::Vector2d& centroid,
+                                 const Eigen::Vector2d& major_axis, double weight, const MergedSplitOptions& options) {
+    MergedSplit split = fit_two_discs(outline, centroid, major_axis, weight, options);
+    if (split.ok) {
+        // One disc with one stretch of its outline hidden (a limb in front) explains it as well
+        // or better: a partly hidden marker. The circle round two merged discs is hidden at both
+        // waists, two stretches, or follows the outline less closely than the two discs do.
+        const DiscFitOptions disc_options;
+        const DiscFit disc = fit_visible_disc(outline, disc_options);
+        if (disc.ok && disc.rms_px <= split.rms_px && hidden_runs(outline, disc, disc_options) == 1) split.ok = false;
+    }
+    return split;
+}
+
+MergedSplit split_merged_blob(const BlobWindow& window, const CoverageSums& sums, const CoverageShape& shape,
+                              MeasureWorkspace& ws, const MergedSplitOptions& options) {
+    ws.outline.clear();
+    ray_outline(ws.coverage, window.w, window.h, Eigen::Vector2d(window.x0, window.y0), shape.centre, kSplitOutlineRays,
+                ws.outline);
+    return split_merged_outline(ws.outline, shape.centre, major_axis(sums), shape.weight, options);
+}
+
+}  // namespace huecap
