@@ -14,6 +14,7 @@
 #include <string>
 
 #include "huecap/error.hpp"
+#include "shape_layer.hpp"
 #include "shape_meshes.hpp"
 
 namespace huecap::render {
@@ -89,11 +90,20 @@ void main() {
 )";
 
 // The ground: a flat plane under constant light, so only the anti-aliased grid varies; its
-// two lit colours (linear) come in as uniforms.
+// two lit colours (linear) come in as uniforms. Alpha is how much of the pixel the ground's
+// square covers, for the layered backdrop, which blends the square's edge into the background
+// (pixels whose centre is outside the square are not drawn, so the ramp starts at one half);
+// elsewhere the edge given is far outside and alpha 1.
 const char* const kGroundLines = R"(
 in vec3 world_position;
 uniform float grid_spacing;
+uniform vec3 ground_square;  // centre x, z and half extent, metres
 out vec4 fragment;
+float edge_coverage() {
+    vec2 d = abs(world_position.xz - ground_square.xy);
+    float inside = ground_square.z - max(d.x, d.y);
+    return clamp(inside / max(fwidth(inside), 1e-6) + 0.5, 0.0, 1.0);
+}
 float on_grid_line() {
     vec2 g = world_position.xz / grid_spacing;
     vec2 w = fwidth(g);
@@ -106,7 +116,7 @@ float on_grid_line() {
 const char* const kGroundExact = R"(
 uniform vec3 ground_lit;
 uniform vec3 line_lit;
-void main() { fragment = vec4(to_srgb(mix(ground_lit, line_lit, on_grid_line())), 1.0); }
+void main() { fragment = vec4(to_srgb(mix(ground_lit, line_lit, on_grid_line())), edge_coverage()); }
 )";
 // The same colours without a power per pixel: the sRGB encoding of mix(ground, line, t) is a
 // smooth curve in t, given as a cubic fitted on the CPU (see ground_srgb_cubic). The ground
@@ -115,12 +125,18 @@ const char* const kGroundCubic = R"(
 uniform vec3 srgb_cubic[4];
 void main() {
     float t = on_grid_line();
-    fragment = vec4(srgb_cubic[0] + t * (srgb_cubic[1] + t * (srgb_cubic[2] + t * srgb_cubic[3])), 1.0);
+    fragment = vec4(srgb_cubic[0] + t * (srgb_cubic[1] + t * (srgb_cubic[2] + t * srgb_cubic[3])), edge_coverage());
 }
 )";
 
 const char* const kDepthFragment = R"(
 void main() {}
+)";
+
+// Transparent: the layered pass's ground, which leaves the backdrop showing where it is in front.
+const char* const kTransparentFragment = R"(
+out vec4 fragment;
+void main() { fragment = vec4(0.0); }
 )";
 
 float srgb_to_linear(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
@@ -362,17 +378,21 @@ struct Renderer::Impl {
     OSMesaContext context = nullptr;
     std::array<unsigned char, 4> dummy{};  // OSMesa wants a buffer; drawing goes to FBOs
     GLint max_size = 0;
-    GLuint lit = 0, ground = 0, ground_cubic = 0, depth_only = 0;
+    GLuint lit = 0, ground = 0, ground_cubic = 0, depth_only = 0, transparent = 0;
     GLint lit_vp = -1, lit_light_dir = -1, lit_light = -1, lit_eye = -1;
-    GLint ground_vp = -1, ground_colour = -1, ground_line = -1, ground_spacing = -1;
-    GLint cubic_vp = -1, cubic_coefficients = -1, cubic_spacing = -1;
-    GLint depth_vp = -1;
+    GLint ground_vp = -1, ground_colour = -1, ground_line = -1, ground_spacing = -1, ground_square = -1;
+    GLint cubic_vp = -1, cubic_coefficients = -1, cubic_spacing = -1, cubic_square = -1;
+    GLint depth_vp = -1, transparent_vp = -1;
     GLuint instance_buffer = 0;
     std::vector<GpuShape> spheres, capsules;  // per tessellation level
     GpuShape cube, quad;
     std::vector<StreamedMesh> streamed;  // per Scene::meshes entry
     Target multisampled, resolved, counting;
+    Target layer_samples, layer_resolved;  // the layered pass's shapes (only their rectangle is used)
     cv::Mat readback;  // the resolved frame as read, BGRA
+    cv::Mat backdrop;  // the layered pass's background and ground, BGR, for backdrop_key
+    std::vector<double> backdrop_key;
+    cv::Mat layer;     // the layered pass's shapes as read, BGRA premultiplied
     std::vector<GLuint> queries;
     Frame frame;
 
@@ -481,13 +501,16 @@ struct Renderer::Impl {
         glDrawElements(GL_TRIANGLES, quad.index_count, GL_UNSIGNED_INT, nullptr);
     }
 
-    void draw_ground(const Scene& scene, const Eigen::Matrix4f& vp) {
+    // smooth_edge: alpha falls across the square's edge (blend it); else alpha 1 (the edge is
+    // left to multisampling).
+    void draw_ground(const Scene& scene, const Eigen::Matrix4f& vp, bool smooth_edge = false) {
         if (!scene.ground.visible) return;
         // Lit by the sky ambient and the sun, straight up.
         const Lighting& l = scene.lighting;
         const float k = l.directional * std::max(0.f, static_cast<float>(l.towards_light.normalized().y())) + l.sky_ambient;
         const Colour base = to_linear(scene.ground.colour) * k, line = to_linear(scene.ground.line_colour) * k;
-        if (const auto cubic = ground_srgb_cubic(base, line)) {
+        const auto cubic = ground_srgb_cubic(base, line);
+        if (cubic) {
             glUseProgram(ground_cubic);
             glUniformMatrix4fv(cubic_vp, 1, GL_FALSE, vp.data());
             glUniform3fv(cubic_coefficients, 4, (*cubic)[0].data());
@@ -499,7 +522,11 @@ struct Renderer::Impl {
             glUniform3fv(ground_line, 1, line.data());
             glUniform1f(ground_spacing, static_cast<float>(scene.ground.spacing));
         }
-        draw_ground_quad(scene.ground);
+        const Ground& g = scene.ground;
+        const float square[3] = {static_cast<float>(g.centre.x()), static_cast<float>(g.centre.z()),
+                                 smooth_edge ? static_cast<float>(g.half_extent) : 1e20f};
+        glUniform3fv(cubic ? cubic_square : ground_square, 1, square);
+        draw_ground_quad(g);
     }
 
     void draw_lit(const Scene& scene, const Camera& camera, const Eigen::Matrix4f& vp) {
@@ -558,6 +585,96 @@ struct Renderer::Impl {
         return out;
     }
 
+    // What the layered pass's backdrop depends on: the image and camera, the ground, its light
+    // and the background.
+    static std::vector<double> backdrop_key_of(const Scene& scene, const Camera& c, int scale) {
+        std::vector<double> k{double(c.width), double(c.height), double(scale), c.fx, c.fy, c.cx, c.cy,
+                              c.near_plane, c.far_plane};
+        const Eigen::Matrix4d m = c.world_to_camera.matrix();
+        k.insert(k.end(), m.data(), m.data() + 16);
+        const Ground& g = scene.ground;
+        k.insert(k.end(), {double(g.visible), g.half_extent, g.centre.x(), g.centre.z(), g.spacing});
+        for (const Colour* colour : {&g.colour, &g.line_colour, &scene.background})
+            k.insert(k.end(), colour->data(), colour->data() + 3);
+        const Lighting& l = scene.lighting;
+        k.insert(k.end(), {l.towards_light.x(), l.towards_light.y(), l.towards_light.z(), l.directional, l.sky_ambient});
+        return k;
+    }
+
+    // Background and ground (blended over it), drawn without multisampling, read back once and
+    // kept while backdrop_key_of stays the same.
+    void draw_backdrop(const Scene& scene, const Camera& camera, int scale, const Eigen::Matrix4f& vp) {
+        std::vector<double> key = backdrop_key_of(scene, camera, scale);
+        if (!backdrop.empty() && key == backdrop_key) return;
+        const int w = camera.width * scale, h = camera.height * scale;
+        resolved.ensure(w, h, 1, true);
+        glBindFramebuffer(GL_FRAMEBUFFER, resolved.fbo);
+        glViewport(0, 0, w, h);
+        default_state();
+        glClearColor(scene.background.x(), scene.background.y(), scene.background.z(), 1.f);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+        glEnable(GL_BLEND);
+        glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+        draw_ground(scene, vp, true);
+        glDisable(GL_BLEND);
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, resolved.fbo);
+        readback.create(h, w, CV_8UC4);
+        glPixelStorei(GL_PACK_ALIGNMENT, 4);
+        glReadPixels(0, 0, w, h, GL_BGRA, GL_UNSIGNED_BYTE, readback.data);
+        cv::cvtColor(readback, backdrop, cv::COLOR_BGRA2BGR);
+        backdrop_key = std::move(key);
+    }
+
+    // The layered pass (RenderQuality::layered): the kept backdrop, and over it the shapes drawn
+    // on a transparent clear inside their screen rectangle only, then the ground as transparent
+    // where it is in front of them, in the whole-frame pass's order (the same samples win ties).
+    cv::Mat render_layered(const Scene& scene, const Camera& camera) {
+        const int s = quality.supersample;
+        const Eigen::Matrix4f vp = view_projection(camera);
+        draw_backdrop(scene, camera, s, vp);
+        cv::Mat out = backdrop.clone();
+        const cv::Rect r = detail::shape_screen_rect(scene, camera, s);
+        if (!r.empty()) {
+            build_frame(scene, camera, s);
+            const bool msaa = quality.msaa_samples > 1;
+            const int w = camera.width * s, h = camera.height * s;
+            layer_resolved.ensure(w, h, 1, true);
+            if (msaa) layer_samples.ensure(w, h, quality.msaa_samples, true);
+            glBindFramebuffer(GL_FRAMEBUFFER, msaa ? layer_samples.fbo : layer_resolved.fbo);
+            // Full-size buffers cut to the rectangle by the scissor (clear, drawing and resolve):
+            // the same window coordinates as the whole-frame pass, so the same samples are covered.
+            glViewport(0, 0, w, h);
+            default_state();
+            glEnable(GL_SCISSOR_TEST);
+            glScissor(r.x, r.y, r.width, r.height);
+            glClearColor(0.f, 0.f, 0.f, 0.f);
+            glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+            draw_lit(scene, camera, vp);
+            if (scene.ground.visible) {
+                glUseProgram(transparent);
+                glUniformMatrix4fv(transparent_vp, 1, GL_FALSE, vp.data());
+                draw_ground_quad(scene.ground);
+            }
+            if (msaa) {
+                glBindFramebuffer(GL_READ_FRAMEBUFFER, layer_samples.fbo);
+                glBindFramebuffer(GL_DRAW_FRAMEBUFFER, layer_resolved.fbo);
+                glBlitFramebuffer(r.x, r.y, r.x + r.width, r.y + r.height, r.x, r.y, r.x + r.width, r.y + r.height,
+                                  GL_COLOR_BUFFER_BIT, GL_NEAREST);
+            }
+            glDisable(GL_SCISSOR_TEST);
+            glBindFramebuffer(GL_READ_FRAMEBUFFER, layer_resolved.fbo);
+            layer.create(r.height, r.width, CV_8UC4);
+            glPixelStorei(GL_PACK_ALIGNMENT, 4);
+            glReadPixels(r.x, r.y, r.width, r.height, GL_BGRA, GL_UNSIGNED_BYTE, layer.data);
+            cv::Mat under = out(r);
+            detail::lay_over(under, layer);
+        }
+        default_state();
+        if (glGetError() != GL_NO_ERROR) throw Error("renderer: OpenGL error while drawing");
+        if (s > 1) cv::resize(out, out, cv::Size(camera.width, camera.height), 0, 0, cv::INTER_AREA);
+        return out;
+    }
+
     static void default_state() {
         glEnable(GL_DEPTH_TEST);
         glDepthFunc(GL_LESS);
@@ -596,12 +713,16 @@ Renderer::Renderer(const RenderQuality& quality) : impl_(std::make_unique<Impl>(
     m.ground_colour = glGetUniformLocation(m.ground, "ground_lit");
     m.ground_line = glGetUniformLocation(m.ground, "line_lit");
     m.ground_spacing = glGetUniformLocation(m.ground, "grid_spacing");
+    m.ground_square = glGetUniformLocation(m.ground, "ground_square");
     m.ground_cubic = link(std::string(kGroundLines) + kGroundCubic);
     m.cubic_vp = glGetUniformLocation(m.ground_cubic, "view_projection");
     m.cubic_coefficients = glGetUniformLocation(m.ground_cubic, "srgb_cubic");
     m.cubic_spacing = glGetUniformLocation(m.ground_cubic, "grid_spacing");
+    m.cubic_square = glGetUniformLocation(m.ground_cubic, "ground_square");
     m.depth_only = link(kDepthFragment);
     m.depth_vp = glGetUniformLocation(m.depth_only, "view_projection");
+    m.transparent = link(kTransparentFragment);
+    m.transparent_vp = glGetUniformLocation(m.transparent, "view_projection");
 
     glGenBuffers(1, &m.instance_buffer);
     for (int segments : detail::kTessellationLevels) {
@@ -635,6 +756,7 @@ cv::Mat Renderer::render(const Scene& scene, const Camera& camera, std::vector<M
     if (w > m.max_size || h > m.max_size)
         throw Error("renderer: " + std::to_string(w) + "x" + std::to_string(h) +
                     " is larger than OpenGL allows (" + std::to_string(m.max_size) + ")");
+    if (m.quality.layered && !visibility) return m.render_layered(scene, camera);
     const bool msaa = m.quality.msaa_samples > 1;
     m.resolved.ensure(w, h, 1, true);
     if (msaa) m.multisampled.ensure(w, h, m.quality.msaa_samples, true);

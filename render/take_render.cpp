@@ -99,6 +99,15 @@ void TakeRenderer::init() {
     if (options_.follow_root) framed_root_ = points(frames_[0])[0];
     all.push_back(Eigen::Vector3d(all.front().x(), 0.0, all.front().z()));  // keep the floor in view
     camera_ = frame_points(all, options_.view, options_.width, options_.height);
+    // The floor reaches 30 m beyond the take every way (as far as around each frame's root).
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    for (const auto& q : all)
+        if (q.allFinite()) {
+            lo = lo.cwiseMin(q);
+            hi = hi.cwiseMax(q);
+        }
+    ground_.centre = Eigen::Vector3d(0.5 * (lo.x() + hi.x()), 0.0, 0.5 * (lo.z() + hi.z()));
+    ground_.half_extent = 30.0 + 0.5 * std::max(hi.x() - lo.x(), hi.z() - lo.z());
 
     if (clip_ && !options_.angles.empty()) {
         angles_ = std::make_unique<Angles>();
@@ -122,8 +131,8 @@ cv::Mat TakeRenderer::render(int i) {
     scene.background = options_.background;
     const auto p = points(f);
     Camera cam = options_.follow_root ? follow(camera_, framed_root_, p[0]) : camera_;
-    scene.ground.centre = Eigen::Vector3d(p[0].x(), 0, p[0].z());
-    scene.ground.half_extent = 30.0;
+    scene.ground = ground_;
+    if (options_.follow_root) scene.ground.centre = Eigen::Vector3d(p[0].x(), 0, p[0].z());
     if (clip_) {
         std::vector<Eigen::Isometry3d> world;
         world_transforms(*clip_, f, world);

@@ -22,6 +22,13 @@ struct RenderQuality {
     int sphere_segments = 32;
     double marker_outline_px = 0.1;
     double shape_outline_px = 0.25;
+    // Viewer pictures: the background and ground drawn once per camera and kept (the ground's
+    // grid lines and far edge anti-aliased in its shader), the shapes multisampled only inside
+    // the rectangle they cover and laid over that backdrop. The same picture as the whole-frame
+    // pass to a level of rounding (and a smoother far edge of the ground), at a fraction of its
+    // cost while the camera stands still. Renders that count marker visibility take the
+    // whole-frame pass regardless.
+    bool layered = false;
 };
 
 // Per marker sphere (in Scene::spheres order, markers only): how much of it the camera sees.

@@ -16,6 +16,14 @@
 
 namespace huecap::render {
 
+// 4x MSAA, spheres up to 24 segments, the layered pass (RenderQuality::layered).
+inline RenderQuality viewer_quality() {
+    RenderQuality q;
+    q.sphere_segments = 24;
+    q.layered = true;
+    return q;
+}
+
 struct TakeRenderOptions {
     int width = 1280, height = 720;
     ViewOptions view;
@@ -25,7 +33,7 @@ struct TakeRenderOptions {
     double trail_seconds = 1.0;
     bool overlay = true;
     std::vector<std::string> angles;  // bend angle names for the overlay ("l_knee_flexion", ...)
-    RenderQuality quality{4, 1, 24};
+    RenderQuality quality = viewer_quality();
     Colour background{0.86f, 0.88f, 0.91f};
     // A character with skinned meshes: drawn deformed by the clip (joints matched by name,
     // skinned_mesh.hpp) instead of the stick figure. Null or mesh-less: the stick figure.
@@ -55,6 +63,7 @@ private:
     Renderer renderer_;
     Camera camera_;
     Eigen::Vector3d framed_root_ = Eigen::Vector3d::Zero();
+    Ground ground_;  // under the whole take (a camera that stands still keeps its backdrop)
     std::vector<int> trails_;
     std::vector<int> character_joints_;  // per character joint, the clip joint driving it
     std::vector<Colour> point_colours_;
