@@ -20,7 +20,8 @@ std::vector<int> sampled_frames(int frames, int max_frames) {
     return out;
 }
 
-// Rigid transform T minimising sum |T a_i - b_i|^2 over the pairs given (Kabsch).
+}  // namespace
+
 Eigen::Isometry3d rigid_fit(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
     Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
     for (std::size_t i = 0; i < a.size(); ++i) ca += a[i], cb += b[i];
@@ -35,8 +36,6 @@ Eigen::Isometry3d rigid_fit(const std::vector<Eigen::Vector3d>& a, const std::ve
     T.translation() = cb - T.linear() * ca;
     return T;
 }
-
-}  // namespace
 
 RigidSegments find_rigid_segments(const MarkerSequence& m, const RigidSegmentOptions& o) {
     RigidSegments out;

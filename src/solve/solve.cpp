@@ -10,6 +10,7 @@
 #include "huecap/solve/motion_quality.hpp"
 #include "huecap/solve/posed_joints.hpp"
 #include "huecap/solve/reroot.hpp"
+#include "huecap/solve/segment_shapes.hpp"
 
 namespace huecap {
 
@@ -92,6 +93,7 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
         Skeleton& calibrated = out.skeleton.skeleton;
         if (measurable_bones(skeleton.skeleton, calibration_targets)) {
             calibrated = calibrate_bone_lengths(skeleton.skeleton, calibration_targets).skeleton;
+            if (options.fit_segment_shapes) fit_segment_shapes(calibrated, calibration_targets);
         } else {
             out.report.warnings.push_back("no frame sees both ends of any bone: the template's bone lengths are kept");
         }

@@ -42,14 +42,15 @@ std::array<double, kMaxOrder + 1> difference_coefficients(int p) {
     return c;
 }
 
-// One node's problem: minimise sum_f (d_f + acc_f)^T H_f (d_f + acc_f) + lambda sum_s |a_s + sum_i c_i d_{s+i}|^2
+// One node's problem: minimise sum_f (d_f + acc_f)^T (H_f + floor I) (d_f + acc_f) + lambda sum_s |a_s + sum_i c_i d_{s+i}|^2
 // over the corrections d (acc: corrections already applied in earlier passes), by banded
 // Cholesky of the normal equations. `steps` holds the F - 1 first differences of the current
 // trajectory; the p-th differences are the (p-1)-th differences of those.
 class BandedSmoother {
 public:
     void solve(const std::vector<Eigen::Matrix3d>& H, const std::vector<Eigen::Vector3d>& acc,
-               const std::vector<Eigen::Vector3d>& steps, int p, double lambda, std::vector<Eigen::Vector3d>& d) {
+               const std::vector<Eigen::Vector3d>& steps, int p, double lambda, std::vector<Eigen::Vector3d>& d,
+               double floor = 0.0) {
         const int F = static_cast<int>(H.size());
         d.assign(F, Eigen::Vector3d::Zero());
         if (F <= p) return;
@@ -60,11 +61,11 @@ public:
             for (auto& b : row) b.setZero();
         b_.assign(F, Eigen::Vector3d::Zero());
         diag_.resize(F);
-        const double eps = 1e-6 * lambda;
+        const double eps = 1e-6 * lambda + floor;
         for (int f = 0; f < F; ++f) {
             band_[f][0] = H[f];
             band_[f][0].diagonal().array() += eps;
-            b_[f] = -H[f] * acc[f];
+            b_[f] = -band_[f][0] * acc[f];
         }
         for (int s = 0; s + p < F; ++s) {
             Eigen::Vector3d a = Eigen::Vector3d::Zero();
@@ -170,7 +171,7 @@ void smooth_in_joint_space(Clip& clip, const std::vector<std::optional<Hinge>>& 
     // Root translation: linear, one pass is exact.
     for (int f = 0; f < F; ++f) H[f] = info(f, 0), acc[f].setZero();
     for (int f = 0; f + 1 < F; ++f) steps[f] = clip.translation(f + 1, 0) - clip.translation(f, 0);
-    smoother.solve(H, acc, steps, p, lambda * typical(H, 3), d);
+    smoother.solve(H, acc, steps, p, lambda * typical(H, 3), d, options.information_floor * typical(H, 3));
     for (int f = 0; f < F; ++f) clip.translation(f, 0) += d[f];
 
     for (int j = 0; j < n; ++j) {
@@ -194,7 +195,7 @@ void smooth_in_joint_space(Clip& clip, const std::vector<std::optional<Hinge>>& 
             std::vector<double> angle(F);
             for (int f = 0; f < F; ++f) angle[f] = hinge_angle(clip.rotation(f, j), h.axis);
             for (int f = 0; f + 1 < F; ++f) steps[f] = Eigen::Vector3d(angle[f + 1] - angle[f], 0, 0);
-            smoother.solve(H, acc, steps, p, lambda * typical(H, 1), d);
+            smoother.solve(H, acc, steps, p, lambda * typical(H, 1), d, options.information_floor * typical(H, 1));
             const double lo = h.min_degrees * M_PI / 180, hi = h.max_degrees * M_PI / 180;
             for (int f = 0; f < F; ++f)
                 clip.rotation(f, j) = Eigen::Quaterniond(Eigen::AngleAxisd(std::clamp(angle[f] + d[f].x(), lo, hi), h.axis));
@@ -203,7 +204,7 @@ void smooth_in_joint_space(Clip& clip, const std::vector<std::optional<Hinge>>& 
         const double lambda_node = lambda * typical(H, 3);
         for (int pass = 0; pass < std::max(1, options.passes); ++pass) {
             for (int f = 0; f + 1 < F; ++f) steps[f] = log_map(clip.rotation(f + 1, j) * clip.rotation(f, j).conjugate());
-            smoother.solve(H, acc, steps, p, lambda_node, d);
+            smoother.solve(H, acc, steps, p, lambda_node, d, options.information_floor * typical(H, 3));
             for (int f = 0; f < F; ++f) {
                 clip.rotation(f, j) = (exp_map(d[f]) * clip.rotation(f, j)).normalized();
                 acc[f] += d[f];

@@ -37,6 +37,10 @@ RigidSegments find_rigid_segments(const MarkerSequence& markers, const RigidSegm
 // The pose of every segment in every frame: world = pose * shape point. Frames where fewer than
 // three of a segment's markers are seen get a NaN translation.
 std::vector<std::vector<Eigen::Isometry3d>> segment_poses(const MarkerSequence& markers, const RigidSegments& segments);
+// The rigid transform T minimising sum |T a_i - b_i|^2 over the pairs given (Kabsch); a and b
+// the same size, at least three points not on one line for a unique rotation.
+Eigen::Isometry3d rigid_fit(const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b);
+
 inline bool pose_valid(const Eigen::Isometry3d& p) { return p.translation().allFinite(); }
 
 }  // namespace huecap

@@ -23,6 +23,7 @@ struct SolveOptions {
     double max_gap_seconds = 0.5;   // longest gap bridged by interpolation
     int max_gap_frames = -1;        // when >= 0, overrides max_gap_seconds
     bool calibrate = true;          // fit bone lengths (to the static trial when one is given)
+    bool fit_segment_shapes = true; // with calibrate: fit the shapes of segments with several targeted joints
     int threads = 1;                // 0 = all hardware threads
     IkOptions ik;
     TemporalOptions temporal;       // the temporal solve after the per-frame IK (on by default)

@@ -42,6 +42,11 @@ struct TemporalOptions {
     int passes = 2;                  // re-linearisations of the rotations
     bool smooth_targets = true;      // smooth each target's track first (weighed by its covariance)
     int rounds = 1;                  // more: solve every frame again from its smoothed pose, smooth again
+    // Every frame's information gets this share of the node's mean in every direction: what a
+    // frame's targets leave free (a twist with one target below, a joint whose targets vanish
+    // at the end of the take) stays near the per-frame pose instead of following the prior's
+    // polynomial out of the measured span.
+    double information_floor = 0.01;
 };
 
 // Noise per coordinate of the measured (not bridged) targets, estimated from their third
