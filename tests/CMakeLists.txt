@@ -6,6 +6,7 @@ target_link_libraries(huecap_test_support PUBLIC huecap_core GTest::gtest)
 target_compile_definitions(huecap_test_support PRIVATE
   HUECAP_DEFAULT_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   HUECAP_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts"
+  HUECAP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   HUECAP_EXE="$<TARGET_FILE:huecap>")
 
 huecap_tests(core      huecap_core)

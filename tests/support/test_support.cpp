@@ -20,6 +20,8 @@ std::optional<fs::path> shared_data_dir() {
 
 fs::path scripts_dir() { return HUECAP_SCRIPTS_DIR; }
 
+fs::path test_data_dir() { return HUECAP_TEST_DATA_DIR; }
+
 fs::path huecap_exe() { return HUECAP_EXE; }
 
 std::string huecap_command_line(const std::vector<std::string>& args) {

@@ -13,6 +13,8 @@ namespace huecap::test {
 // ../shared/data next to the source tree, or $HUECAP_DATA; nullopt when neither exists.
 std::optional<std::filesystem::path> shared_data_dir();
 std::filesystem::path scripts_dir();
+// tests/data: small inputs committed with the tests (footage/ holds rendered takes).
+std::filesystem::path test_data_dir();
 std::filesystem::path huecap_exe();
 // A fresh, empty folder for one test's outputs (under the build tree's Testing/ folder).
 std::filesystem::path scratch_dir(const std::string& name);
