@@ -140,6 +140,8 @@ MarkerClassLut::MarkerClassLut(std::vector<MarkerColourClass> classes, const Col
                 if (uniform) coarse_[cb | cg << 5 | cr << 10] = first;
             }
     code_bound_ = fit_chroma_bound(least_code[0]);
+    class_data_ = class_.data();
+    code_data_ = code_.empty() ? nullptr : code_.data();
 }
 
 }  // namespace huecap

@@ -9,6 +9,7 @@
 // The index is the pixel's three bytes in OpenCV's BGR order read as a little-endian number:
 // index = b | g << 8 | r << 16.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "huecap/colour/marker_colour_class.hpp"
@@ -32,8 +33,8 @@ public:
     static std::uint32_t index(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
         return std::uint32_t(b) | std::uint32_t(g) << 8 | std::uint32_t(r) << 16;
     }
-    std::uint8_t class_of(std::uint8_t r, std::uint8_t g, std::uint8_t b) const { return class_[index(r, g, b)]; }
-    const std::uint8_t* class_table() const { return class_.data(); }
+    std::uint8_t class_of(std::uint8_t r, std::uint8_t g, std::uint8_t b) const { return class_data_[index(r, g, b)]; }
+    const std::uint8_t* class_table() const { return class_data_; }
 
     // A 32 KB table over 8 x 8 x 8 cells of RGB (5 bits per channel) that answers for the whole
     // cell where all 512 triples share one class and says kMixedCell where they do not. Image
@@ -46,12 +47,12 @@ public:
     const std::uint8_t* coarse_class_table() const { return coarse_.data(); }
     std::uint8_t fast_class_of(std::uint8_t r, std::uint8_t g, std::uint8_t b) const {
         const std::uint8_t c = coarse_[coarse_index(r, g, b)];
-        return c == kMixedCell ? class_[index(r, g, b)] : c;
+        return c == kMixedCell ? class_data_[index(r, g, b)] : c;
     }
 
-    bool has_wavelength_codes() const { return !code_.empty(); }
-    std::uint8_t wavelength_code(std::uint8_t r, std::uint8_t g, std::uint8_t b) const { return code_[index(r, g, b)]; }
-    const std::uint8_t* wavelength_table() const { return code_.data(); }
+    bool has_wavelength_codes() const { return code_data_ != nullptr; }
+    std::uint8_t wavelength_code(std::uint8_t r, std::uint8_t g, std::uint8_t b) const { return code_data_[index(r, g, b)]; }
+    const std::uint8_t* wavelength_table() const { return code_data_; }
     // Class whose window holds the centre of a wavelength code's bin (the paper's detector judges
     // the mode of a neighbourhood by it), or kNoClass.
     std::uint8_t class_of_code(std::uint8_t code) const { return class_of_code_[code]; }
@@ -78,15 +79,24 @@ public:
     const std::vector<MarkerColourClass>& classes() const { return classes_; }
     const ColourModel& model() const { return model_; }
 
+    // The tables may live in a cache file mapped into memory: a copy would point into it.
+    MarkerClassLut(const MarkerClassLut&) = delete;
+    MarkerClassLut& operator=(const MarkerClassLut&) = delete;
+
 private:
     friend struct MarkerClassLutStore;  // reads and writes the cached tables (marker_class_lut_cache.cpp)
     MarkerClassLut() = default;
 
     std::vector<MarkerColourClass> classes_;
     ColourModel model_;
+    // The two 2^24 tables: built into these vectors, or read from a cache file mapped into
+    // memory (kept mapped by mapping_, never copied); class_data_ and code_data_ say where.
     std::vector<std::uint8_t> class_;
-    std::vector<std::uint8_t> coarse_;
     std::vector<std::uint8_t> code_;
+    const std::uint8_t* class_data_ = nullptr;
+    const std::uint8_t* code_data_ = nullptr;  // null without wavelength codes
+    std::shared_ptr<const void> mapping_;
+    std::vector<std::uint8_t> coarse_;
     std::vector<std::uint8_t> class_of_code_;
     int min_marker_chroma_ = 0;
     int min_code_chroma_ = 0;
