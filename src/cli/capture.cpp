@@ -92,8 +92,8 @@ void run(const CaptureArgs& a) {
     options.session.min_size_ratio = a.min_size_ratio;
     options.detector.centres = centre_method_by_name(a.centres);
 
-    auto left = open_frame_source(a.left);
-    auto right = open_frame_source(a.right);
+    auto left = open_frame_source(a.left, a.max_frames);
+    auto right = open_frame_source(a.right, a.max_frames);
     double rate = take_frame_rate(a.rate, *left);
     if (!(rate > 0)) {
         rate = 30.0;

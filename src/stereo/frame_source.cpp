@@ -129,14 +129,14 @@ std::vector<fs::path> list_images(const std::string& spec) {
     return files;
 }
 
-std::unique_ptr<FrameSource> open_frame_source(const std::string& spec) {
+std::unique_ptr<FrameSource> open_frame_source(const std::string& spec, int max_frames) {
     std::error_code ec;
     // Frames are decoded ahead on a thread of their own, overlapping with the caller's work.
     if (!has_wildcard(spec) && fs::is_regular_file(spec, ec) && !is_image(spec))
-        return std::make_unique<PrefetchedFrames>(std::make_unique<VideoSource>(spec));
+        return std::make_unique<PrefetchedFrames>(std::make_unique<VideoSource>(spec), 3, max_frames);
     if (!has_wildcard(spec) && !fs::exists(spec, ec))
         throw Error("no such file or folder: " + spec);
-    return std::make_unique<PrefetchedFrames>(std::make_unique<ImageSequence>(list_images(spec)));
+    return std::make_unique<PrefetchedFrames>(std::make_unique<ImageSequence>(list_images(spec)), 3, max_frames);
 }
 
 }  // namespace huecap

@@ -1,9 +1,13 @@
 #include "prefetched_frames.hpp"
 
+#include <algorithm>
+
 namespace huecap {
 
-PrefetchedFrames::PrefetchedFrames(std::unique_ptr<FrameSource> inner, int depth)
-    : inner_(std::move(inner)), depth_(std::max(1, depth)), frame_count_(inner_->frame_count()), fps_(inner_->fps()) {
+PrefetchedFrames::PrefetchedFrames(std::unique_ptr<FrameSource> inner, int depth, int limit)
+    : inner_(std::move(inner)), depth_(std::max(1, depth)), limit_(std::max(0, limit)),
+      frame_count_(limit_ > 0 && inner_->frame_count() >= 0 ? std::min(limit_, inner_->frame_count()) : inner_->frame_count()),
+      fps_(inner_->fps()) {
     reader_ = std::thread([this] { run(); });
 }
 
@@ -17,7 +21,7 @@ PrefetchedFrames::~PrefetchedFrames() {
 }
 
 void PrefetchedFrames::run() {
-    for (;;) {
+    for (int read = 0;; ++read) {
         Frame frame;
         {
             std::unique_lock<std::mutex> lock(mutex_);
@@ -31,7 +35,7 @@ void PrefetchedFrames::run() {
         bool got = false;
         std::exception_ptr error;
         try {
-            got = inner_->read(frame.image);
+            got = (limit_ == 0 || read < limit_) && inner_->read(frame.image);
             if (got) frame.name = inner_->last_frame_name();
         } catch (...) {
             error = std::current_exception();

@@ -19,8 +19,9 @@ namespace huecap {
 class PrefetchedFrames : public FrameSource {
 public:
     // `inner`'s frame_count() and fps() must not depend on its reads (they are asked from the
-    // caller's thread while the reader thread reads).
-    explicit PrefetchedFrames(std::unique_ptr<FrameSource> inner, int depth = 3);
+    // caller's thread while the reader thread reads). With `limit` > 0 it ends after that many
+    // frames, reading none beyond them.
+    explicit PrefetchedFrames(std::unique_ptr<FrameSource> inner, int depth = 3, int limit = 0);
     ~PrefetchedFrames() override;
 
     bool read(cv::Mat& bgr) override;
@@ -37,6 +38,7 @@ private:
 
     std::unique_ptr<FrameSource> inner_;
     const int depth_;
+    const int limit_;
     const int frame_count_;
     const double fps_;
     std::string last_name_;

@@ -78,6 +78,12 @@ TEST(VideoDecoding, InterpolatedColourKeepsMarkerCentresCloseToTheTruth) {
         ASSERT_EQ(frame.rows, 240);
         score(detector, frame, truth[f], ours);
     }
+    // A source limited to its first frames ends after them.
+    auto first_two = open_frame_source(video.string(), 2);
+    EXPECT_EQ(first_two->frame_count(), 2);
+    int limited = 0;
+    while (first_two->read(frame)) ++limited;
+    EXPECT_EQ(limited, 2);
     cv::VideoCapture plain(video.string(), cv::CAP_FFMPEG);
     for (int f = 0; f < kFrames && plain.read(frame); ++f) score(detector, frame, truth[f], opencv);
 

@@ -30,6 +30,7 @@ public:
 };
 
 // A folder, a glob (containing * ? or [) or a video file. Throws Error when it cannot be opened.
-std::unique_ptr<FrameSource> open_frame_source(const std::string& spec);
+// With `max_frames` > 0 it ends after that many frames, and decodes none beyond them.
+std::unique_ptr<FrameSource> open_frame_source(const std::string& spec, int max_frames = 0);
 
 }  // namespace huecap
