@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
@@ -369,6 +370,7 @@ struct Frame {
     std::vector<Instance> instances;
     std::vector<Batch> batches;
     std::vector<Batch> markers;  // per marker sphere (Scene::spheres order): its one instance
+    std::vector<TriangleMesh> tubes;  // the trails
 };
 
 }  // namespace
@@ -387,6 +389,7 @@ struct Renderer::Impl {
     std::vector<GpuShape> spheres, capsules;  // per tessellation level
     GpuShape cube, quad;
     std::vector<StreamedMesh> streamed;  // per Scene::meshes entry
+    std::vector<StreamedMesh> streamed_tubes;  // per trail tube
     Target multisampled, resolved, counting;
     Target layer_samples, layer_resolved;  // the layered pass's shapes (only their rectangle is used)
     cv::Mat readback;  // the resolved frame as read, BGRA
@@ -428,6 +431,32 @@ struct Renderer::Impl {
             by_level[l].push_back(make_instance(Eigen::Translation3d(s.centre) * Eigen::Scaling(s.radius),
                                                 Eigen::Vector3d::Zero(), s.colour));
         }
+        // Trails: a tube along each stretch of finite points, a ball on each end.
+        f.tubes.clear();
+        for (const auto& t : scene.trails) {
+            std::vector<Eigen::Vector3d> piece;
+            auto finish = [&] {
+                double nearest = std::numeric_limits<double>::infinity();
+                for (const auto& p : piece) nearest = std::min(nearest, camera.depth(p));
+                const int l = level_for(t.radius, nearest, false);
+                TriangleMesh tube = detail::tube_along(piece, t.radius, detail::kTessellationLevels[static_cast<std::size_t>(l)]);
+                if (!tube.indices.empty()) {
+                    tube.colour = t.colour;
+                    f.tubes.push_back(std::move(tube));
+                    for (const Eigen::Vector3d* end : {&piece.front(), &piece.back()}) {
+                        by_level[l].push_back(make_instance(Eigen::Translation3d(*end) * Eigen::Scaling(t.radius),
+                                                            Eigen::Vector3d::Zero(), t.colour));
+                        markers_by_level[l].push_back(-1);
+                    }
+                }
+                piece.clear();
+            };
+            for (const auto& p : t.points) {
+                if (p.allFinite()) piece.push_back(p);
+                else finish();
+            }
+            finish();
+        }
         f.markers.resize(marker_count);
         for (int l = 0; l < levels; ++l) {
             if (by_level[l].empty()) continue;
@@ -443,10 +472,6 @@ struct Renderer::Impl {
             by_level[l].push_back(make_instance(capsule_model(a, b, r), b - a, c));
         };
         for (const auto& c : scene.capsules) add_capsule(c.a, c.b, c.radius, c.colour);
-        for (const auto& t : scene.trails)
-            for (std::size_t i = 0; i + 1 < t.points.size(); ++i)
-                if (t.points[i].allFinite() && t.points[i + 1].allFinite())
-                    add_capsule(t.points[i], t.points[i + 1], t.radius, t.colour);
         for (int l = 0; l < levels; ++l) {
             if (by_level[l].empty()) continue;
             f.batches.push_back({&capsules[l], static_cast<int>(f.instances.size()), static_cast<int>(by_level[l].size())});
@@ -475,13 +500,20 @@ struct Renderer::Impl {
     }
 
     // Scene::meshes may be open or wound either way: drawn without culling, lit on both sides.
+    // The trails' tubes are closed by their end balls and wound outwards: culled.
     void draw_meshes(const Scene& scene) {
-        glDisable(GL_CULL_FACE);
-        if (streamed.size() < scene.meshes.size()) streamed.resize(scene.meshes.size());
-        for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
-            const TriangleMesh& mesh = scene.meshes[i];
+        draw_triangle_meshes(scene.meshes, streamed, false);
+        draw_triangle_meshes(frame.tubes, streamed_tubes, true);
+    }
+
+    static void draw_triangle_meshes(const std::vector<TriangleMesh>& meshes, std::vector<StreamedMesh>& buffers, bool cull) {
+        if (cull) glEnable(GL_CULL_FACE);
+        else glDisable(GL_CULL_FACE);
+        if (buffers.size() < meshes.size()) buffers.resize(meshes.size());
+        for (std::size_t i = 0; i < meshes.size(); ++i) {
+            const TriangleMesh& mesh = meshes[i];
             if (mesh.indices.empty() || mesh.normals.size() != mesh.positions.size()) continue;
-            streamed[i].fill(mesh);
+            buffers[i].fill(mesh);
             glVertexAttrib1f(2, 0.f);
             set_constant_instance(Eigen::Matrix4f::Identity(), to_linear(mesh.colour));
             glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indices.size()), GL_UNSIGNED_INT, nullptr);
@@ -650,10 +682,14 @@ struct Renderer::Impl {
             glClearColor(0.f, 0.f, 0.f, 0.f);
             glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
             draw_lit(scene, camera, vp);
-            if (scene.ground.visible) {
+            // Seen from above, the floor can hide only what reaches below it.
+            const cv::Rect hidden = camera.position().y() > 0 ? detail::shape_screen_rect(scene, camera, s, 2, 0.0) & r : r;
+            if (scene.ground.visible && !hidden.empty()) {
+                glScissor(hidden.x, hidden.y, hidden.width, hidden.height);
                 glUseProgram(transparent);
                 glUniformMatrix4fv(transparent_vp, 1, GL_FALSE, vp.data());
                 draw_ground_quad(scene.ground);
+                glScissor(r.x, r.y, r.width, r.height);
             }
             if (msaa) {
                 glBindFramebuffer(GL_READ_FRAMEBUFFER, layer_samples.fbo);

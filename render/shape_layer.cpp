@@ -41,25 +41,35 @@ struct ScreenExtent {
 
 }  // namespace
 
-cv::Rect shape_screen_rect(const Scene& scene, const Camera& camera, int scale, int margin_px) {
+cv::Rect shape_screen_rect(const Scene& scene, const Camera& camera, int scale, int margin_px, double below) {
     ScreenExtent e{camera};
-    for (const auto& s : scene.spheres) e.add_ball(s.centre, s.radius);
-    for (const auto& c : scene.capsules) {
-        e.add_ball(c.a, c.radius);
-        e.add_ball(c.b, c.radius);
+    auto low = [&](double y) { return !(y >= below); };  // NaN counts: add_box drops it
+    for (const auto& s : scene.spheres)
+        if (low(s.centre.y() - s.radius)) e.add_ball(s.centre, s.radius);
+    for (const auto& c : scene.capsules)
+        if (low(std::min(c.a.y(), c.b.y()) - c.radius)) {
+            e.add_ball(c.a, c.radius);
+            e.add_ball(c.b, c.radius);
+        }
+    for (const auto& t : scene.trails) {  // tubes up to twice as wide across bends (tube_along)
+        bool reaches = false;
+        for (const auto& p : t.points) reaches = reaches || low(p.y() - 2 * t.radius);
+        if (reaches)
+            for (const auto& p : t.points) e.add_ball(p, 2 * t.radius);
     }
-    for (const auto& t : scene.trails)
-        for (const auto& p : t.points) e.add_ball(p, t.radius);
-    for (const auto& b : scene.boxes) e.add_ball(b.pose.translation(), b.half_size.norm());
+    for (const auto& b : scene.boxes)
+        if (low(b.pose.translation().y() - b.half_size.norm())) e.add_ball(b.pose.translation(), b.half_size.norm());
     for (const auto& m : scene.meshes) {
         if (m.positions.empty()) continue;
         Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+        double lowest = std::numeric_limits<double>::infinity();
         for (const auto& p : m.positions) {
             const Eigen::Vector3d c = camera.world_to_camera * p.cast<double>();
             lo = lo.cwiseMin(c);
             hi = hi.cwiseMax(c);
+            lowest = std::min(lowest, double(p.y()));
         }
-        e.add_box(lo, hi);
+        if (low(lowest)) e.add_box(lo, hi);
     }
     const int width = camera.width * scale, height = camera.height * scale;
     if (e.whole) return {0, 0, width, height};

@@ -87,6 +87,52 @@ ShapeMesh unit_quad() {
     return m;
 }
 
+TriangleMesh tube_along(const std::vector<Eigen::Vector3d>& points, double radius, int sides) {
+    TriangleMesh m;
+    std::vector<Eigen::Vector3d> p;
+    for (const auto& q : points)
+        if (p.empty() || (q - p.back()).norm() > 0.01 * radius) p.push_back(q);
+    if (p.size() < 2 || sides < 3) return m;
+    const int n = static_cast<int>(p.size());
+    auto direction = [&](int i) { return (p[i + 1] - p[i]).normalized().eval(); };
+    // Any unit vector square to the first segment starts the ring frame.
+    const Eigen::Vector3d t0 = direction(0);
+    Eigen::Vector3d u = t0.unitOrthogonal();
+    for (int i = 0; i < n; ++i) {
+        const Eigen::Vector3d before = direction(std::max(i - 1, 0)), after = direction(std::min(i, n - 2));
+        Eigen::Vector3d t = before + after;
+        t = t.norm() > 1e-9 ? t.normalized() : after;
+        // The frame carried to this point: its first axis made square to the new tangent.
+        u -= u.dot(t) * t;
+        u = u.norm() > 1e-9 ? u.normalized() : t.unitOrthogonal();
+        const Eigen::Vector3d w = t.cross(u);
+        // Across a bend of angle theta the cut through the tube is an ellipse: 1 / cos(theta / 2)
+        // wider in the plane of the bend (at most twice: a path that turns back on itself).
+        Eigen::Vector3d bend = after - before;
+        bend -= bend.dot(t) * t;
+        const double cos_half = std::clamp(before.dot(t), 0.5, 1.0);
+        const bool bent = bend.norm() > 1e-9;
+        if (bent) bend.normalize();
+        for (int k = 0; k < sides; ++k) {
+            const double phi = 2 * M_PI * k / sides;
+            const Eigen::Vector3d o = std::cos(phi) * u + std::sin(phi) * w;
+            const Eigen::Vector3d offset = bent ? (o + (1.0 / cos_half - 1.0) * o.dot(bend) * bend).eval() : o;
+            m.positions.push_back((p[i] + radius * offset).cast<float>());
+            m.normals.push_back(o.cast<float>());
+        }
+    }
+    // Ring i to ring i + 1: (a, b, c) with b one step on around t and c one ring on is
+    // counter-clockwise seen from outside ((t x o) x t = o).
+    for (int i = 0; i + 1 < n; ++i)
+        for (int k = 0; k < sides; ++k) {
+            const auto a = static_cast<std::uint32_t>(i * sides + k);
+            const auto b = static_cast<std::uint32_t>(i * sides + (k + 1) % sides);
+            const auto c = a + static_cast<std::uint32_t>(sides), d = b + static_cast<std::uint32_t>(sides);
+            m.indices.insert(m.indices.end(), {a, b, c, b, d, c});
+        }
+    return m;
+}
+
 int tessellation_level(double radius_px, double tolerance_px, int max_segments) {
     const auto& levels = kTessellationLevels;
     int chosen = 0;

@@ -2,8 +2,11 @@
 // The renderer's unit shapes as plain vertex and index arrays (no OpenGL here), each closed
 // shape wound counter-clockwise seen from outside so back faces can be culled, and the choice
 // of how finely to tessellate a round shape for the size it appears on screen.
+#include <Eigen/Core>
 #include <array>
 #include <vector>
+
+#include "huecap/render/scene.hpp"
 
 namespace huecap::render::detail {
 
@@ -28,6 +31,12 @@ ShapeMesh unit_capsule(int segments);
 ShapeMesh unit_cube();
 // Square in the y = 0 plane from -1 to 1, facing +y.
 ShapeMesh unit_quad();
+
+// A tube of `radius` along `points` (world space), `sides` vertices around each point: the rings
+// carried along the path without twist, widened across bends so the tube keeps its width, wound
+// counter-clockwise seen from outside, open at both ends (the caller caps them). Points within a
+// hundredth of the radius of the previous one are skipped; fewer than two left: no triangles.
+TriangleMesh tube_along(const std::vector<Eigen::Vector3d>& points, double radius, int sides);
 
 // The tessellation levels round shapes are drawn at (segments around), coarsest first.
 inline constexpr std::array<int, 7> kTessellationLevels{8, 12, 16, 24, 32, 48, 64};

@@ -16,10 +16,12 @@
 
 namespace huecap::render {
 
-// 4x MSAA, spheres up to 24 segments, the layered pass (RenderQuality::layered).
+// 4x MSAA, spheres up to 24 segments, markers' outlines as close as the other shapes' (a
+// viewer does not measure them), the layered pass (RenderQuality::layered).
 inline RenderQuality viewer_quality() {
     RenderQuality q;
     q.sphere_segments = 24;
+    q.marker_outline_px = q.shape_outline_px;
     q.layered = true;
     return q;
 }
