@@ -391,7 +391,7 @@ struct Renderer::Impl {
     std::vector<StreamedMesh> streamed;  // per Scene::meshes entry
     std::vector<StreamedMesh> streamed_tubes;  // per trail tube
     Target multisampled, resolved, counting;
-    Target layer_samples, layer_resolved;  // the layered pass's shapes (only their rectangle is used)
+    Target layer_target;  // the layered pass's shapes (only their rectangle is used)
     cv::Mat readback;  // the resolved frame as read, BGRA
     cv::Mat backdrop;  // the layered pass's background and ground, BGR, for backdrop_key
     std::vector<double> backdrop_key;
@@ -660,6 +660,9 @@ struct Renderer::Impl {
     // The layered pass (RenderQuality::layered): the kept backdrop, and over it the shapes drawn
     // on a transparent clear inside their screen rectangle only, then the ground as transparent
     // where it is in front of them, in the whole-frame pass's order (the same samples win ties).
+    // The shapes are anti-aliased by drawing them at 2 x 2 the size, single-sampled, and
+    // averaging: they are many small triangles, and llvmpipe's multisampled rasterizer costs
+    // about three times its single-sample one per triangle, at 2 samples as at 4.
     cv::Mat render_layered(const Scene& scene, const Camera& camera) {
         const int s = quality.supersample;
         const Eigen::Matrix4f vp = view_projection(camera);
@@ -667,41 +670,36 @@ struct Renderer::Impl {
         cv::Mat out = backdrop.clone();
         const cv::Rect r = detail::shape_screen_rect(scene, camera, s);
         if (!r.empty()) {
-            build_frame(scene, camera, s);
-            const bool msaa = quality.msaa_samples > 1;
-            const int w = camera.width * s, h = camera.height * s;
-            layer_resolved.ensure(w, h, 1, true);
-            if (msaa) layer_samples.ensure(w, h, quality.msaa_samples, true);
-            glBindFramebuffer(GL_FRAMEBUFFER, msaa ? layer_samples.fbo : layer_resolved.fbo);
-            // Full-size buffers cut to the rectangle by the scissor (clear, drawing and resolve):
-            // the same window coordinates as the whole-frame pass, so the same samples are covered.
+            const int k = quality.msaa_samples > 1 ? 2 : 1, ks = k * s;
+            const cv::Rect rk(k * r.x, k * r.y, k * r.width, k * r.height);
+            build_frame(scene, camera, ks);
+            const int w = camera.width * ks, h = camera.height * ks;
+            layer_target.ensure(w, h, 1, true);
+            glBindFramebuffer(GL_FRAMEBUFFER, layer_target.fbo);
+            // A full-size buffer cut to the rectangle by the scissor: the same window
+            // coordinates as a whole-frame pass at that size, so the same pixels are covered.
             glViewport(0, 0, w, h);
             default_state();
             glEnable(GL_SCISSOR_TEST);
-            glScissor(r.x, r.y, r.width, r.height);
+            glScissor(rk.x, rk.y, rk.width, rk.height);
             glClearColor(0.f, 0.f, 0.f, 0.f);
             glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
             draw_lit(scene, camera, vp);
             // Seen from above, the floor can hide only what reaches below it.
-            const cv::Rect hidden = camera.position().y() > 0 ? detail::shape_screen_rect(scene, camera, s, 2, 0.0) & r : r;
+            const cv::Rect hidden =
+                camera.position().y() > 0 ? detail::shape_screen_rect(scene, camera, ks, 2 * k, 0.0) & rk : rk;
             if (scene.ground.visible && !hidden.empty()) {
                 glScissor(hidden.x, hidden.y, hidden.width, hidden.height);
                 glUseProgram(transparent);
                 glUniformMatrix4fv(transparent_vp, 1, GL_FALSE, vp.data());
                 draw_ground_quad(scene.ground);
-                glScissor(r.x, r.y, r.width, r.height);
-            }
-            if (msaa) {
-                glBindFramebuffer(GL_READ_FRAMEBUFFER, layer_samples.fbo);
-                glBindFramebuffer(GL_DRAW_FRAMEBUFFER, layer_resolved.fbo);
-                glBlitFramebuffer(r.x, r.y, r.x + r.width, r.y + r.height, r.x, r.y, r.x + r.width, r.y + r.height,
-                                  GL_COLOR_BUFFER_BIT, GL_NEAREST);
             }
             glDisable(GL_SCISSOR_TEST);
-            glBindFramebuffer(GL_READ_FRAMEBUFFER, layer_resolved.fbo);
-            layer.create(r.height, r.width, CV_8UC4);
+            glBindFramebuffer(GL_READ_FRAMEBUFFER, layer_target.fbo);
+            layer.create(rk.height, rk.width, CV_8UC4);
             glPixelStorei(GL_PACK_ALIGNMENT, 4);
-            glReadPixels(r.x, r.y, r.width, r.height, GL_BGRA, GL_UNSIGNED_BYTE, layer.data);
+            glReadPixels(rk.x, rk.y, rk.width, rk.height, GL_BGRA, GL_UNSIGNED_BYTE, layer.data);
+            if (k > 1) cv::resize(layer, layer, r.size(), 0, 0, cv::INTER_AREA);  // 2 x 2 blocks averaged
             cv::Mat under = out(r);
             detail::lay_over(under, layer);
         }

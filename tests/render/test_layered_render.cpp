@@ -1,8 +1,8 @@
 // The layered pass (RenderQuality::layered: background and ground kept per camera, the shapes
-// multisampled inside their screen rectangle and laid over them) draws the whole-frame pass's
-// picture: within two 8-bit levels on every pixel, over a family of poses, cameras and image
-// sizes, except along the ground's far edge, which it blends into the background instead of
-// multisampling it.
+// drawn at 2 x 2 the size inside their screen rectangle, averaged and laid over them) draws the
+// whole-frame pass's picture, over a family of poses, cameras and image sizes: its backdrop that
+// of the multisampled pass but along the ground's far edge (blended in the shader instead), its
+// shapes those of the supersampled pass.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -67,11 +67,25 @@ cv::Mat difference(const cv::Mat& a, const cv::Mat& b) {
     return out;
 }
 
-// Both passes draw the scene within two levels on every pixel but the ground's far edge: the
-// pixels where they differ on the same scene without its shapes and their neighbours (where a
-// shape's edge crosses it, the whole-frame pass resolves both edges sample by sample), at most
-// a few per column.
-void expect_same_picture(Renderer& whole, Renderer& layered, const Scene& scene, const Camera& cam,
+// The reference renderers: the whole-frame pass with 4x MSAA (the layered pass's backdrop is
+// its background and ground) and with 2 x 2 supersampling (the layered pass's shapes are its).
+struct Reference {
+    Renderer multisampled{quality(false)};
+    Renderer supersampled{[] {
+        RenderQuality q = quality(false);
+        q.msaa_samples = 1;
+        q.supersample = 2;
+        return q;
+    }()};
+};
+
+// The layered backdrop is the whole-frame pass's within two levels but along the ground's far
+// edge (at most a few pixels a column); with the shapes, the layered picture differs from the
+// supersampled whole-frame one by no more than their backdrops differ (within a pixel: where a
+// shape's edge crosses a difference it changes with it) and 8 levels (where a shape's edge
+// crosses a grid line or the far edge, the supersampled pass shades the backdrop under each
+// quarter of the pixel; a shape missing or a pixel out of place changes 50 and more).
+void expect_same_picture(Reference& reference, Renderer& layered, const Scene& scene, const Camera& cam,
                          const std::string& what) {
     Scene empty = scene;
     empty.spheres.clear();
@@ -79,19 +93,26 @@ void expect_same_picture(Renderer& whole, Renderer& layered, const Scene& scene,
     empty.trails.clear();
     empty.boxes.clear();
     empty.meshes.clear();
-    cv::Mat edge;
-    cv::dilate(difference(whole.render(empty, cam), layered.render(empty, cam)) > 0, edge, cv::Mat::ones(3, 3, CV_8U));
-    EXPECT_LE(cv::countNonZero(edge), 5 * cam.width) << what;
-    const cv::Mat d = difference(whole.render(scene, cam), layered.render(scene, cam));
+    const cv::Mat backdrop = layered.render(empty, cam);
+    EXPECT_LE(cv::countNonZero(difference(reference.multisampled.render(empty, cam), backdrop) > 2), 3 * cam.width)
+        << what;
+    cv::Mat allowed;
+    cv::dilate(difference(reference.supersampled.render(empty, cam), backdrop), allowed, cv::Mat::ones(3, 3, CV_8U));
+    const cv::Mat d = difference(reference.supersampled.render(scene, cam), layered.render(scene, cam));
+    cv::Mat excess;
+    cv::subtract(d, allowed, excess);  // saturates at 0
     double worst = 0;
     cv::Point at;
-    cv::minMaxLoc(d, nullptr, &worst, nullptr, &at, ~edge);
-    EXPECT_LE(worst, 2.0) << what << ": at pixel " << at;
+    cv::minMaxLoc(excess, nullptr, &worst, nullptr, &at);
+    EXPECT_LE(worst, 8.0) << what << ": at pixel " << at;
+    // The shapes are there: they change the picture where the reference has them.
+    EXPECT_GT(cv::countNonZero(difference(reference.supersampled.render(scene, cam), backdrop) > 8), 0) << what;
 }
 
 TEST(LayeredRender, MatchesTheWholeFramePassOnPosesCamerasAndSizes) {
     const Clip walk = builtin_walk();
-    Renderer whole(quality(false)), layered(quality(true));
+    Reference reference;
+    Renderer layered(quality(true));
     int scenes = 0;
     for (int f : {0, 23, 61}) {
         const Scene scene = walk_scene(walk, f);
@@ -111,7 +132,7 @@ TEST(LayeredRender, MatchesTheWholeFramePassOnPosesCamerasAndSizes) {
                             cam = look_at(target + closer * (eye - target), target, view.vertical_fov_deg, w, h);
                             cam.near_plane = 0.05;
                         }
-                        expect_same_picture(whole, layered, scene, cam,
+                        expect_same_picture(reference, layered, scene, cam,
                                             "frame " + std::to_string(f) + " azimuth " + std::to_string(azimuth) +
                                                 " elevation " + std::to_string(elevation) + " size " +
                                                 std::to_string(w) + "x" + std::to_string(h) + " closer " +
@@ -124,15 +145,17 @@ TEST(LayeredRender, MatchesTheWholeFramePassOnPosesCamerasAndSizes) {
 }
 
 TEST(LayeredRender, ShapeThroughTheNearPlaneAndNothingInView) {
-    Renderer whole(quality(false)), layered(quality(true));
+    Reference reference;
+    Renderer layered(quality(true));
     Camera cam = look_at({0, 1.0, 3.0}, {0, 1.0, 0}, 50, 200, 150);
     Scene scene;
     // A capsule from behind the camera to in front of it, and a ball behind it only.
     scene.capsules.push_back({{0.1, 0.9, 4.0}, {0.3, 0.8, 1.0}, 0.05, Colour(0.8f, 0.3f, 0.2f)});
     scene.spheres.push_back({{0, 1, 5}, 0.2, Colour(0.2f, 0.3f, 0.9f), true});
-    expect_same_picture(whole, layered, scene, cam, "through the near plane");
+    expect_same_picture(reference, layered, scene, cam, "through the near plane");
     scene.capsules.clear();  // nothing in view: the backdrop alone
-    expect_same_picture(whole, layered, scene, cam, "nothing in view");
+    scene.spheres.clear();
+    EXPECT_EQ(cv::norm(difference(layered.render(scene, cam), reference.multisampled.render(scene, cam)), cv::NORM_INF), 0.0);
 }
 
 // The kept backdrop follows what it shows: a renderer that drew another camera, background or

@@ -63,7 +63,9 @@ TEST(TrailTube, CoversItsPathAsWideAsTheTrailAndLeavesGapsAtMissingPoints) {
                 double d = std::numeric_limits<double>::infinity();
                 for (const auto& [a, b] : drawn) d = std::min(d, to_segment(Eigen::Vector2d(x, y), a, b));
                 const bool is_background = image.at<cv::Vec3b>(y, x) == background;
-                if (d > 2 * r_px + 1.5) ASSERT_TRUE(is_background) << "layered " << layered << " at " << x << "," << y;
+                if (d > 2 * r_px + 1.5) {
+                    ASSERT_TRUE(is_background) << "layered " << layered << " at " << x << "," << y;
+                }
                 coloured += !is_background;
             }
         // Across the gap at the missing point: background halfway between its neighbours.

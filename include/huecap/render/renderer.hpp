@@ -23,11 +23,11 @@ struct RenderQuality {
     double marker_outline_px = 0.1;
     double shape_outline_px = 0.25;
     // Viewer pictures: the background and ground drawn once per camera and kept (the ground's
-    // grid lines and far edge anti-aliased in its shader), the shapes multisampled only inside
-    // the rectangle they cover and laid over that backdrop. The same picture as the whole-frame
-    // pass to a level of rounding (and a smoother far edge of the ground), at a fraction of its
-    // cost while the camera stands still. Renders that count marker visibility take the
-    // whole-frame pass regardless.
+    // grid lines and far edge anti-aliased in its shader), the shapes drawn only inside the
+    // rectangle they cover, at 2 x 2 the size when msaa_samples > 1 (averaged: anti-aliasing as
+    // good as 4x MSAA, which costs llvmpipe three times as much per triangle), and laid over that
+    // backdrop. The whole-frame pass's picture to a few levels, at a fraction of its cost while
+    // the camera stands still. Renders that count marker visibility take the whole-frame pass.
     bool layered = false;
 };
 
