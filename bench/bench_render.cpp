@@ -1,10 +1,15 @@
 // Render throughput: frames per second at 640x480 and 1280x720 for the viewer scene (body,
-// markers, grid, 4x MSAA), with and without PNG encoding, and synthetic stereo pairs per second
-// (both views, marker visibility, no video encoding). Prints wall-clock and CPU figures: on a
-// shared machine the CPU figure is the steadier one.
+// markers, trails, grid, overlay) as `huecap render` draws it (the layered pass: backdrop kept
+// while the camera stands still, shapes at 2 x 2 in their rectangle), with a camera following
+// the root (backdrop redrawn every frame), with PNG encoding, and the whole-frame 4x MSAA pass
+// for comparison; then synthetic stereo pairs per second (both views, marker visibility, no
+// video encoding). Prints wall-clock and CPU figures: on a shared machine the CPU figure (all
+// of the process's threads, llvmpipe's included) is the steadier one.
 #include <chrono>
 #include <cstdio>
 #include <ctime>
+#include <memory>
+#include <string>
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
@@ -38,23 +43,33 @@ int main(int argc, char** argv) {
     const Clip walk = builtin_walk();
     std::printf("huecap render benchmark: %d frames each (built-in walk)\n", frames);
     std::printf("%-40s %12s %12s\n", "", "wall fps", "cpu fps");
+    auto row = [](const std::string& what, const Timing& t) {
+        std::printf("%-40s %12.1f %12.1f\n", what.c_str(), t.wall_fps, t.cpu_fps);
+    };
     for (auto [w, h] : {std::pair{640, 480}, std::pair{1280, 720}}) {
-        render::TakeRenderOptions o;
-        o.width = w;
-        o.height = h;
-        o.trail_joints = {"l_ankle", "r_ankle"};
-        render::TakeRenderer take(walk, o);
-        take.render(0);  // warm up (context, shaders)
-        const Timing plain = measure(frames, [&](int i) { take.render(i % take.frame_count()); });
+        const std::string size = std::to_string(w) + "x" + std::to_string(h);
+        auto renderer = [&](bool follow, bool layered) {
+            render::TakeRenderOptions o;
+            o.width = w;
+            o.height = h;
+            o.trail_joints = {"l_ankle", "r_ankle"};
+            o.follow_root = follow;
+            o.quality.layered = layered;
+            auto take = std::make_unique<render::TakeRenderer>(walk, o);
+            take->render(0);  // warm up (context, shaders)
+            return take;
+        };
+        auto take = renderer(false, true);
+        row(size + " render", measure(frames, [&](int i) { take->render(i % take->frame_count()); }));
         std::vector<unsigned char> png;
-        const Timing encoded = measure(frames, [&](int i) {
-            const cv::Mat image = take.render(i % take.frame_count());
-            cv::imencode(".png", image, png);
-        });
-        std::printf("%-40s %12.1f %12.1f\n", (std::to_string(w) + "x" + std::to_string(h) + " render").c_str(),
-                    plain.wall_fps, plain.cpu_fps);
-        std::printf("%-40s %12.1f %12.1f\n", (std::to_string(w) + "x" + std::to_string(h) + " render + PNG").c_str(),
-                    encoded.wall_fps, encoded.cpu_fps);
+        row(size + " render + PNG", measure(frames, [&](int i) {
+                const cv::Mat image = take->render(i % take->frame_count());
+                cv::imencode(".png", image, png);
+            }));
+        take = renderer(true, true);
+        row(size + " render, camera following", measure(frames, [&](int i) { take->render(i % take->frame_count()); }));
+        take = renderer(false, false);
+        row(size + " render, whole-frame 4x MSAA", measure(frames, [&](int i) { take->render(i % take->frame_count()); }));
     }
     synth::SynthOptions options;
     const synth::SynthPlan plan = synth::plan_synth(walk, options);
