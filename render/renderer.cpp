@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <Eigen/LU>
 #include <opencv2/imgproc.hpp>
@@ -369,6 +370,7 @@ struct Frame {
     std::vector<Instance> instances;
     std::vector<Batch> batches;
     std::vector<Batch> markers;  // per marker sphere (Scene::spheres order): its one instance
+    std::vector<TriangleMesh> tubes;  // the trails
 };
 
 }  // namespace
@@ -387,8 +389,9 @@ struct Renderer::Impl {
     std::vector<GpuShape> spheres, capsules;  // per tessellation level
     GpuShape cube, quad;
     std::vector<StreamedMesh> streamed;  // per Scene::meshes entry
+    std::vector<StreamedMesh> streamed_tubes;  // per trail tube
     Target multisampled, resolved, counting;
-    Target layer_samples, layer_resolved;  // the layered pass's shapes (only their rectangle is used)
+    Target layer_target;  // the layered pass's shapes (only their rectangle is used)
     cv::Mat readback;  // the resolved frame as read, BGRA
     cv::Mat backdrop;  // the layered pass's background and ground, BGR, for backdrop_key
     std::vector<double> backdrop_key;
@@ -428,6 +431,32 @@ struct Renderer::Impl {
             by_level[l].push_back(make_instance(Eigen::Translation3d(s.centre) * Eigen::Scaling(s.radius),
                                                 Eigen::Vector3d::Zero(), s.colour));
         }
+        // Trails: a tube along each stretch of finite points, a ball on each end.
+        f.tubes.clear();
+        for (const auto& t : scene.trails) {
+            std::vector<Eigen::Vector3d> piece;
+            auto finish = [&] {
+                double nearest = std::numeric_limits<double>::infinity();
+                for (const auto& p : piece) nearest = std::min(nearest, camera.depth(p));
+                const int l = level_for(t.radius, nearest, false);
+                TriangleMesh tube = detail::tube_along(piece, t.radius, detail::kTessellationLevels[static_cast<std::size_t>(l)]);
+                if (!tube.indices.empty()) {
+                    tube.colour = t.colour;
+                    f.tubes.push_back(std::move(tube));
+                    for (const Eigen::Vector3d* end : {&piece.front(), &piece.back()}) {
+                        by_level[l].push_back(make_instance(Eigen::Translation3d(*end) * Eigen::Scaling(t.radius),
+                                                            Eigen::Vector3d::Zero(), t.colour));
+                        markers_by_level[l].push_back(-1);
+                    }
+                }
+                piece.clear();
+            };
+            for (const auto& p : t.points) {
+                if (p.allFinite()) piece.push_back(p);
+                else finish();
+            }
+            finish();
+        }
         f.markers.resize(marker_count);
         for (int l = 0; l < levels; ++l) {
             if (by_level[l].empty()) continue;
@@ -443,10 +472,6 @@ struct Renderer::Impl {
             by_level[l].push_back(make_instance(capsule_model(a, b, r), b - a, c));
         };
         for (const auto& c : scene.capsules) add_capsule(c.a, c.b, c.radius, c.colour);
-        for (const auto& t : scene.trails)
-            for (std::size_t i = 0; i + 1 < t.points.size(); ++i)
-                if (t.points[i].allFinite() && t.points[i + 1].allFinite())
-                    add_capsule(t.points[i], t.points[i + 1], t.radius, t.colour);
         for (int l = 0; l < levels; ++l) {
             if (by_level[l].empty()) continue;
             f.batches.push_back({&capsules[l], static_cast<int>(f.instances.size()), static_cast<int>(by_level[l].size())});
@@ -475,13 +500,20 @@ struct Renderer::Impl {
     }
 
     // Scene::meshes may be open or wound either way: drawn without culling, lit on both sides.
+    // The trails' tubes are closed by their end balls and wound outwards: culled.
     void draw_meshes(const Scene& scene) {
-        glDisable(GL_CULL_FACE);
-        if (streamed.size() < scene.meshes.size()) streamed.resize(scene.meshes.size());
-        for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
-            const TriangleMesh& mesh = scene.meshes[i];
+        draw_triangle_meshes(scene.meshes, streamed, false);
+        draw_triangle_meshes(frame.tubes, streamed_tubes, true);
+    }
+
+    static void draw_triangle_meshes(const std::vector<TriangleMesh>& meshes, std::vector<StreamedMesh>& buffers, bool cull) {
+        if (cull) glEnable(GL_CULL_FACE);
+        else glDisable(GL_CULL_FACE);
+        if (buffers.size() < meshes.size()) buffers.resize(meshes.size());
+        for (std::size_t i = 0; i < meshes.size(); ++i) {
+            const TriangleMesh& mesh = meshes[i];
             if (mesh.indices.empty() || mesh.normals.size() != mesh.positions.size()) continue;
-            streamed[i].fill(mesh);
+            buffers[i].fill(mesh);
             glVertexAttrib1f(2, 0.f);
             set_constant_instance(Eigen::Matrix4f::Identity(), to_linear(mesh.colour));
             glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(mesh.indices.size()), GL_UNSIGNED_INT, nullptr);
@@ -628,6 +660,9 @@ struct Renderer::Impl {
     // The layered pass (RenderQuality::layered): the kept backdrop, and over it the shapes drawn
     // on a transparent clear inside their screen rectangle only, then the ground as transparent
     // where it is in front of them, in the whole-frame pass's order (the same samples win ties).
+    // The shapes are anti-aliased by drawing them at 2 x 2 the size, single-sampled, and
+    // averaging: they are many small triangles, and llvmpipe's multisampled rasterizer costs
+    // about three times its single-sample one per triangle, at 2 samples as at 4.
     cv::Mat render_layered(const Scene& scene, const Camera& camera) {
         const int s = quality.supersample;
         const Eigen::Matrix4f vp = view_projection(camera);
@@ -635,37 +670,36 @@ struct Renderer::Impl {
         cv::Mat out = backdrop.clone();
         const cv::Rect r = detail::shape_screen_rect(scene, camera, s);
         if (!r.empty()) {
-            build_frame(scene, camera, s);
-            const bool msaa = quality.msaa_samples > 1;
-            const int w = camera.width * s, h = camera.height * s;
-            layer_resolved.ensure(w, h, 1, true);
-            if (msaa) layer_samples.ensure(w, h, quality.msaa_samples, true);
-            glBindFramebuffer(GL_FRAMEBUFFER, msaa ? layer_samples.fbo : layer_resolved.fbo);
-            // Full-size buffers cut to the rectangle by the scissor (clear, drawing and resolve):
-            // the same window coordinates as the whole-frame pass, so the same samples are covered.
+            const int k = quality.msaa_samples > 1 ? 2 : 1, ks = k * s;
+            const cv::Rect rk(k * r.x, k * r.y, k * r.width, k * r.height);
+            build_frame(scene, camera, ks);
+            const int w = camera.width * ks, h = camera.height * ks;
+            layer_target.ensure(w, h, 1, true);
+            glBindFramebuffer(GL_FRAMEBUFFER, layer_target.fbo);
+            // A full-size buffer cut to the rectangle by the scissor: the same window
+            // coordinates as a whole-frame pass at that size, so the same pixels are covered.
             glViewport(0, 0, w, h);
             default_state();
             glEnable(GL_SCISSOR_TEST);
-            glScissor(r.x, r.y, r.width, r.height);
+            glScissor(rk.x, rk.y, rk.width, rk.height);
             glClearColor(0.f, 0.f, 0.f, 0.f);
             glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
             draw_lit(scene, camera, vp);
-            if (scene.ground.visible) {
+            // Seen from above, the floor can hide only what reaches below it.
+            const cv::Rect hidden =
+                camera.position().y() > 0 ? detail::shape_screen_rect(scene, camera, ks, 2 * k, 0.0) & rk : rk;
+            if (scene.ground.visible && !hidden.empty()) {
+                glScissor(hidden.x, hidden.y, hidden.width, hidden.height);
                 glUseProgram(transparent);
                 glUniformMatrix4fv(transparent_vp, 1, GL_FALSE, vp.data());
                 draw_ground_quad(scene.ground);
             }
-            if (msaa) {
-                glBindFramebuffer(GL_READ_FRAMEBUFFER, layer_samples.fbo);
-                glBindFramebuffer(GL_DRAW_FRAMEBUFFER, layer_resolved.fbo);
-                glBlitFramebuffer(r.x, r.y, r.x + r.width, r.y + r.height, r.x, r.y, r.x + r.width, r.y + r.height,
-                                  GL_COLOR_BUFFER_BIT, GL_NEAREST);
-            }
             glDisable(GL_SCISSOR_TEST);
-            glBindFramebuffer(GL_READ_FRAMEBUFFER, layer_resolved.fbo);
-            layer.create(r.height, r.width, CV_8UC4);
+            glBindFramebuffer(GL_READ_FRAMEBUFFER, layer_target.fbo);
+            layer.create(rk.height, rk.width, CV_8UC4);
             glPixelStorei(GL_PACK_ALIGNMENT, 4);
-            glReadPixels(r.x, r.y, r.width, r.height, GL_BGRA, GL_UNSIGNED_BYTE, layer.data);
+            glReadPixels(rk.x, rk.y, rk.width, rk.height, GL_BGRA, GL_UNSIGNED_BYTE, layer.data);
+            if (k > 1) cv::resize(layer, layer, r.size(), 0, 0, cv::INTER_AREA);  // 2 x 2 blocks averaged
             cv::Mat under = out(r);
             detail::lay_over(under, layer);
         }
