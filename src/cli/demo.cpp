@@ -44,6 +44,11 @@ void print_report(const synth::DemoOptions& o, const synth::DemoResult& r, const
     for (const auto& foot : r.report.feet)
         std::printf("  %-44s %6.3f / %.3f m/s\n", (foot.foot + " foot slide in stance, ankle / toe (" + std::to_string(foot.stance_frames) + " frames)").c_str(),
                     foot.ankle_speed, foot.toe_speed);
+    for (const auto& foot : acc.feet)
+        std::printf("  %-44s %6.3f / %.3f m/s (truth %.3f / %.3f)\n",
+                    (foot.foot + " foot in true stance, ankle / toe (" + std::to_string(foot.stance_frames) + " frames)").c_str(),
+                    foot.solved_ankle_speed, foot.solved_toe_speed, foot.true_ankle_speed, foot.true_toe_speed);
+    std::printf("  %-44s %8.1f mm\n", ("lowest joint above the floor (" + acc.floor.joint + ")").c_str(), 1000 * acc.floor.lowest_m);
     std::printf("\n  %-44s %10s\n", "time per stage", "");
     for (const auto& [stage, s] : r.stage_seconds) std::printf("  %-44s %9.2f s\n", stage.c_str(), s);
     std::printf("  %-44s %9.2f s\n", "total", total_s);

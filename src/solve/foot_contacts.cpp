@@ -67,6 +67,29 @@ FootContacts detect_foot_contacts(const Clip& clip, const SkeletonTemplate& t, c
             for (int i = f; i < e; ++i) c.stance[static_cast<std::size_t>(i) * feet + k] = keep && s[i];
             f = e;
         }
+        // Each run grown over the frames next to it where the ankle is already (or still) low and
+        // near the run's place: a smoothed solve arrives at heel strike a frame or two late, and
+        // those frames are stance too.
+        auto standing = [&](int f) { return c.stance[static_cast<std::size_t>(f) * feet + k] != 0; };
+        for (int f = 0; f < c.frames;) {
+            if (!standing(f)) {
+                ++f;
+                continue;
+            }
+            int e = f;
+            Eigen::Vector3d place = Eigen::Vector3d::Zero();
+            while (e < c.frames && standing(e)) place += p[e][a], ++e;
+            place /= e - f;
+            auto near = [&](int i) {
+                Eigen::Vector3d d = p[i][a] - place;
+                d.y() = 0;
+                return !standing(i) && d.norm() < o.plant_radius && p[i][a].y() < c.floor_m[k] + o.max_height;
+            };
+            for (int i = f - 1; i >= 0 && near(i); --i) c.stance[static_cast<std::size_t>(i) * feet + k] = 1;
+            int i = e;
+            for (; i < c.frames && near(i); ++i) c.stance[static_cast<std::size_t>(i) * feet + k] = 1;
+            f = i;
+        }
     }
     return c;
 }
@@ -130,6 +153,10 @@ void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved
             for (int i = std::max(0, f - half); i <= std::min(c.frames - 1, f + half); ++i) sum += toe_track[i], ++n;
             targets.at(f, toe) = sum / n;
             targets.bridged[static_cast<std::size_t>(f) * targets.joints + toe] = 0;
+            // As sure as the ankle it hangs from, in the same directions: a toe made up from the
+            // foot's plane turns the foot, it must not outweigh the ankle's own (stereo-weak) depth.
+            if (targets.shapes.size() == targets.positions.size())
+                targets.shapes[static_cast<std::size_t>(f) * targets.joints + toe] = targets.shapes[static_cast<std::size_t>(f) * targets.joints + a];
         }
     }
     (void)t;

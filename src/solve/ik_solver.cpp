@@ -66,6 +66,50 @@ void IkSolver::information(std::vector<Eigen::Matrix3d>& per_node) const {
     }
 }
 
+void IkSolver::marginal_information(std::vector<Eigen::Matrix3d>& per_node) const {
+    information(per_node);  // the normal equations at the solution, and the conditional blocks
+    Impl& m = *impl_;
+    if (m.solved_targets_ == 0) return;
+    const int nodes = m.n_ + 1;
+    // One unknown per hinge (about its world axis), three per other node; the dense system. Only
+    // the hinges' blocks are replaced: a ball joint's twist that nothing fixes would otherwise
+    // read as no information at all and leave it to the prior alone.
+    std::vector<int> start(nodes, -1);
+    int dim = 0;
+    for (int node = 0; node < nodes; ++node)
+        if (m.active_[node]) start[node] = dim, dim += node > 0 && m.hinge_[node - 1] ? 1 : 3;
+    auto basis = [&](int node) -> Eigen::MatrixXd {
+        if (node > 0 && m.hinge_[node - 1]) return m.hinge_world_axis_[node - 1];
+        return Eigen::Matrix3d::Identity();
+    };
+    Eigen::MatrixXd H = Eigen::MatrixXd::Zero(dim, dim);
+    for (int node = 0; node < nodes; ++node) {
+        if (!m.active_[node]) continue;
+        const Eigen::MatrixXd B = basis(node);
+        H.block(start[node], start[node], B.cols(), B.cols()) = B.transpose() * m.Hd0_[node] * B;
+        for (int i = m.anc_begin_[node]; i < m.anc_begin_[node + 1]; ++i) {
+            const int an = m.anc_[i];
+            if (!m.active_[an]) continue;
+            const Eigen::MatrixXd A = basis(an);
+            const Eigen::MatrixXd block = B.transpose() * m.Hoff0_[i] * A;
+            H.block(start[node], start[an], B.cols(), A.cols()) = block;
+            H.block(start[an], start[node], A.cols(), B.cols()) = block.transpose();
+        }
+    }
+    // Directions no target fixes (a bone's twist with one target below) get a tiny prior instead
+    // of an infinite variance.
+    const double damping = 1e-9 * std::max(H.diagonal().maxCoeff(), 1e-300);
+    H.diagonal().array() += damping;
+    const Eigen::MatrixXd covariance = H.ldlt().solve(Eigen::MatrixXd::Identity(dim, dim));
+    for (int node = 0; node < nodes; ++node) {
+        if (!m.active_[node]) continue;
+        if (node > 0 && m.hinge_[node - 1]) {
+            const Eigen::Vector3d& a = m.hinge_world_axis_[node - 1];
+            per_node[node] = a * a.transpose() / std::max(covariance(start[node], start[node]), 1e-300);
+        }
+    }
+}
+
 IkSolver::Impl::Impl(const Skeleton& skeleton, const std::vector<std::optional<Hinge>>& hinges,
                      const std::vector<double>& weights, const IkOptions& options)
     : n_(skeleton.joint_count()), options_(options) {

@@ -41,7 +41,7 @@ void solve_chunk(const JointTargets& targets, const std::vector<std::optional<Hi
                                           shaped ? &targets.shapes[row] : nullptr);
         if (f < begin) continue;
         if (information) {
-            solver.information(blocks);
+            solver.marginal_information(blocks);
             std::copy(blocks.begin(), blocks.end(), information->begin() + static_cast<std::ptrdiff_t>(f) * (n + 1));
         }
         fits[f] = fit;

@@ -8,6 +8,8 @@
 #include "huecap/error.hpp"
 #include "huecap/stereo/triangulate.hpp"
 #include "huecap/solve/bend_angles.hpp"
+#include "huecap/solve/foot_contacts.hpp"
+#include "huecap/solve/motion_quality.hpp"
 #include "huecap/solve/skeleton_template.hpp"
 
 namespace huecap::synth {
@@ -204,6 +206,65 @@ MotionAccuracy compare_with_synth_truth(const Clip& solved, const SynthPlan& pla
     return compare_joint_tracks(joint_tracks(solved, truth.names), truth);
 }
 
+std::vector<FootAccuracy> compare_feet(const Clip& solved, const Clip& truth, double stance_speed) {
+    // The true stance: the truth's own feet through the contact detector's speed rule alone.
+    ContactOptions rule;
+    rule.max_speed = stance_speed;
+    rule.max_height = std::numeric_limits<double>::infinity();
+    rule.min_frames = 1;
+    rule.plant_radius = 0.0;
+    const FootContacts true_stance = detect_foot_contacts(truth, template_from_skeleton(truth.skeleton, "truth"), rule);
+    // The same frames on the solved skeleton's ankles and toes.
+    const SkeletonTemplate s = template_from_skeleton(solved.skeleton, "solved");
+    FootContacts solved_stance = true_stance;
+    for (std::size_t k = 0; k < true_stance.feet.size(); ++k) {
+        const bool left = true_stance.feet[k] == "left";
+        solved_stance.ankle[k] = s.role(left ? Role::LeftAnkle : Role::RightAnkle);
+        solved_stance.toe[k] = s.role(left ? Role::LeftToe : Role::RightToe);
+    }
+    const std::vector<FootSlide> t = foot_slide(truth, true_stance);
+    std::vector<FootAccuracy> out;
+    for (std::size_t k = 0; k < t.size(); ++k) {
+        if (solved_stance.ankle[k] < 0) continue;
+        FootAccuracy a;
+        a.foot = t[k].foot;
+        a.stance_frames = t[k].stance_frames;
+        a.true_ankle_speed = t[k].ankle_speed;
+        a.true_toe_speed = t[k].toe_speed;
+        out.push_back(a);
+    }
+    FootContacts only_solved = solved_stance;  // feet the solved skeleton has
+    only_solved.feet.clear(), only_solved.ankle.clear(), only_solved.toe.clear();
+    std::vector<std::uint8_t> stance;
+    for (std::size_t k = 0; k < solved_stance.feet.size(); ++k) {
+        if (solved_stance.ankle[k] < 0) continue;
+        only_solved.feet.push_back(solved_stance.feet[k]);
+        only_solved.ankle.push_back(solved_stance.ankle[k]);
+        only_solved.toe.push_back(solved_stance.toe[k]);
+    }
+    for (int f = 0; f < solved_stance.frames; ++f)
+        for (std::size_t k = 0; k < solved_stance.feet.size(); ++k)
+            if (solved_stance.ankle[k] >= 0) stance.push_back(solved_stance.in_stance(f, static_cast<int>(k)));
+    only_solved.stance = stance;
+    const std::vector<FootSlide> sv = foot_slide(solved, only_solved);
+    for (std::size_t k = 0; k < out.size(); ++k) {
+        out[k].solved_ankle_speed = sv[k].ankle_speed;
+        out[k].solved_toe_speed = std::isfinite(out[k].true_toe_speed) ? sv[k].toe_speed : std::numeric_limits<double>::quiet_NaN();
+    }
+    return out;
+}
+
+FloorAccuracy lowest_joint(const Clip& solved) {
+    FloorAccuracy low;
+    low.lowest_m = std::numeric_limits<double>::infinity();
+    for (int f = 0; f < solved.frame_count(); ++f) {
+        const auto p = world_positions(solved, f);
+        for (int j = 0; j < solved.joint_count(); ++j)
+            if (p[j].y() < low.lowest_m) low = {solved.skeleton.joints[j].name, f, p[j].y()};
+    }
+    return low;
+}
+
 ChainAccuracy judge_synth_take(const SynthPlan& plan, const TakeVisibility& seen, const MarkerSequence& captured,
                                const Clip& solved, double visible_fraction) {
     ChainAccuracy out;
@@ -212,6 +273,8 @@ ChainAccuracy judge_synth_take(const SynthPlan& plan, const TakeVisibility& seen
     out.visible = count_visible(captured, plan.truth, seen, visible_fraction);
     out.depth_m = mean_marker_depth_m(plan);
     out.depth_resolution_m = depth_resolution(plan.rig, out.depth_m);
+    out.feet = compare_feet(solved, truth_clip(plan));
+    out.floor = lowest_joint(solved);
     return out;
 }
 

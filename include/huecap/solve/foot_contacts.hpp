@@ -3,7 +3,8 @@
 //
 // Stance: the solved ankle moves horizontally slower than max_speed and stands within
 // max_height of its lowest level in the take (its 5th percentile height, the take's floor for
-// that foot); runs shorter than min_frames are dropped. Planting then changes the joint targets
+// that foot); runs shorter than min_frames are dropped, and each run kept grows over the
+// neighbouring frames where the ankle is low and within plant_radius of the run's place. Planting then changes the joint targets
 // for a second solve: during each stance run the ankle's target is held at the run's mean
 // horizontal place and never below its floor level; a foot whose toe has no marker gets a toe
 // target from the foot's plane: flat on the floor (turned only to the shin's heading) in stance,
@@ -25,6 +26,7 @@ struct ContactOptions {
     double max_speed = 0.25;      // m/s, horizontal, of the solved ankle
     double max_height = 0.04;     // m above the foot's floor level
     int min_frames = 3;
+    double plant_radius = 0.02;   // m: a run also takes the frames next to it whose low ankle is this near its place
     double toe_weight = 0.5;      // weight of a toe target made from the foot's plane
 };
 

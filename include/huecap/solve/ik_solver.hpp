@@ -93,6 +93,11 @@ public:
     // the weights' units per m^2 (translation) or per rad^2 (rotation). Zero where nothing
     // constrains the node. Used by the temporal solve to weigh each frame's pose.
     void information(std::vector<Eigen::Matrix3d>& per_node) const;
+    // The same blocks, but a hinge's information with every other node free (the inverse of its
+    // entry of the inverse of J^T W J, about its axis): a knee whose own target is missing is
+    // hardly fixed by the ankle when the leg is nearly straight, however sure it looks with the
+    // hip held still. What the temporal solve weighs each frame by. Allocates.
+    void marginal_information(std::vector<Eigen::Matrix3d>& per_node) const;
 
     // World joint positions of the pose last solved.
     const std::vector<Eigen::Vector3d>& positions() const;

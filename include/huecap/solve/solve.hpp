@@ -51,7 +51,7 @@ SolveResult solve_markers(const MarkerSequence& markers, const MarkerSet& set, c
 // The per-frame IK over a whole take, frames split into chunks across `threads` threads (0 =
 // all). `clip` must hold the skeleton and be resized to targets.frames; its rotations and root
 // translations are overwritten. Returns the per-frame fits; `information`, when given, receives
-// per frame the joint_count() + 1 blocks of IkSolver::information (for the temporal solve).
+// per frame the joint_count() + 1 blocks of IkSolver::marginal_information (for the temporal solve).
 // `warm_from_clip`: each frame starts from the clip's pose at that frame instead of the previous
 // frame's solution (hinge angles are taken from the rotations).
 std::vector<FrameFit> solve_frames(const JointTargets& targets, const std::vector<std::optional<Hinge>>& hinges,

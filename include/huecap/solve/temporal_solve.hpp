@@ -9,8 +9,8 @@
 //
 // where x_f is the per-frame IK value (a rotation is corrected as exp(d_f) q_f in the parent's
 // frame, and its finite differences are taken on the relative rotations log(q_{f+1} q_f^-1)),
-// H_f the IK's Gauss-Newton information for the node at frame f (IkSolver::information: from
-// the targets below the node, their weights and covariances), s the targets' reference noise
+// H_f the IK's Gauss-Newton information for the node at frame f (IkSolver::marginal_information:
+// from the targets below the node, their weights and covariances, with the other nodes free), s the targets' reference noise
 // (metres per coordinate, from the rig or estimated from the take), Delta^p the p-th difference
 // across frames and a the prior's spread of the p-th derivative (rad/s^p for rotations, m/s^p for
 // the root), h the node's mean information over the take. Weighing the prior by h gives every
@@ -55,7 +55,7 @@ struct TemporalOptions {
 double estimate_target_noise(const JointTargets& targets);
 
 // Smooths `clip` in place. `information`: frame-major, joint_count() + 1 blocks per frame, as
-// IkSolver::information gives them; `noise_m` the reference noise s (> 0). Hinge rotations stay
+// IkSolver::marginal_information gives them; `noise_m` the reference noise s (> 0). Hinge rotations stay
 // about their axes and within their ranges. Throws Error when sizes disagree.
 void smooth_in_joint_space(Clip& clip, const std::vector<std::optional<Hinge>>& hinges,
                            const std::vector<Eigen::Matrix3d>& information, double noise_m,

@@ -70,6 +70,27 @@ MotionAccuracy compare_joint_tracks(const JointTracks& solved, const JointTracks
 // skeleton the source motion has.
 MotionAccuracy compare_with_synth_truth(const Clip& solved, const SynthPlan& plan);
 
+// Feet against the truth: the frames where the true ankle stands (horizontal speed under
+// stance_speed, 0.1 m/s), and how fast the solved ankle and toe move horizontally in those
+// frames beside the truth's own (the toe's NaN when either skeleton has none).
+struct FootAccuracy {
+    std::string foot;             // "left", "right"
+    int stance_frames = 0;
+    double true_ankle_speed = 0.0, solved_ankle_speed = 0.0;  // mean over the stance frames, m/s
+    double true_toe_speed = 0.0, solved_toe_speed = 0.0;
+};
+
+// How far the solved joints go below the floor (the truth's, world Y = 0, where the actor
+// walks): the lowest solved joint over the take, height in metres (negative: below the floor).
+struct FloorAccuracy {
+    std::string joint;
+    int frame = 0;
+    double lowest_m = 0.0;
+};
+
+std::vector<FootAccuracy> compare_feet(const Clip& solved, const Clip& truth, double stance_speed = 0.1);
+FloorAccuracy lowest_joint(const Clip& solved);
+
 // A synthetic take through capture and solve, judged against its truth: what `huecap demo`
 // prints and the end-to-end tests assert on.
 struct ChainAccuracy {
@@ -78,6 +99,8 @@ struct ChainAccuracy {
     VisibleCount visible;         // truth samples both cameras saw (at the asked fraction), and those found
     double depth_m = 0.0;         // mean actor depth along the rig's axis
     double depth_resolution_m = 0.0;  // eq. 11 at that depth
+    std::vector<FootAccuracy> feet;   // compare_feet of the solved clip against truth_clip(plan)
+    FloorAccuracy floor;              // lowest_joint of the solved clip
 };
 
 ChainAccuracy judge_synth_take(const SynthPlan& plan, const TakeVisibility& seen, const MarkerSequence& captured,
