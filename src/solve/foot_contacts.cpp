@@ -130,27 +130,44 @@ void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved
         targets.weights[toe] = o.toe_weight;
         targets.sources[toe] = "foot plane";
         std::vector<Eigen::Vector3d> toe_track(c.frames);
+        std::vector<double> heading(c.frames, 0.0);
         for (int f = 0; f < c.frames; ++f) {
-            const Eigen::Vector3d ankle = targets.has(f, a) ? targets.at(f, a) : p[f][a];
             world_transforms(solved, f, world);
             const Eigen::Matrix3d R_shin = shin >= 0 ? Eigen::Matrix3d(world[shin].linear()) : Eigen::Matrix3d(Eigen::Matrix3d::Identity());
-            Eigen::Vector3d target;
-            if (c.in_stance(f, k)) {
-                const Eigen::Vector3d forward = R_shin * Eigen::Vector3d::UnitZ();
-                const double yaw = std::atan2(forward.x(), forward.z());
-                target = ankle + Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) * rest;
-            } else {
-                target = ankle + R_shin * rest;
-            }
-            toe_track[f] = target;
+            const Eigen::Vector3d forward = R_shin * Eigen::Vector3d::UnitZ();
+            heading[f] = std::atan2(forward.x(), forward.z());
+            const Eigen::Vector3d ankle = targets.has(f, a) ? targets.at(f, a) : p[f][a];
+            toe_track[f] = ankle + R_shin * rest;  // swing: fixed to the shin
         }
-        // Blended over about 0.1 s, so the toe eases between flat and following the shin instead
-        // of snapping at heel strike and toe-off.
+        // Stance: flat and still, the foot turned to the run's mean heading from the held ankle.
+        for (int f = 0; f < c.frames;) {
+            if (!c.in_stance(f, k)) {
+                ++f;
+                continue;
+            }
+            int e = f;
+            Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+            for (; e < c.frames && c.in_stance(e, k); ++e) sum += Eigen::Vector2d(std::cos(heading[e]), std::sin(heading[e]));
+            const double yaw = std::atan2(sum.y(), sum.x());
+            for (int i = f; i < e; ++i) {
+                const Eigen::Vector3d ankle = targets.has(i, a) ? targets.at(i, a) : p[i][a];
+                toe_track[i] = ankle + Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) * rest;
+            }
+            f = e;
+        }
+        for (auto& toe_target : toe_track) toe_target.y() = std::max(toe_target.y(), o.floor_y + o.toe_clearance);
+        // Swing frames next to a stance run blended over about 0.1 s, so the toe eases between
+        // following the shin and lying flat instead of snapping at heel strike and toe-off; the
+        // stance frames themselves stay still.
         const int half = std::max(1, static_cast<int>(std::lround(0.05 * solved.rate)));
         for (int f = 0; f < c.frames; ++f) {
             Eigen::Vector3d sum = Eigen::Vector3d::Zero();
             int n = 0;
-            for (int i = std::max(0, f - half); i <= std::min(c.frames - 1, f + half); ++i) sum += toe_track[i], ++n;
+            if (c.in_stance(f, k)) {
+                sum = toe_track[f], n = 1;
+            } else {
+                for (int i = std::max(0, f - half); i <= std::min(c.frames - 1, f + half); ++i) sum += toe_track[i], ++n;
+            }
             targets.at(f, toe) = sum / n;
             targets.bridged[static_cast<std::size_t>(f) * targets.joints + toe] = 0;
             // As sure as the ankle it hangs from, in the same directions: a toe made up from the

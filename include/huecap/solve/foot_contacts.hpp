@@ -7,8 +7,9 @@
 // neighbouring frames where the ankle is low and within plant_radius of the run's place. Planting then changes the joint targets
 // for a second solve: during each stance run the ankle's target is held at the run's mean
 // horizontal place and never below its floor level; a foot whose toe has no marker gets a toe
-// target from the foot's plane: flat on the floor (turned only to the shin's heading) in stance,
-// fixed to the shin in swing, so the foot neither flaps nor sinks.
+// target from the foot's plane: flat and still in stance (turned to the run's mean heading of
+// the shin), fixed to the shin in swing, never below toe_clearance over the floor, so the foot
+// neither flaps nor sinks.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -28,6 +29,10 @@ struct ContactOptions {
     int min_frames = 3;
     double plant_radius = 0.02;   // m: a run also takes the frames next to it whose low ankle is this near its place
     double toe_weight = 0.5;      // weight of a toe target made from the foot's plane
+    // The floor (world Y; a huecap capture's rig pose stands on Y = 0) and how far a toe joint
+    // without a marker stays above it (the toe's centre is about that far above the sole).
+    double floor_y = 0.0;
+    double toe_clearance = 0.02;
 };
 
 struct FootContacts {
