@@ -213,3 +213,31 @@ TEST(JointAccuracy, SynthTruthIsWhereTheMarkersAre) {
 }
 
 }  // namespace
+
+// Feet judged in the truth's own stance: a solve that is the truth moves exactly as fast; one
+// whose feet slide by a known speed during stance reads that speed; a body lowered by 3 cm
+// shows its lowest joint 3 cm lower.
+TEST(FootAccuracy, SpeedsInTrueStanceAndLowestJoint) {
+    const Clip truth = builtin_walk();
+    const auto same = synth::compare_feet(truth, truth);
+    ASSERT_EQ(same.size(), 2u);
+    for (const auto& foot : same) {
+        EXPECT_GT(foot.stance_frames, 10) << foot.foot;
+        EXPECT_LT(foot.true_ankle_speed, 0.1) << foot.foot;
+        EXPECT_DOUBLE_EQ(foot.solved_ankle_speed, foot.true_ankle_speed) << foot.foot;
+        EXPECT_DOUBLE_EQ(foot.solved_toe_speed, foot.true_toe_speed) << foot.foot;
+    }
+    Clip sliding = truth;  // the whole body drifts sideways at 0.5 m/s: every foot slides
+    for (int f = 0; f < sliding.frame_count(); ++f) sliding.translation(f, 0).x() += 0.5 * f / sliding.rate;
+    const auto slid = synth::compare_feet(sliding, truth);
+    for (const auto& foot : slid) {
+        EXPECT_GT(foot.solved_ankle_speed, 0.5 - foot.true_ankle_speed - 1e-9) << foot.foot;
+        EXPECT_LT(foot.solved_ankle_speed, 0.5 + foot.true_ankle_speed + 1e-9) << foot.foot;
+    }
+    Clip lowered = truth;
+    for (int f = 0; f < lowered.frame_count(); ++f) lowered.translation(f, 0).y() -= 0.03;
+    const synth::FloorAccuracy a = synth::lowest_joint(truth), b = synth::lowest_joint(lowered);
+    EXPECT_NEAR(b.lowest_m, a.lowest_m - 0.03, 1e-9);
+    EXPECT_EQ(a.joint, b.joint);
+    EXPECT_EQ(a.frame, b.frame);
+}
