@@ -1,7 +1,8 @@
 // GLB write throughput for the 31-joint CMU skeleton (cmu_131_01.bvh, 994 frames at 120 Hz):
 // frames per second of motion written, with the capsule body and without (`--mesh none`),
 // to memory and through AtomicFile to disk; and beside it the FBX writer (skeleton and curves,
-// no mesh: compare with `--mesh none`).
+// no mesh: compare with `--mesh none`). Then both writers with a skinned character mesh, as
+// `--onto` writes one: the capsule body handed over as the character (CharacterMesh).
 //
 // Each figure is the steady state of repeated writes with glibc told to keep freed memory
 // (M_TRIM_THRESHOLD, M_MMAP_THRESHOLD): otherwise, depending on the exact sizes, malloc hands
@@ -19,6 +20,8 @@
 #include <malloc.h>
 #include <unistd.h>
 
+#include "huecap/exporters/body_mesh.hpp"
+#include "huecap/exporters/character_mesh.hpp"
 #include "huecap/exporters/fbx_writer.hpp"
 #include "huecap/exporters/gltf_writer.hpp"
 #include "huecap/io/bvh.hpp"
@@ -27,6 +30,26 @@
 namespace {
 
 namespace fs = std::filesystem;
+
+// The capsule body as a user's character: what --onto gives the writers, without assimp.
+huecap::CharacterMesh capsule_character(const huecap::Skeleton& skeleton) {
+    const huecap::BodyMesh body = huecap::build_body_mesh(skeleton, {});
+    huecap::CharacterMesh mesh;
+    huecap::set_bind_pose(mesh, skeleton);
+    huecap::CharacterMeshPart part;
+    part.name = "Body";
+    part.material = "Skin";
+    part.positions = body.positions;
+    part.normals = body.normals;
+    part.indices = body.indices;
+    for (std::size_t v = 0; v < body.positions.size(); ++v) {
+        part.influences.emplace_back();
+        for (int k = 0; k < 4; ++k)
+            if (body.weights[v][k] > 0) part.influences.back().push_back({body.joints[v][k], body.weights[v][k]});
+    }
+    mesh.parts.push_back(std::move(part));
+    return mesh;
+}
 using Clock = std::chrono::steady_clock;
 
 struct Figures {
@@ -89,6 +112,14 @@ int main(int argc, char** argv) {
         print("GLB in memory, capsule body", measure(clip, seconds, [&] { return huecap::gltf_to_bytes(clip, body).size(); }));
         print("GLB in memory, --mesh none", measure(clip, seconds, [&] { return huecap::gltf_to_bytes(clip, none).size(); }));
         print("FBX in memory", measure(clip, seconds, [&] { return huecap::fbx_to_bytes(clip).size(); }));
+        const huecap::CharacterMesh character = capsule_character(clip.skeleton);
+        std::printf("character mesh: %d vertices, %d triangles\n", character.vertex_count(), character.triangle_count());
+        huecap::GltfWriteOptions glb_character = body;
+        glb_character.character = &character;
+        huecap::FbxWriteOptions fbx_character;
+        fbx_character.character = &character;
+        print("GLB in memory, character", measure(clip, seconds, [&] { return huecap::gltf_to_bytes(clip, glb_character).size(); }));
+        print("FBX in memory, character", measure(clip, seconds, [&] { return huecap::fbx_to_bytes(clip, fbx_character).size(); }));
 
         const fs::path out = fs::temp_directory_path() / ("huecap_bench_gltf_" + std::to_string(::getpid()) + ".glb");
         auto to_disk = [&](const huecap::GltfWriteOptions& o) {
