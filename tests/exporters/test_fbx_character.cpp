@@ -286,6 +286,44 @@ TEST(FbxCharacterExternal, AssimpReadsMeshesBonesAndWeights) {
     EXPECT_EQ(scene->mNumAnimations, 1u);
 }
 
+// `huecap solve --onto character.fbx -o take.fbx`: the solved take on the character, with its
+// mesh, as assimp reads it back (the solve writes through the same writer as convert).
+TEST(FbxCharacterExternal, SolveOntoTheCharacterWritesItsMesh) {
+    HUECAP_REQUIRE_DATA(c3d, "c3d/cmu_85_02.c3d");
+    std::string why;
+    const auto rigs = test::make_blender_rigs("character", why);
+    if (!rigs) GTEST_SKIP() << why;
+    const fs::path dir = test::scratch_dir("fbx_character_solve");
+    const auto r = test::run_command(test::shell_quote(test::huecap_exe().string()) + " solve " +
+                                     test::shell_quote(c3d.string()) + " --markerset cmu41 --quiet -o " +
+                                     test::shell_quote((dir / "solved.fbx").string()) + " --onto " +
+                                     test::shell_quote((*rigs / "character.fbx").string()));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    Assimp::Importer importer;
+    const aiScene* scene = importer.ReadFile((dir / "solved.fbx").string(), aiProcess_ValidateDataStructure);
+    ASSERT_NE(scene, nullptr) << importer.GetErrorString();
+    std::set<std::string> materials;
+    int vertices = 0, weighted_bones = 0;
+    for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
+        const aiMesh& m = *scene->mMeshes[i];
+        vertices += static_cast<int>(m.mNumVertices);
+        std::vector<double> sum(m.mNumVertices, 0.0);
+        for (unsigned b = 0; b < m.mNumBones; ++b) {
+            weighted_bones += m.mBones[b]->mNumWeights > 0 ? 1 : 0;
+            EXPECT_EQ(std::string(m.mBones[b]->mName.C_Str()).rfind("mixamorig:", 0), 0u) << m.mBones[b]->mName.C_Str();
+            for (unsigned w = 0; w < m.mBones[b]->mNumWeights; ++w) sum.at(m.mBones[b]->mWeights[w].mVertexId) += m.mBones[b]->mWeights[w].mWeight;
+        }
+        for (double s : sum) EXPECT_NEAR(s, 1.0, 1e-6);
+        aiString name;
+        if (scene->mMaterials[m.mMaterialIndex]->Get(AI_MATKEY_NAME, name) == AI_SUCCESS) materials.insert(name.C_Str());
+    }
+    EXPECT_EQ(materials, (std::set<std::string>{"Skin", "Shirt", "Trousers"}));
+    EXPECT_GT(vertices, 0);
+    EXPECT_GE(weighted_bones, 20);
+    ASSERT_EQ(scene->mNumAnimations, 1u);
+    EXPECT_GT(scene->mAnimations[0]->mChannels[0]->mNumRotationKeys, 100u) << "the take's frames";
+}
+
 // --- Blender, through the CLI ------------------------------------------------------------------
 
 Eigen::Vector3d from_blender(const json& p) { return {p[0].get<double>(), p[2].get<double>(), -p[1].get<double>()}; }
