@@ -116,6 +116,9 @@ BodyMesh pack_character_part(const CharacterMesh& mesh, const CharacterMeshPart&
         throw Error("character mesh '" + part.name + "': " + std::to_string(n) + " positions, " +
                     std::to_string(part.normals.size()) + " normals and " + std::to_string(part.influences.size()) +
                     " influence lists: expected one of each per vertex (or no normals)");
+    if (!part.uvs.empty() && part.uvs.size() != n)
+        throw Error("character mesh '" + part.name + "': " + std::to_string(part.uvs.size()) + " UVs for " +
+                    std::to_string(n) + " vertices: expected one per vertex (or none)");
     if (part.indices.size() % 3 != 0)
         throw Error("character mesh '" + part.name + "': " + std::to_string(part.indices.size()) +
                     " indices, not a whole number of triangles");

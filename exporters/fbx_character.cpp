@@ -82,14 +82,19 @@ struct MeshData {
     std::vector<std::int32_t> polygon_vertices;  // three per triangle, the last one as ~index
     std::vector<double> normals;                 // per polygon vertex, x y z
     std::vector<std::int32_t> polygon_materials; // per triangle, index into the model's materials
+    std::vector<double> uvs;                     // distinct UVs, u v each (empty: the mesh has none)
+    std::vector<std::int32_t> uv_index;          // per polygon vertex, into uvs
     std::map<int, std::vector<std::pair<std::int32_t, double>>> influences;  // joint -> (control point, weight)
 };
 
 MeshData build_mesh_data(const MeshGroup& group, const CharacterMesh& mesh, const Skeleton& skeleton,
                          const std::vector<std::int64_t>& material_of_part, std::vector<std::int64_t>& model_materials) {
     MeshData out;
-    // A vertex is its position and its influences: same bytes, same control point.
-    std::unordered_map<std::string, std::int32_t> control_point;
+    // A vertex is its position and its influences: same bytes, same control point. UVs belong
+    // to polygon corners (a seam keeps its two UVs on one control point).
+    std::unordered_map<std::string, std::int32_t> control_point, uv_of;
+    bool any_uvs = false;
+    for (const CharacterMeshPart* part : group.parts) any_uvs = any_uvs || !part->uvs.empty();
     for (std::size_t p = 0; p < group.parts.size(); ++p) {
         const BodyMesh packed = pack_character_part(mesh, *group.parts[p], skeleton);
         auto slot = std::find(model_materials.begin(), model_materials.end(), material_of_part[p]);
@@ -114,6 +119,14 @@ MeshData build_mesh_data(const MeshGroup& group, const CharacterMesh& mesh, cons
                 const std::uint32_t v = packed.indices[t + k];
                 out.polygon_vertices.push_back(k == 2 ? ~index_of[v] : index_of[v]);  // ~: the polygon's last vertex
                 for (int c = 0; c < 3; ++c) out.normals.push_back(packed.normals[v][c]);
+                if (any_uvs) {
+                    const CharacterMeshPart& part = *group.parts[p];
+                    const Eigen::Vector2f uv = part.uvs.empty() ? Eigen::Vector2f::Zero() : part.uvs[v];
+                    const std::string key(reinterpret_cast<const char*>(uv.data()), sizeof(float) * 2);
+                    const auto [it, added] = uv_of.emplace(key, static_cast<std::int32_t>(uv_of.size()));
+                    if (added) out.uvs.insert(out.uvs.end(), {uv.x(), uv.y()});
+                    out.uv_index.push_back(it->second);
+                }
             }
             out.polygon_materials.push_back(material);
         }
@@ -139,6 +152,16 @@ std::int64_t add_geometry(FbxScene& s, const std::string& name, const MeshData& 
     normals.add_int32(0);
     add_layer_element_header(normals, "ByPolygonVertex", "Direct");
     normals.add_child("Normals").add_double_array(data.normals);
+    if (!data.uvs.empty()) {
+        FbxNode& uv = g.add_child("LayerElementUV");
+        uv.add_int32(0);
+        uv.add_child("Version").add_int32(kLayerElementVersion);
+        uv.add_child("Name").add_string("UVMap");
+        uv.add_child("MappingInformationType").add_string("ByPolygonVertex");
+        uv.add_child("ReferenceInformationType").add_string("IndexToDirect");
+        uv.add_child("UV").add_double_array(data.uvs);
+        uv.add_child("UVIndex").add_int32_array(data.uv_index);
+    }
     FbxNode& materials = g.add_child("LayerElementMaterial");
     materials.add_int32(0);
     // IndexToDirect even by polygon, as Autodesk's tools and Blender write it.
@@ -147,7 +170,8 @@ std::int64_t add_geometry(FbxScene& s, const std::string& name, const MeshData& 
     FbxNode& layer = g.add_child("Layer");
     layer.add_int32(0);
     layer.add_child("Version").add_int32(kLayerVersion);
-    for (const char* type : {"LayerElementNormal", "LayerElementMaterial"}) {
+    for (const char* type : {"LayerElementNormal", "LayerElementUV", "LayerElementMaterial"}) {
+        if (data.uvs.empty() && std::string(type) == "LayerElementUV") continue;
         FbxNode& e = layer.add_child("LayerElement");
         e.add_child("Type").add_string(type);
         e.add_child("TypedIndex").add_int32(0);

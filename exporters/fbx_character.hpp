@@ -1,7 +1,7 @@
 #pragma once
 // A user's skinned character (--onto) in an FBX scene, the records Blender's exporter writes
 // for an armature-deformed mesh: per mesh a Model (Mesh) and its Geometry (control points,
-// triangles, normals by polygon vertex, a material per polygon), its Materials, a Skin deformer
+// triangles, normals and UVs by polygon vertex, a material per polygon), its Materials, a Skin deformer
 // with one Cluster per joint that weighs its vertices (Indexes, Weights, Transform,
 // TransformLink), and one BindPose for every mesh and joint.
 #include <cstdint>

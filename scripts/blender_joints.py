@@ -21,7 +21,7 @@
 # Blender's Z-up world, in Blender units. With --meshes the report adds "meshes": per mesh
 # object {"name", "vertices": [[x, y, z]] (world, undeformed: the rest surface), "polygons",
 # "materials": [{"name", "colour": [r, g, b, a]}], "polygon_materials": [index per polygon],
-# "uv_layers", "weights": [{group: weight} per vertex], "armature": the deforming armature's name},
+# "uv_layers", "uvs": [[u, v] per polygon loop, the first UV layer], "weights": [{group: weight} per vertex], "armature": the deforming armature's name},
 # and each frame "deformed": {mesh name: [[x, y, z]] per vertex, world, as the armature poses it}.
 # Exits 1 on any failure.
 import json
@@ -175,6 +175,7 @@ def mesh_report(obj):
         "materials": [{"name": m.name if m else "", "colour": material_colour(m)} for m in me.materials],
         "polygon_materials": [p.material_index for p in me.polygons],
         "uv_layers": len(me.uv_layers),
+        "uvs": [list(d.uv) for d in me.uv_layers[0].data] if me.uv_layers else [],
         "weights": [{groups[g.group]: g.weight for g in v.groups if g.weight > 0} for v in me.vertices],
         "armature": armature,
     }

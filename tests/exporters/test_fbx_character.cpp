@@ -30,15 +30,18 @@ using nlohmann::json;
 
 // The tube character of the glTF tests with every vertex of its first part stored twice (the
 // second half of its triangles use the copies), as a reader that splits vertices by face gives
-// them: the writer must weld them back into one control point each.
+// them: the writer must weld them back into one control point each. The first part has UVs
+// (around and along each tube; the copies a different u, as across a seam), the second none.
 CharacterMesh make_split_tube_character(const Skeleton& skeleton) {
     CharacterMesh mesh = test::make_tube_character(skeleton);
     CharacterMeshPart& part = mesh.parts[0];
     const auto n = static_cast<std::uint32_t>(part.positions.size());
+    for (std::uint32_t v = 0; v < n; ++v) part.uvs.emplace_back((v % 6) / 6.0f, ((v / 6) % 4) / 3.0f);
     for (std::uint32_t v = 0; v < n; ++v) {
         part.positions.push_back(part.positions[v]);
         part.normals.push_back(part.normals[v]);
         part.influences.push_back(part.influences[v]);
+        part.uvs.emplace_back(part.uvs[v].x() + 0.5f, part.uvs[v].y());
     }
     for (std::size_t i = part.indices.size() / 2; i < part.indices.size(); ++i) part.indices[i] += n;
     return mesh;
@@ -59,6 +62,7 @@ struct FileMesh {
     std::vector<std::string> materials;                 // connected to the model, in order
     std::vector<std::map<std::string, double>> weights;  // per control point, joint -> weight
     std::map<std::string, Eigen::Matrix4d> transform, transform_link;
+    std::vector<Eigen::Vector2d> corner_uvs;  // per polygon vertex; empty without a UV layer
 };
 
 struct FileCharacter {
@@ -117,6 +121,12 @@ FileCharacter read_character_records(const fs::path& file) {
         const json materials = test::fbx_first(g[3], "LayerElementMaterial");
         mesh.material_mapping = test::fbx_first(materials[3], "MappingInformationType")[1][0];
         mesh.polygon_materials = test::fbx_first(materials[3], "Materials")[1][0].get<std::vector<std::int32_t>>();
+        for (const auto& uv : test::fbx_find(g[3], "LayerElementUV")) {
+            EXPECT_EQ(test::fbx_first(uv[3], "MappingInformationType")[1][0], "ByPolygonVertex");
+            const auto values = test::fbx_first(uv[3], "UV")[1][0].get<std::vector<double>>();
+            for (const std::size_t k : test::fbx_first(uv[3], "UVIndex")[1][0].get<std::vector<std::size_t>>())
+                mesh.corner_uvs.emplace_back(values.at(2 * k), values.at(2 * k + 1));
+        }
         mesh.weights.resize(mesh.points.size());
         const auto skins = children_of(g[1][0].get<std::int64_t>(), "Deformer", "Skin");
         out.skins += static_cast<int>(skins.size());
@@ -183,6 +193,10 @@ TEST(FbxCharacter, RecordsHoldMeshesMaterialsSkinAndBindPose) {
         ASSERT_EQ(m.polygon_vertices.size(), part.indices.size());
         for (std::size_t k = 0; k < m.polygon_vertices.size(); ++k) EXPECT_EQ(m.polygon_vertices[k] < 0, k % 3 == 2) << k;
         EXPECT_EQ(m.normal_values, 3 * part.indices.size());
+        // UVs by polygon corner, each the UV of the corner's vertex; none for the part without.
+        ASSERT_EQ(m.corner_uvs.size(), part.uvs.empty() ? 0 : part.indices.size());
+        for (std::size_t k = 0; k < m.corner_uvs.size(); ++k)
+            EXPECT_LT((m.corner_uvs[k] - part.uvs[part.indices[k]].cast<double>()).norm(), 1e-7) << "corner " << k;
         // The split first part is welded back: one control point per distinct vertex.
         const std::size_t distinct = i == 0 ? part.positions.size() / 2 : part.positions.size();
         EXPECT_EQ(m.points.size(), distinct);
@@ -222,6 +236,8 @@ TEST(FbxCharacter, RecordsHoldMeshesMaterialsSkinAndBindPose) {
     ASSERT_EQ(m.polygon_materials.size(), first + second);
     for (std::size_t t = 0; t < m.polygon_materials.size(); ++t) EXPECT_EQ(m.polygon_materials[t], t < first ? 0 : 1) << t;
     EXPECT_EQ(m.points.size(), mesh.parts[0].positions.size() / 2 + mesh.parts[1].positions.size());
+    ASSERT_EQ(m.corner_uvs.size(), 3 * (first + second)) << "a part without UVs gets (0, 0) in a mesh with them";
+    for (std::size_t k = 3 * first; k < m.corner_uvs.size(); ++k) EXPECT_EQ(m.corner_uvs[k], Eigen::Vector2d::Zero());
 }
 
 TEST(FbxCharacter, BadMeshesAreRefusedWithoutLeavingAFile) {
@@ -245,6 +261,9 @@ TEST(FbxCharacter, BadMeshesAreRefusedWithoutLeavingAFile) {
     CharacterMesh nan = good;
     nan.parts[1].positions[2].y() = std::nanf("");
     expect_refused(nan, "vertex 2: position");
+    CharacterMesh uvs = good;
+    uvs.parts[0].uvs.assign(3, Eigen::Vector2f::Zero());
+    expect_refused(uvs, "3 UVs for");
     CharacterMesh unweighted = good;
     for (auto& in : unweighted.parts[0].influences[5]) in.weight = 0;
     expect_refused(unweighted, "vertex 5: no joint");
@@ -331,6 +350,7 @@ Eigen::Vector3d from_blender(const json& p) { return {p[0].get<double>(), p[2].g
 // Every mesh object of a Blender report, one after the other.
 struct BlenderMesh {
     std::vector<std::string> names;  // per mesh object
+    std::vector<std::vector<Eigen::Vector2d>> loop_uvs;  // per mesh object, its first UV layer by loop
     std::vector<std::size_t> first;  // its first vertex in `rest`
     std::vector<Eigen::Vector3d> rest;
     std::vector<std::map<std::string, double>> weights;
@@ -348,6 +368,8 @@ BlenderMesh blender_mesh(const json& report) {
         for (const auto& w : m["weights"]) out.weights.push_back(w.get<std::map<std::string, double>>());
         for (const auto& mat : m["materials"]) out.materials[mat["name"]] = mat["colour"].get<std::vector<double>>();
         out.polygons += m["polygons"].get<int>();
+        out.loop_uvs.emplace_back();
+        for (const auto& uv : m["uvs"]) out.loop_uvs.back().emplace_back(uv[0].get<double>(), uv[1].get<double>());
         if (!m["armature"].is_null()) out.armatures.insert(m["armature"].get<std::string>());
     }
     EXPECT_FALSE(out.rest.empty()) << "no mesh in " << report["input"];
@@ -456,6 +478,15 @@ TEST(FbxCharacterExternal, BlenderReimportsTheCharacterWithTheCmuWalk) {
     for (const auto& part : tube.parts)
         for (const auto& p : part.positions) given.push_back(p.cast<double>());
     EXPECT_EQ(tube_mesh.names.size(), 2u);
+    // Blender's loops (its polygons and their corners in file order) carry the tube's UVs.
+    const auto torso = std::find(tube_mesh.names.begin(), tube_mesh.names.end(), "torso") - tube_mesh.names.begin();
+    ASSERT_LT(static_cast<std::size_t>(torso), tube_mesh.names.size());
+    const auto& loops = tube_mesh.loop_uvs[torso];
+    ASSERT_EQ(loops.size(), tube.parts[0].indices.size()) << "torso UV loops";
+    double worst_uv = 0;
+    for (std::size_t k = 0; k < loops.size(); ++k)
+        worst_uv = std::max(worst_uv, (loops[k] - tube.parts[0].uvs[tube.parts[0].indices[k]].cast<double>()).norm());
+    EXPECT_LT(worst_uv, 1e-6);
     EXPECT_EQ(tube_mesh.rest.size(), given.size() - tube.parts[0].positions.size() / 2) << "welded control points";
     EXPECT_LT(farthest_from(tube_mesh.rest, given), 1e-5);
     EXPECT_LT(farthest_from(given, tube_mesh.rest), 1e-5);

@@ -27,6 +27,7 @@ struct CharacterMeshPart {
     Eigen::Vector4f base_colour{0.8f, 0.8f, 0.8f, 1.0f};  // linear RGBA
     std::vector<Eigen::Vector3f> positions;               // world space at the bind pose
     std::vector<Eigen::Vector3f> normals;                 // empty, or one per vertex
+    std::vector<Eigen::Vector2f> uvs;                     // empty, or one per vertex (origin bottom left, as FBX and assimp)
     std::vector<std::vector<SkinInfluence>> influences;   // per vertex, any number, any scale
     std::vector<std::uint32_t> indices;                   // three per triangle
 };
@@ -54,7 +55,9 @@ std::vector<Eigen::Isometry3d> skeleton_bind_world(const Skeleton& skeleton, con
 // 1; normals of unit length (a zero or non-finite normal is replaced by the vertex's area-weighted
 // face normal). Throws Error naming the part and vertex for a joint the skeleton lacks, a
 // negative or non-finite weight, a vertex without weight, a non-finite position, an index past
-// the vertices or an index count that is not a multiple of three.
+// the vertices, an index count that is not a multiple of three, or UVs that are neither none
+// nor one per vertex. (UVs are not packed: BodyMesh has none; the FBX writer takes them from the
+// part.)
 BodyMesh pack_character_part(const CharacterMesh& mesh, const CharacterMeshPart& part, const Skeleton& skeleton);
 
 }  // namespace huecap
