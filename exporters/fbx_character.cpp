@@ -1,6 +1,7 @@
 #include "fbx_character.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <unordered_map>
@@ -16,6 +17,7 @@ constexpr int kGeometryVersion = 124;
 constexpr int kLayerElementVersion = 101;
 constexpr int kLayerVersion = 100;
 constexpr int kMaterialVersion = 102;
+constexpr int kTextureVersion = 202;
 constexpr int kSkinVersion = 101;
 constexpr int kClusterVersion = 100;
 constexpr int kPoseVersion = 100;
@@ -51,7 +53,7 @@ public:
 
     std::int64_t id_of(const CharacterMeshPart& part) {
         const std::string name = part.material.empty() ? part.name : part.material;
-        std::string key = name;
+        std::string key = name + '\0' + part.texture + '\0';
         key.append(reinterpret_cast<const char*>(part.base_colour.data()), sizeof(float) * 4);
         if (auto it = ids_.find(key); it != ids_.end()) return it->second;
         const std::int64_t id = scene_.id();
@@ -68,10 +70,38 @@ public:
         fbx_property(props, "DiffuseFactor", "Number", "", "A").add_double(1.0);
         fbx_property(props, "TransparencyFactor", "Number", "", "A").add_double(1.0 - c[3]);
         fbx_property(props, "Opacity", "Number", "", "A").add_double(c[3]);
+        if (!part.texture.empty()) add_texture(id, part.texture);
         return id;
     }
 
 private:
+    // The base colour texture, by the file name the character's file gave: a Texture on the
+    // material's DiffuseColor and the Video (the image file) it shows, as Blender writes them.
+    void add_texture(std::int64_t material, const std::string& file) {
+        const std::string stem = std::filesystem::path(file).stem().string();
+        const std::int64_t texture = scene_.id(), video = scene_.id();
+        FbxNode& v = scene_.add_object(kVideo);
+        v.add_int64(video).add_string(fbx_name_class(stem, "Video")).add_string("Clip");
+        v.add_child("Type").add_string("Clip");
+        fbx_property(v.add_child("Properties70"), "Path", "KString", "XRefUrl").add_string(file);
+        v.add_child("UseMipMap").add_int32(0);
+        v.add_child("Filename").add_string(file);
+        v.add_child("RelativeFilename").add_string(file);
+        FbxNode& t = scene_.add_object(kTexture);
+        t.add_int64(texture).add_string(fbx_name_class(stem, "Texture")).add_string("");
+        t.add_child("Type").add_string("TextureVideoClip");
+        t.add_child("Version").add_int32(kTextureVersion);
+        t.add_child("TextureName").add_string(fbx_name_class(stem, "Texture"));
+        FbxNode& props = t.add_child("Properties70");
+        fbx_property(props, "UVSet", "KString", "").add_string("UVMap");
+        fbx_property(props, "UseMaterial", "bool", "").add_int32(1);
+        t.add_child("Media").add_string(fbx_name_class(stem, "Video"));
+        t.add_child("FileName").add_string(file);
+        t.add_child("RelativeFilename").add_string(file);
+        scene_.connect(video, texture);
+        scene_.connect_property(texture, material, "DiffuseColor");
+    }
+
     FbxScene& scene_;
     std::map<std::string, std::int64_t> ids_;
 };

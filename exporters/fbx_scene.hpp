@@ -20,6 +20,8 @@ enum FbxObjectType {
     kNodeAttribute,
     kGeometry,
     kMaterial,
+    kTexture,
+    kVideo,
     kDeformer,
     kPose,
     kAnimationStack,
@@ -31,7 +33,7 @@ enum FbxObjectType {
 };
 // Names of the types in the Definitions record, in the order of FbxObjectType.
 inline const std::array<const char*, kObjectTypeCount> kFbxObjectTypes{
-    "Model", "NodeAttribute", "Geometry", "Material", "Deformer", "Pose", "AnimationStack", "AnimationLayer",
+    "Model", "NodeAttribute", "Geometry", "Material", "Texture", "Video", "Deformer", "Pose", "AnimationStack", "AnimationLayer",
     "AnimationCurveNode", "AnimationCurve", "GlobalSettings"};
 
 struct FbxScene {

@@ -20,7 +20,7 @@
 # heads are world positions of the pose bones' heads (armature matrix_world @ pose_bone.head) in
 # Blender's Z-up world, in Blender units. With --meshes the report adds "meshes": per mesh
 # object {"name", "vertices": [[x, y, z]] (world, undeformed: the rest surface), "polygons",
-# "materials": [{"name", "colour": [r, g, b, a]}], "polygon_materials": [index per polygon],
+# "materials": [{"name", "colour": [r, g, b, a], "texture": base colour image file name or null}], "polygon_materials": [index per polygon],
 # "uv_layers", "uvs": [[u, v] per polygon loop, the first UV layer], "weights": [{group: weight} per vertex], "armature": the deforming armature's name},
 # and each frame "deformed": {mesh name: [[x, y, z]] per vertex, world, as the armature poses it}.
 # Exits 1 on any failure.
@@ -160,6 +160,19 @@ def material_colour(material):
     return list(material.diffuse_color)
 
 
+def material_texture(material):
+    """File name of the image feeding the material's base colour, or None."""
+    if material is None or not material.use_nodes or not material.node_tree:
+        return None
+    bsdf = material.node_tree.nodes.get("Principled BSDF")
+    if not bsdf or not bsdf.inputs["Base Color"].links:
+        return None
+    node = bsdf.inputs["Base Color"].links[0].from_node
+    if node.type != "TEX_IMAGE" or node.image is None:
+        return None
+    return bpy.path.basename(node.image.filepath)
+
+
 def mesh_report(obj):
     me = obj.data
     world = obj.matrix_world
@@ -172,7 +185,8 @@ def mesh_report(obj):
         "name": obj.name,
         "vertices": [list(world @ v.co) for v in me.vertices],
         "polygons": len(me.polygons),
-        "materials": [{"name": m.name if m else "", "colour": material_colour(m)} for m in me.materials],
+        "materials": [{"name": m.name if m else "", "colour": material_colour(m), "texture": material_texture(m)}
+                      for m in me.materials],
         "polygon_materials": [p.material_index for p in me.polygons],
         "uv_layers": len(me.uv_layers),
         "uvs": [list(d.uv) for d in me.uv_layers[0].data] if me.uv_layers else [],

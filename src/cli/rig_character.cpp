@@ -17,6 +17,8 @@ std::optional<CharacterMesh> rig_character_mesh(const std::string& rig) {
         part.base_colour = m.base_colour;
         part.positions = m.positions;
         part.normals = m.normals;
+        part.uvs = m.uvs;
+        part.texture = m.texture;
         part.indices = m.indices;
         part.influences.resize(m.joints.size());
         for (std::size_t v = 0; v < m.joints.size(); ++v)

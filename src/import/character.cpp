@@ -64,6 +64,10 @@ SkinnedMesh convert_mesh(const MeshContext& ctx, const aiMesh& mesh, const aiNod
         aiString name;
         if (m.Get(AI_MATKEY_NAME, name) == AI_SUCCESS) out.material = name.C_Str();
         out.base_colour = base_colour_of(m);
+        aiString texture;
+        if (m.GetTexture(aiTextureType_BASE_COLOR, 0, &texture) == AI_SUCCESS ||
+            m.GetTexture(aiTextureType_DIFFUSE, 0, &texture) == AI_SUCCESS)
+            out.texture = texture.C_Str();
     }
     const Eigen::Matrix3d normal_matrix = to_world.linear().inverse().transpose();
     out.positions.reserve(mesh.mNumVertices);
@@ -76,6 +80,9 @@ SkinnedMesh convert_mesh(const MeshContext& ctx, const aiMesh& mesh, const aiNod
             const aiVector3D& n = mesh.mNormals[v];
             out.normals.push_back((normal_matrix * Eigen::Vector3d(n.x, n.y, n.z)).normalized().cast<float>());
         }
+    if (mesh.HasTextureCoords(0))
+        for (unsigned v = 0; v < mesh.mNumVertices; ++v)
+            out.uvs.emplace_back(mesh.mTextureCoords[0][v].x, mesh.mTextureCoords[0][v].y);
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
         const aiFace& face = mesh.mFaces[f];
         if (face.mNumIndices != 3) continue;

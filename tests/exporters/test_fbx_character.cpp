@@ -31,12 +31,14 @@ using nlohmann::json;
 // The tube character of the glTF tests with every vertex of its first part stored twice (the
 // second half of its triangles use the copies), as a reader that splits vertices by face gives
 // them: the writer must weld them back into one control point each. The first part has UVs
-// (around and along each tube; the copies a different u, as across a seam), the second none.
+// (around and along each tube; the copies a different u, as across a seam) and a texture, the
+// second neither.
 CharacterMesh make_split_tube_character(const Skeleton& skeleton) {
     CharacterMesh mesh = test::make_tube_character(skeleton);
     CharacterMeshPart& part = mesh.parts[0];
     const auto n = static_cast<std::uint32_t>(part.positions.size());
     for (std::uint32_t v = 0; v < n; ++v) part.uvs.emplace_back((v % 6) / 6.0f, ((v / 6) % 4) / 3.0f);
+    part.texture = "textures/shirt.png";
     for (std::uint32_t v = 0; v < n; ++v) {
         part.positions.push_back(part.positions[v]);
         part.normals.push_back(part.normals[v]);
@@ -68,6 +70,7 @@ struct FileMesh {
 struct FileCharacter {
     std::vector<FileMesh> meshes;
     std::map<std::string, Eigen::Vector3d> material_colour;
+    std::map<std::string, std::string> material_texture;  // material -> its DiffuseColor texture's FileName
     int pose_nodes = -1, skins = 0;
 };
 
@@ -100,6 +103,19 @@ FileCharacter read_character_records(const fs::path& file) {
         const json props = test::fbx_first(m[3], "Properties70");
         for (const auto& p : props[3])
             if (p[1][0] == "DiffuseColor") out.material_colour[object_name(m)] = Eigen::Vector3d(p[1][4].get<double>(), p[1][5].get<double>(), p[1][6].get<double>());
+        for (const auto& c : test::fbx_find(connections, "C")) {
+            if (c[1][0] != "OP" || c[1][2] != m[1][0] || c[1][3] != "DiffuseColor") continue;
+            const json& texture = by_id.at(c[1][1].get<std::int64_t>());
+            EXPECT_EQ(texture[0], "Texture");
+            out.material_texture[object_name(m)] = test::fbx_first(texture[3], "FileName")[1][0];
+            int videos = 0;
+            for (auto [it, end] = children.equal_range(texture[1][0].get<std::int64_t>()); it != end; ++it)
+                if (by_id.at(it->second)[0] == "Video") {
+                    ++videos;
+                    EXPECT_EQ(test::fbx_first(by_id.at(it->second)[3], "RelativeFilename")[1][0], out.material_texture[object_name(m)]);
+                }
+            EXPECT_EQ(videos, 1) << "the texture's image";
+        }
     }
     for (const auto& pose : test::fbx_find(objects, "Pose")) out.pose_nodes = test::fbx_first(pose[3], "NbPoseNodes")[1][0];
     for (const auto& model : test::fbx_find(objects, "Model")) {
@@ -180,6 +196,7 @@ TEST(FbxCharacter, RecordsHoldMeshesMaterialsSkinAndBindPose) {
     EXPECT_EQ(f.skins, 2);
     EXPECT_EQ(f.pose_nodes, 2 + clip.joint_count());
     EXPECT_EQ(f.material_colour.size(), 2u);
+    EXPECT_EQ(f.material_texture, (std::map<std::string, std::string>{{"Shirt", "textures/shirt.png"}}));
     for (std::size_t i = 0; i < 2; ++i) {
         const CharacterMeshPart& part = mesh.parts[i];
         const FileMesh& m = f.meshes[i];
@@ -355,6 +372,7 @@ struct BlenderMesh {
     std::vector<Eigen::Vector3d> rest;
     std::vector<std::map<std::string, double>> weights;
     std::map<std::string, std::vector<double>> materials;  // name -> colour
+    std::map<std::string, std::string> textures;           // material name -> image file name
     int polygons = 0;
     std::set<std::string> armatures;
 };
@@ -366,7 +384,10 @@ BlenderMesh blender_mesh(const json& report) {
         out.first.push_back(out.rest.size());
         for (const auto& p : m["vertices"]) out.rest.push_back(from_blender(p));
         for (const auto& w : m["weights"]) out.weights.push_back(w.get<std::map<std::string, double>>());
-        for (const auto& mat : m["materials"]) out.materials[mat["name"]] = mat["colour"].get<std::vector<double>>();
+        for (const auto& mat : m["materials"]) {
+            out.materials[mat["name"]] = mat["colour"].get<std::vector<double>>();
+            if (mat.contains("texture") && mat["texture"].is_string()) out.textures[mat["name"]] = mat["texture"];
+        }
         out.polygons += m["polygons"].get<int>();
         out.loop_uvs.emplace_back();
         for (const auto& uv : m["uvs"]) out.loop_uvs.back().emplace_back(uv[0].get<double>(), uv[1].get<double>());
@@ -487,6 +508,8 @@ TEST(FbxCharacterExternal, BlenderReimportsTheCharacterWithTheCmuWalk) {
     for (std::size_t k = 0; k < loops.size(); ++k)
         worst_uv = std::max(worst_uv, (loops[k] - tube.parts[0].uvs[tube.parts[0].indices[k]].cast<double>()).norm());
     EXPECT_LT(worst_uv, 1e-6);
+    EXPECT_EQ(tube_mesh.textures, (std::map<std::string, std::string>{{"Shirt", "shirt.png"}})) << "the texture by file name";
+    EXPECT_TRUE(ours.textures.empty()) << "the Blender character has no texture";
     EXPECT_EQ(tube_mesh.rest.size(), given.size() - tube.parts[0].positions.size() / 2) << "welded control points";
     EXPECT_LT(farthest_from(tube_mesh.rest, given), 1e-5);
     EXPECT_LT(farthest_from(given, tube_mesh.rest), 1e-5);

@@ -25,6 +25,7 @@ struct CharacterMeshPart {
     std::string name;      // the mesh's name in the file it came from
     std::string material;  // material name ("" when the file has none)
     Eigen::Vector4f base_colour{0.8f, 0.8f, 0.8f, 1.0f};  // linear RGBA
+    std::string texture;  // base colour texture file, as the character's file names it ("" for none)
     std::vector<Eigen::Vector3f> positions;               // world space at the bind pose
     std::vector<Eigen::Vector3f> normals;                 // empty, or one per vertex
     std::vector<Eigen::Vector2f> uvs;                     // empty, or one per vertex (origin bottom left, as FBX and assimp)

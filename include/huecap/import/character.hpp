@@ -23,6 +23,8 @@ struct SkinnedMesh {
     // Per vertex, in world space at the rest pose (the skeleton's offsets), metres, Y up.
     std::vector<Eigen::Vector3f> positions;
     std::vector<Eigen::Vector3f> normals;                     // empty when the file has none
+    std::vector<Eigen::Vector2f> uvs;                         // first UV set; empty when the file has none
+    std::string texture;  // the material's base colour (diffuse) texture as the file names it, "" for none
     std::vector<std::array<int, kMaxInfluences>> joints;      // indices into the skeleton
     std::vector<std::array<float, kMaxInfluences>> weights;   // sum to 1; unused slots 0
     std::vector<std::uint32_t> indices;                       // triangles
