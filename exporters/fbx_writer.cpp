@@ -78,9 +78,11 @@ std::int64_t add_limb(FbxScene& s, const std::string& name, const Eigen::Vector3
 }
 
 // One curve node ("T" or "R") on a model's property, with an X, Y and Z curve keyed every frame.
+// `key_times`: the KeyTime record every curve shares, compressed once per file (it was half of
+// the bytes zlib compressed).
 void add_curves(FbxScene& s, std::int64_t layer, std::int64_t model, const std::string& node_name,
                 const std::string& model_property, const std::vector<Eigen::Vector3d>& values,
-                const std::vector<std::int64_t>& times) {
+                const FbxNode& key_times) {
     const std::int64_t node_id = s.id();
     FbxNode& node = s.add_object(kCurveNode);
     node.add_int64(node_id).add_string(fbx_name_class(node_name, "AnimCurveNode")).add_string("");
@@ -98,7 +100,7 @@ void add_curves(FbxScene& s, std::int64_t layer, std::int64_t model, const std::
         curve.add_int64(curve_id).add_string(fbx_name_class("", "AnimCurve")).add_string("");
         curve.add_child("Default").add_double(values[0][k]);
         curve.add_child("KeyVer").add_int32(4008);
-        curve.add_child("KeyTime").add_int64_array(times);
+        curve.add_child("KeyTime") = key_times;
         curve.add_child("KeyValueFloat").add_float_array(keys);
         curve.add_child("KeyAttrFlags").add_int32_array({kLinearKeyFlags});
         curve.add_child("KeyAttrDataFloat").add_float_array({0.0f, 0.0f, 0.0f, 0.0f});
@@ -256,6 +258,8 @@ std::string fbx_to_bytes(const Clip& clip, const FbxWriteOptions& options) {
 
     std::vector<std::int64_t> times(frames);
     for (int f = 0; f < frames; ++f) times[f] = fbx_time(f, rate);
+    FbxNode key_times("KeyTime");
+    key_times.add_int64_array(times);
 
     std::set<std::string> names;
     for (const Joint& j : skel.joints) names.insert(j.name);
@@ -267,11 +271,11 @@ std::string fbx_to_bytes(const Clip& clip, const FbxWriteOptions& options) {
         model[j] = add_limb(s, joint.name, kCentimetresPerMetre * joint.offset,
                             joint.parent == kNoParent ? 0 : model[joint.parent], moves, frames > 0, order);
         if (frames > 0) {
-            add_curves(s, layer, model[j], "R", "Lcl Rotation", euler_track(clip, j, order), times);
+            add_curves(s, layer, model[j], "R", "Lcl Rotation", euler_track(clip, j, order), key_times);
             if (moves) {
                 std::vector<Eigen::Vector3d> t(frames);
                 for (int f = 0; f < frames; ++f) t[f] = kCentimetresPerMetre * clip.translation(f, j);
-                add_curves(s, layer, model[j], "T", "Lcl Translation", t, times);
+                add_curves(s, layer, model[j], "T", "Lcl Translation", t, key_times);
             }
         }
         if (options.end_sites && joint.end_site) {
