@@ -1,6 +1,7 @@
 #include "fbx_character.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <unordered_map>
@@ -16,6 +17,7 @@ constexpr int kGeometryVersion = 124;
 constexpr int kLayerElementVersion = 101;
 constexpr int kLayerVersion = 100;
 constexpr int kMaterialVersion = 102;
+constexpr int kTextureVersion = 202;
 constexpr int kSkinVersion = 101;
 constexpr int kClusterVersion = 100;
 constexpr int kPoseVersion = 100;
@@ -51,7 +53,7 @@ public:
 
     std::int64_t id_of(const CharacterMeshPart& part) {
         const std::string name = part.material.empty() ? part.name : part.material;
-        std::string key = name;
+        std::string key = name + '\0' + part.texture + '\0';
         key.append(reinterpret_cast<const char*>(part.base_colour.data()), sizeof(float) * 4);
         if (auto it = ids_.find(key); it != ids_.end()) return it->second;
         const std::int64_t id = scene_.id();
@@ -68,10 +70,38 @@ public:
         fbx_property(props, "DiffuseFactor", "Number", "", "A").add_double(1.0);
         fbx_property(props, "TransparencyFactor", "Number", "", "A").add_double(1.0 - c[3]);
         fbx_property(props, "Opacity", "Number", "", "A").add_double(c[3]);
+        if (!part.texture.empty()) add_texture(id, part.texture);
         return id;
     }
 
 private:
+    // The base colour texture, by the file name the character's file gave: a Texture on the
+    // material's DiffuseColor and the Video (the image file) it shows, as Blender writes them.
+    void add_texture(std::int64_t material, const std::string& file) {
+        const std::string stem = std::filesystem::path(file).stem().string();
+        const std::int64_t texture = scene_.id(), video = scene_.id();
+        FbxNode& v = scene_.add_object(kVideo);
+        v.add_int64(video).add_string(fbx_name_class(stem, "Video")).add_string("Clip");
+        v.add_child("Type").add_string("Clip");
+        fbx_property(v.add_child("Properties70"), "Path", "KString", "XRefUrl").add_string(file);
+        v.add_child("UseMipMap").add_int32(0);
+        v.add_child("Filename").add_string(file);
+        v.add_child("RelativeFilename").add_string(file);
+        FbxNode& t = scene_.add_object(kTexture);
+        t.add_int64(texture).add_string(fbx_name_class(stem, "Texture")).add_string("");
+        t.add_child("Type").add_string("TextureVideoClip");
+        t.add_child("Version").add_int32(kTextureVersion);
+        t.add_child("TextureName").add_string(fbx_name_class(stem, "Texture"));
+        FbxNode& props = t.add_child("Properties70");
+        fbx_property(props, "UVSet", "KString", "").add_string("UVMap");
+        fbx_property(props, "UseMaterial", "bool", "").add_int32(1);
+        t.add_child("Media").add_string(fbx_name_class(stem, "Video"));
+        t.add_child("FileName").add_string(file);
+        t.add_child("RelativeFilename").add_string(file);
+        scene_.connect(video, texture);
+        scene_.connect_property(texture, material, "DiffuseColor");
+    }
+
     FbxScene& scene_;
     std::map<std::string, std::int64_t> ids_;
 };
@@ -82,14 +112,19 @@ struct MeshData {
     std::vector<std::int32_t> polygon_vertices;  // three per triangle, the last one as ~index
     std::vector<double> normals;                 // per polygon vertex, x y z
     std::vector<std::int32_t> polygon_materials; // per triangle, index into the model's materials
+    std::vector<double> uvs;                     // distinct UVs, u v each (empty: the mesh has none)
+    std::vector<std::int32_t> uv_index;          // per polygon vertex, into uvs
     std::map<int, std::vector<std::pair<std::int32_t, double>>> influences;  // joint -> (control point, weight)
 };
 
 MeshData build_mesh_data(const MeshGroup& group, const CharacterMesh& mesh, const Skeleton& skeleton,
                          const std::vector<std::int64_t>& material_of_part, std::vector<std::int64_t>& model_materials) {
     MeshData out;
-    // A vertex is its position and its influences: same bytes, same control point.
-    std::unordered_map<std::string, std::int32_t> control_point;
+    // A vertex is its position and its influences: same bytes, same control point. UVs belong
+    // to polygon corners (a seam keeps its two UVs on one control point).
+    std::unordered_map<std::string, std::int32_t> control_point, uv_of;
+    bool any_uvs = false;
+    for (const CharacterMeshPart* part : group.parts) any_uvs = any_uvs || !part->uvs.empty();
     for (std::size_t p = 0; p < group.parts.size(); ++p) {
         const BodyMesh packed = pack_character_part(mesh, *group.parts[p], skeleton);
         auto slot = std::find(model_materials.begin(), model_materials.end(), material_of_part[p]);
@@ -114,6 +149,14 @@ MeshData build_mesh_data(const MeshGroup& group, const CharacterMesh& mesh, cons
                 const std::uint32_t v = packed.indices[t + k];
                 out.polygon_vertices.push_back(k == 2 ? ~index_of[v] : index_of[v]);  // ~: the polygon's last vertex
                 for (int c = 0; c < 3; ++c) out.normals.push_back(packed.normals[v][c]);
+                if (any_uvs) {
+                    const CharacterMeshPart& part = *group.parts[p];
+                    const Eigen::Vector2f uv = part.uvs.empty() ? Eigen::Vector2f::Zero() : part.uvs[v];
+                    const std::string key(reinterpret_cast<const char*>(uv.data()), sizeof(float) * 2);
+                    const auto [it, added] = uv_of.emplace(key, static_cast<std::int32_t>(uv_of.size()));
+                    if (added) out.uvs.insert(out.uvs.end(), {uv.x(), uv.y()});
+                    out.uv_index.push_back(it->second);
+                }
             }
             out.polygon_materials.push_back(material);
         }
@@ -139,6 +182,16 @@ std::int64_t add_geometry(FbxScene& s, const std::string& name, const MeshData& 
     normals.add_int32(0);
     add_layer_element_header(normals, "ByPolygonVertex", "Direct");
     normals.add_child("Normals").add_double_array(data.normals);
+    if (!data.uvs.empty()) {
+        FbxNode& uv = g.add_child("LayerElementUV");
+        uv.add_int32(0);
+        uv.add_child("Version").add_int32(kLayerElementVersion);
+        uv.add_child("Name").add_string("UVMap");
+        uv.add_child("MappingInformationType").add_string("ByPolygonVertex");
+        uv.add_child("ReferenceInformationType").add_string("IndexToDirect");
+        uv.add_child("UV").add_double_array(data.uvs);
+        uv.add_child("UVIndex").add_int32_array(data.uv_index);
+    }
     FbxNode& materials = g.add_child("LayerElementMaterial");
     materials.add_int32(0);
     // IndexToDirect even by polygon, as Autodesk's tools and Blender write it.
@@ -147,7 +200,8 @@ std::int64_t add_geometry(FbxScene& s, const std::string& name, const MeshData& 
     FbxNode& layer = g.add_child("Layer");
     layer.add_int32(0);
     layer.add_child("Version").add_int32(kLayerVersion);
-    for (const char* type : {"LayerElementNormal", "LayerElementMaterial"}) {
+    for (const char* type : {"LayerElementNormal", "LayerElementUV", "LayerElementMaterial"}) {
+        if (data.uvs.empty() && std::string(type) == "LayerElementUV") continue;
         FbxNode& e = layer.add_child("LayerElement");
         e.add_child("Type").add_string(type);
         e.add_child("TypedIndex").add_int32(0);

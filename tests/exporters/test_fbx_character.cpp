@@ -30,15 +30,20 @@ using nlohmann::json;
 
 // The tube character of the glTF tests with every vertex of its first part stored twice (the
 // second half of its triangles use the copies), as a reader that splits vertices by face gives
-// them: the writer must weld them back into one control point each.
+// them: the writer must weld them back into one control point each. The first part has UVs
+// (around and along each tube; the copies a different u, as across a seam) and a texture, the
+// second neither.
 CharacterMesh make_split_tube_character(const Skeleton& skeleton) {
     CharacterMesh mesh = test::make_tube_character(skeleton);
     CharacterMeshPart& part = mesh.parts[0];
     const auto n = static_cast<std::uint32_t>(part.positions.size());
+    for (std::uint32_t v = 0; v < n; ++v) part.uvs.emplace_back((v % 6) / 6.0f, ((v / 6) % 4) / 3.0f);
+    part.texture = "textures/shirt.png";
     for (std::uint32_t v = 0; v < n; ++v) {
         part.positions.push_back(part.positions[v]);
         part.normals.push_back(part.normals[v]);
         part.influences.push_back(part.influences[v]);
+        part.uvs.emplace_back(part.uvs[v].x() + 0.5f, part.uvs[v].y());
     }
     for (std::size_t i = part.indices.size() / 2; i < part.indices.size(); ++i) part.indices[i] += n;
     return mesh;
@@ -59,11 +64,13 @@ struct FileMesh {
     std::vector<std::string> materials;                 // connected to the model, in order
     std::vector<std::map<std::string, double>> weights;  // per control point, joint -> weight
     std::map<std::string, Eigen::Matrix4d> transform, transform_link;
+    std::vector<Eigen::Vector2d> corner_uvs;  // per polygon vertex; empty without a UV layer
 };
 
 struct FileCharacter {
     std::vector<FileMesh> meshes;
     std::map<std::string, Eigen::Vector3d> material_colour;
+    std::map<std::string, std::string> material_texture;  // material -> its DiffuseColor texture's FileName
     int pose_nodes = -1, skins = 0;
 };
 
@@ -96,6 +103,19 @@ FileCharacter read_character_records(const fs::path& file) {
         const json props = test::fbx_first(m[3], "Properties70");
         for (const auto& p : props[3])
             if (p[1][0] == "DiffuseColor") out.material_colour[object_name(m)] = Eigen::Vector3d(p[1][4].get<double>(), p[1][5].get<double>(), p[1][6].get<double>());
+        for (const auto& c : test::fbx_find(connections, "C")) {
+            if (c[1][0] != "OP" || c[1][2] != m[1][0] || c[1][3] != "DiffuseColor") continue;
+            const json& texture = by_id.at(c[1][1].get<std::int64_t>());
+            EXPECT_EQ(texture[0], "Texture");
+            out.material_texture[object_name(m)] = test::fbx_first(texture[3], "FileName")[1][0];
+            int videos = 0;
+            for (auto [it, end] = children.equal_range(texture[1][0].get<std::int64_t>()); it != end; ++it)
+                if (by_id.at(it->second)[0] == "Video") {
+                    ++videos;
+                    EXPECT_EQ(test::fbx_first(by_id.at(it->second)[3], "RelativeFilename")[1][0], out.material_texture[object_name(m)]);
+                }
+            EXPECT_EQ(videos, 1) << "the texture's image";
+        }
     }
     for (const auto& pose : test::fbx_find(objects, "Pose")) out.pose_nodes = test::fbx_first(pose[3], "NbPoseNodes")[1][0];
     for (const auto& model : test::fbx_find(objects, "Model")) {
@@ -117,6 +137,12 @@ FileCharacter read_character_records(const fs::path& file) {
         const json materials = test::fbx_first(g[3], "LayerElementMaterial");
         mesh.material_mapping = test::fbx_first(materials[3], "MappingInformationType")[1][0];
         mesh.polygon_materials = test::fbx_first(materials[3], "Materials")[1][0].get<std::vector<std::int32_t>>();
+        for (const auto& uv : test::fbx_find(g[3], "LayerElementUV")) {
+            EXPECT_EQ(test::fbx_first(uv[3], "MappingInformationType")[1][0], "ByPolygonVertex");
+            const auto values = test::fbx_first(uv[3], "UV")[1][0].get<std::vector<double>>();
+            for (const std::size_t k : test::fbx_first(uv[3], "UVIndex")[1][0].get<std::vector<std::size_t>>())
+                mesh.corner_uvs.emplace_back(values.at(2 * k), values.at(2 * k + 1));
+        }
         mesh.weights.resize(mesh.points.size());
         const auto skins = children_of(g[1][0].get<std::int64_t>(), "Deformer", "Skin");
         out.skins += static_cast<int>(skins.size());
@@ -170,6 +196,7 @@ TEST(FbxCharacter, RecordsHoldMeshesMaterialsSkinAndBindPose) {
     EXPECT_EQ(f.skins, 2);
     EXPECT_EQ(f.pose_nodes, 2 + clip.joint_count());
     EXPECT_EQ(f.material_colour.size(), 2u);
+    EXPECT_EQ(f.material_texture, (std::map<std::string, std::string>{{"Shirt", "textures/shirt.png"}}));
     for (std::size_t i = 0; i < 2; ++i) {
         const CharacterMeshPart& part = mesh.parts[i];
         const FileMesh& m = f.meshes[i];
@@ -183,6 +210,10 @@ TEST(FbxCharacter, RecordsHoldMeshesMaterialsSkinAndBindPose) {
         ASSERT_EQ(m.polygon_vertices.size(), part.indices.size());
         for (std::size_t k = 0; k < m.polygon_vertices.size(); ++k) EXPECT_EQ(m.polygon_vertices[k] < 0, k % 3 == 2) << k;
         EXPECT_EQ(m.normal_values, 3 * part.indices.size());
+        // UVs by polygon corner, each the UV of the corner's vertex; none for the part without.
+        ASSERT_EQ(m.corner_uvs.size(), part.uvs.empty() ? 0 : part.indices.size());
+        for (std::size_t k = 0; k < m.corner_uvs.size(); ++k)
+            EXPECT_LT((m.corner_uvs[k] - part.uvs[part.indices[k]].cast<double>()).norm(), 1e-7) << "corner " << k;
         // The split first part is welded back: one control point per distinct vertex.
         const std::size_t distinct = i == 0 ? part.positions.size() / 2 : part.positions.size();
         EXPECT_EQ(m.points.size(), distinct);
@@ -222,6 +253,8 @@ TEST(FbxCharacter, RecordsHoldMeshesMaterialsSkinAndBindPose) {
     ASSERT_EQ(m.polygon_materials.size(), first + second);
     for (std::size_t t = 0; t < m.polygon_materials.size(); ++t) EXPECT_EQ(m.polygon_materials[t], t < first ? 0 : 1) << t;
     EXPECT_EQ(m.points.size(), mesh.parts[0].positions.size() / 2 + mesh.parts[1].positions.size());
+    ASSERT_EQ(m.corner_uvs.size(), 3 * (first + second)) << "a part without UVs gets (0, 0) in a mesh with them";
+    for (std::size_t k = 3 * first; k < m.corner_uvs.size(); ++k) EXPECT_EQ(m.corner_uvs[k], Eigen::Vector2d::Zero());
 }
 
 TEST(FbxCharacter, BadMeshesAreRefusedWithoutLeavingAFile) {
@@ -245,6 +278,9 @@ TEST(FbxCharacter, BadMeshesAreRefusedWithoutLeavingAFile) {
     CharacterMesh nan = good;
     nan.parts[1].positions[2].y() = std::nanf("");
     expect_refused(nan, "vertex 2: position");
+    CharacterMesh uvs = good;
+    uvs.parts[0].uvs.assign(3, Eigen::Vector2f::Zero());
+    expect_refused(uvs, "3 UVs for");
     CharacterMesh unweighted = good;
     for (auto& in : unweighted.parts[0].influences[5]) in.weight = 0;
     expect_refused(unweighted, "vertex 5: no joint");
@@ -286,6 +322,44 @@ TEST(FbxCharacterExternal, AssimpReadsMeshesBonesAndWeights) {
     EXPECT_EQ(scene->mNumAnimations, 1u);
 }
 
+// `huecap solve --onto character.fbx -o take.fbx`: the solved take on the character, with its
+// mesh, as assimp reads it back (the solve writes through the same writer as convert).
+TEST(FbxCharacterExternal, SolveOntoTheCharacterWritesItsMesh) {
+    HUECAP_REQUIRE_DATA(c3d, "c3d/cmu_85_02.c3d");
+    std::string why;
+    const auto rigs = test::make_blender_rigs("character", why);
+    if (!rigs) GTEST_SKIP() << why;
+    const fs::path dir = test::scratch_dir("fbx_character_solve");
+    const auto r = test::run_command(test::shell_quote(test::huecap_exe().string()) + " solve " +
+                                     test::shell_quote(c3d.string()) + " --markerset cmu41 --quiet -o " +
+                                     test::shell_quote((dir / "solved.fbx").string()) + " --onto " +
+                                     test::shell_quote((*rigs / "character.fbx").string()));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    Assimp::Importer importer;
+    const aiScene* scene = importer.ReadFile((dir / "solved.fbx").string(), aiProcess_ValidateDataStructure);
+    ASSERT_NE(scene, nullptr) << importer.GetErrorString();
+    std::set<std::string> materials;
+    int vertices = 0, weighted_bones = 0;
+    for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
+        const aiMesh& m = *scene->mMeshes[i];
+        vertices += static_cast<int>(m.mNumVertices);
+        std::vector<double> sum(m.mNumVertices, 0.0);
+        for (unsigned b = 0; b < m.mNumBones; ++b) {
+            weighted_bones += m.mBones[b]->mNumWeights > 0 ? 1 : 0;
+            EXPECT_EQ(std::string(m.mBones[b]->mName.C_Str()).rfind("mixamorig:", 0), 0u) << m.mBones[b]->mName.C_Str();
+            for (unsigned w = 0; w < m.mBones[b]->mNumWeights; ++w) sum.at(m.mBones[b]->mWeights[w].mVertexId) += m.mBones[b]->mWeights[w].mWeight;
+        }
+        for (double s : sum) EXPECT_NEAR(s, 1.0, 1e-6);
+        aiString name;
+        if (scene->mMaterials[m.mMaterialIndex]->Get(AI_MATKEY_NAME, name) == AI_SUCCESS) materials.insert(name.C_Str());
+    }
+    EXPECT_EQ(materials, (std::set<std::string>{"Skin", "Shirt", "Trousers"}));
+    EXPECT_GT(vertices, 0);
+    EXPECT_GE(weighted_bones, 20);
+    ASSERT_EQ(scene->mNumAnimations, 1u);
+    EXPECT_GT(scene->mAnimations[0]->mChannels[0]->mNumRotationKeys, 100u) << "the take's frames";
+}
+
 // --- Blender, through the CLI ------------------------------------------------------------------
 
 Eigen::Vector3d from_blender(const json& p) { return {p[0].get<double>(), p[2].get<double>(), -p[1].get<double>()}; }
@@ -293,10 +367,12 @@ Eigen::Vector3d from_blender(const json& p) { return {p[0].get<double>(), p[2].g
 // Every mesh object of a Blender report, one after the other.
 struct BlenderMesh {
     std::vector<std::string> names;  // per mesh object
+    std::vector<std::vector<Eigen::Vector2d>> loop_uvs;  // per mesh object, its first UV layer by loop
     std::vector<std::size_t> first;  // its first vertex in `rest`
     std::vector<Eigen::Vector3d> rest;
     std::vector<std::map<std::string, double>> weights;
     std::map<std::string, std::vector<double>> materials;  // name -> colour
+    std::map<std::string, std::string> textures;           // material name -> image file name
     int polygons = 0;
     std::set<std::string> armatures;
 };
@@ -308,8 +384,13 @@ BlenderMesh blender_mesh(const json& report) {
         out.first.push_back(out.rest.size());
         for (const auto& p : m["vertices"]) out.rest.push_back(from_blender(p));
         for (const auto& w : m["weights"]) out.weights.push_back(w.get<std::map<std::string, double>>());
-        for (const auto& mat : m["materials"]) out.materials[mat["name"]] = mat["colour"].get<std::vector<double>>();
+        for (const auto& mat : m["materials"]) {
+            out.materials[mat["name"]] = mat["colour"].get<std::vector<double>>();
+            if (mat.contains("texture") && mat["texture"].is_string()) out.textures[mat["name"]] = mat["texture"];
+        }
         out.polygons += m["polygons"].get<int>();
+        out.loop_uvs.emplace_back();
+        for (const auto& uv : m["uvs"]) out.loop_uvs.back().emplace_back(uv[0].get<double>(), uv[1].get<double>());
         if (!m["armature"].is_null()) out.armatures.insert(m["armature"].get<std::string>());
     }
     EXPECT_FALSE(out.rest.empty()) << "no mesh in " << report["input"];
@@ -418,6 +499,17 @@ TEST(FbxCharacterExternal, BlenderReimportsTheCharacterWithTheCmuWalk) {
     for (const auto& part : tube.parts)
         for (const auto& p : part.positions) given.push_back(p.cast<double>());
     EXPECT_EQ(tube_mesh.names.size(), 2u);
+    // Blender's loops (its polygons and their corners in file order) carry the tube's UVs.
+    const auto torso = std::find(tube_mesh.names.begin(), tube_mesh.names.end(), "torso") - tube_mesh.names.begin();
+    ASSERT_LT(static_cast<std::size_t>(torso), tube_mesh.names.size());
+    const auto& loops = tube_mesh.loop_uvs[torso];
+    ASSERT_EQ(loops.size(), tube.parts[0].indices.size()) << "torso UV loops";
+    double worst_uv = 0;
+    for (std::size_t k = 0; k < loops.size(); ++k)
+        worst_uv = std::max(worst_uv, (loops[k] - tube.parts[0].uvs[tube.parts[0].indices[k]].cast<double>()).norm());
+    EXPECT_LT(worst_uv, 1e-6);
+    EXPECT_EQ(tube_mesh.textures, (std::map<std::string, std::string>{{"Shirt", "shirt.png"}})) << "the texture by file name";
+    EXPECT_TRUE(ours.textures.empty()) << "the Blender character has no texture";
     EXPECT_EQ(tube_mesh.rest.size(), given.size() - tube.parts[0].positions.size() / 2) << "welded control points";
     EXPECT_LT(farthest_from(tube_mesh.rest, given), 1e-5);
     EXPECT_LT(farthest_from(given, tube_mesh.rest), 1e-5);
