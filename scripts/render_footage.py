@@ -4,10 +4,11 @@
 # the rig and the truth marker positions per frame in huecap's world frame.
 #
 #   blender -b --factory-startup --python scripts/render_footage.py -- --motion MOTION -o OUT/
-#           [--marker-set paper15|limbs16|FILE.json] [--rate 30] [--seconds 0] [--frames 0]
-#           [--approach 30] [--distance 6] [--rig rig.json | --size 640x480]
-#           [--samples 16] [--noise 1.5] [--shutter 0.0167] [--seed 1] [--video CRF [--no-png]]
-#           [--huecap build/huecap]
+#           [--marker-set paper15|limbs16|FILE.json] [--rate 30] [--seconds 0] [--start 0]
+#           [--frames 0] [--approach 30] [--distance 6] [--marker-radius 0.045]
+#           [--rig rig.json | --size 640x480] [--samples 16] [--blur 0] [--noise 1.5]
+#           [--shutter 0.0167]
+#           [--seed 1] [--video CRF [--no-png]] [--huecap build/huecap]
 #
 # MOTION is any motion `huecap synth` films (a .bvh, builtin:walk). The take is planned by
 # `huecap synth` itself (scale, placement in front of the rig, frames picked at --rate, which
@@ -18,15 +19,20 @@
 # Cloth and skin are coloured close to the marker classes but outside them (skeletons/
 # marker_colours.json leaves gaps for skin, azure, spring green and violet).
 #
-# OUT/ receives left/000001.png ..., right/..., rig.json and truth.json:
+# OUT/ receives left/000001.png ..., right/..., rig.json and truth.json (written into OUT.partial
+# and renamed when complete):
 #   {"format": "huecap-footage-truth", "version": 1, "rig": "rig.json", "marker_set", "rate",
 #    "first_frame": 1, "markers": [names], "marker_radius_m", "mean_depth_m",
 #    "frames": [{"frame", "positions_m": [[x, y, z] per marker], "left_visible": [0..1 per marker],
-#                "right_visible": [...]}], "render": {settings, seconds_per_frame}, "command": [...]}
+#                "right_visible": [...]}], "render": {settings, seconds_per_frame}, "arguments": [...]}
 # Positions are metres in huecap's world (right-handed, Y up); *_visible is the share of each
 # ball's outline that camera sees unhidden and inside its image (ray casts at the frame's
 # time). With --video CRF also left.mp4 and right.mp4 (H.264, yuv420p); --no-png then removes
 # the PNG folders. Exits 1 with a message on any failure.
+#
+# Speed: each camera renders the empty studio once, then per frame only the rectangle holding
+# the actor and the floor around its feet (Cycles' border render), pasted into the studio image;
+# denoising is off (Debian's Blender has no OpenImageDenoise), so --samples sets the noise.
 import json
 import math
 import os
@@ -100,6 +106,7 @@ def parse_args(argv):
     p.add_argument("--rig", help="rig.json to film with, its pose as given (default: the paper's rig, placed)")
     p.add_argument("--size", help="WxH: the paper's rig at another image size (same sensor and lens)")
     p.add_argument("--samples", type=int, default=16, help="Cycles samples per pixel")
+    p.add_argument("--blur", type=float, default=0.0, help="optical blur, Gaussian sigma in pixels (0: none)")
     p.add_argument("--noise", type=float, default=1.5, help="sensor noise, standard deviation in 8-bit levels")
     p.add_argument("--shutter", type=float, default=1.0 / 60.0, help="exposure time, seconds (motion blur); 0: none")
     p.add_argument("--seed", type=int, default=1, help="seed of the sensor noise and Cycles' sampling")
@@ -111,8 +118,8 @@ def parse_args(argv):
         fail("--rig and --size exclude each other (a rig file states its image size)")
     if a.no_png and a.video is None:
         fail("--no-png needs --video CRF (the take would have no images)")
-    if a.samples < 1 or a.rate <= 0 or a.noise < 0 or a.shutter < 0 or a.frames < 0:
-        fail("--samples, --rate must be positive; --noise, --shutter, --frames not negative")
+    if a.samples < 1 or a.rate <= 0 or a.noise < 0 or a.blur < 0 or a.shutter < 0 or a.frames < 0:
+        fail("--samples, --rate must be positive; --noise, --blur, --shutter, --frames not negative")
     return a
 
 
@@ -547,6 +554,25 @@ def write_png(path, rgb):
     bpy.data.images.remove(img)
 
 
+def optics_blur(rgb, sigma):
+    """Gaussian blur of `sigma` pixels, as a lens and the sensor's colour filter soften an image
+    (it also smooths Cycles' sampling noise at low sample counts, as a camera never shows it)."""
+    if sigma <= 0:
+        return rgb
+    r = int(math.ceil(3 * sigma))
+    x = np.arange(-r, r + 1, dtype=np.float64)
+    k = np.exp(-x * x / (2 * sigma * sigma))
+    k /= k.sum()
+    img = rgb.astype(np.float64)
+    for axis in (0, 1):
+        pad = [(0, 0)] * 3
+        pad[axis] = (r, r)
+        padded = np.pad(img, pad, mode="edge")
+        n = img.shape[axis]
+        img = sum(k[i] * np.take(padded, range(i, i + n), axis=axis) for i in range(2 * r + 1))
+    return np.clip(np.round(img), 0, 255).astype(np.uint8)
+
+
 def add_sensor_noise(rgb, sigma, rng):
     """Rounded Gaussian noise on the 8-bit image, as a sensor adds it (huecap synth's model)."""
     if sigma <= 0:
@@ -597,9 +623,10 @@ def render_still(path, rect=None, w=0, h=0):
     return read_png(path)
 
 
-def render_view(scene, cam, actor_objects, frames, folder, noise, rng, scratch):
+def render_view(scene, cam, actor_objects, frames, folder, blur, noise, rng, scratch):
     """One camera's sequence: the empty studio once, then each frame only where the actor (and
-    its shadow) is, put into the studio image; sensor noise on the whole image."""
+    its shadow) is, put into the studio image; the optics' blur and the sensor's noise on the
+    whole image."""
     w, h = scene.render.resolution_x, scene.render.resolution_y
     scene.camera = cam
     for obj in actor_objects:
@@ -618,7 +645,7 @@ def render_view(scene, cam, actor_objects, frames, folder, noise, rng, scratch):
         image = plate.copy()
         image[y0:y1, x0:x1] = crop
         covered += (x1 - x0) * (y1 - y0)
-        write_png(os.path.join(folder, "%06d.png" % (f + 1)), add_sensor_noise(image, noise, rng))
+        write_png(os.path.join(folder, "%06d.png" % (f + 1)), add_sensor_noise(optics_blur(image, blur), noise, rng))
     return covered / (len(frames) * w * h)
 
 
@@ -651,13 +678,8 @@ def visibility(scene, cam, ball, centre, radius, w, h):
     return seen / total if total else 0.0
 
 
-def main():
-    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
-    a = parse_args(argv)
+def make_take(a, argv, out, scratch):
     started = time.time()
-    out = os.path.abspath(a.output)
-    os.makedirs(out, exist_ok=True)
-    scratch = tempfile.mkdtemp(prefix="render_footage_")
     plan = plan_take(a, scratch)
     names, rate, frames = read_marker_csv(os.path.join(plan, "truth.csv"))
     frames = frames[int(round(a.start * rate)):]
@@ -668,7 +690,6 @@ def main():
     with open(os.path.join(plan, "rig.json")) as f:
         rig = json.load(f)
     shutil.copyfile(os.path.join(plan, "rig.json"), os.path.join(out, "rig.json"))
-    shutil.rmtree(scratch, ignore_errors=True)
     set_name, colours = marker_colours(a.marker_set, names)
     marker_radius = a.marker_radius
     cameras = rig_cameras(rig)
@@ -696,7 +717,6 @@ def main():
     # Render each camera's sequence, then the sensor's noise.
     rng = np.random.default_rng(a.seed)
     render_start = time.time()
-    scratch = tempfile.mkdtemp(prefix="render_footage_")
     actor_objects = [o for o in scene.objects if o.type == "MESH" and o.name not in ("floor", "backdrop")]
     share = []
     for side, cam in zip(("left", "right"), cams):
@@ -704,8 +724,7 @@ def main():
         if os.path.isdir(folder):
             shutil.rmtree(folder)
         os.makedirs(folder)
-        share.append(render_view(scene, cam, actor_objects, frames, folder, a.noise, rng, scratch))
-    shutil.rmtree(scratch, ignore_errors=True)
+        share.append(render_view(scene, cam, actor_objects, frames, folder, a.blur, a.noise, rng, scratch))
     render_seconds = time.time() - render_start
     if a.video is not None:
         for side in ("left", "right"):
@@ -727,19 +746,41 @@ def main():
         "mean_depth_m": depth_sum / max(depth_n, 1),
         "frames": truth_frames,
         "render": {"blender": bpy.app.version_string, "engine": "CYCLES", "samples": a.samples, "denoise": False,
-                   "noise_sigma": a.noise, "shutter_s": a.shutter, "width": w, "height": h, "seed": a.seed,
+                   "blur_sigma_px": a.blur, "noise_sigma": a.noise, "shutter_s": a.shutter, "width": w, "height": h, "seed": a.seed,
                    "video_crf": a.video, "seconds_per_frame": render_seconds / len(frames),
                    "share_of_image_rendered_per_frame": round(sum(share) / 2, 3),
                    "seconds_total": time.time() - started},
         "arguments": argv,
     }
-    tmp = os.path.join(out, "truth.json.tmp")
-    with open(tmp, "w") as f:
+    with open(os.path.join(out, "truth.json"), "w") as f:
         json.dump(truth, f, indent=1)
         f.write("\n")
-    os.replace(tmp, os.path.join(out, "truth.json"))
-    print("render_footage.py: wrote %s: %d frames %dx%d, %.1f s a stereo frame, %.0f s in all" %
-          (out, len(frames), w, h, render_seconds / len(frames), time.time() - started))
+    return "%d frames %dx%d, %.1f s a stereo frame, %.0f s in all" % (
+        len(frames), w, h, render_seconds / len(frames), time.time() - started)
+
+
+def main():
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    a = parse_args(argv)
+    # Everything is written into OUT.partial and renamed to OUT when complete, so a failed run
+    # leaves no half-written take.
+    final = os.path.abspath(a.output).rstrip("/")
+    out = final + ".partial"
+    if os.path.isdir(out):
+        shutil.rmtree(out)
+    os.makedirs(out)
+    scratch = tempfile.mkdtemp(prefix="render_footage_")
+    try:
+        summary = make_take(a, argv, out, scratch)
+        if os.path.isdir(final):
+            shutil.rmtree(final)
+        os.rename(out, final)
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+        shutil.rmtree(out, ignore_errors=True)
+    print("render_footage.py: wrote %s: %s" % (final, summary))
+
+
 
 
 if __name__ == "__main__":
