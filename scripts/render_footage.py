@@ -26,8 +26,7 @@
 #    "frames": [{"frame", "positions_m": [[x, y, z] per marker], "left_visible": [0..1 per marker],
 #                "right_visible": [...]}], "render": {settings, seconds_per_frame}, "arguments": [...]}
 # Positions are metres in huecap's world (right-handed, Y up); *_visible is the share of each
-# ball's outline that camera sees unhidden and inside its image (ray casts at the frame's
-# time). With --video CRF also left.mp4 and right.mp4 (H.264, yuv420p); --no-png then removes
+# ball's disc that camera sees unhidden and inside its image (ray casts at the frame's time). With --video CRF also left.mp4 and right.mp4 (H.264, yuv420p); --no-png then removes
 # the PNG folders. Exits 1 with a message on any failure.
 #
 # Speed: each camera renders the empty studio once, then per frame only the rectangle holding
@@ -649,8 +648,8 @@ def render_view(scene, cam, actor_objects, frames, folder, blur, noise, rng, scr
     return covered / (len(frames) * w * h)
 
 
-def visibility(scene, cam, ball, centre, radius, w, h):
-    """Share of a ball's outline (a grid over its disc, as the camera sees it) that the camera
+def visibility(scene, cam, ball, centre, radius):
+    """Share of a ball's disc as the camera sees it (81 rays over its inner 90 %) that the camera
     sees unhidden and inside its image."""
     from bpy_extras.object_utils import world_to_camera_view
 
@@ -707,7 +706,7 @@ def make_take(a, argv, out, scratch):
         scene.frame_set(f + 1)
         entry = {"frame": f + 1, "positions_m": positions}
         for side, cam in zip(("left", "right"), cams):
-            entry[side + "_visible"] = [round(visibility(scene, cam, markers[m], to_blender(p), marker_radius, w, h), 4)
+            entry[side + "_visible"] = [round(visibility(scene, cam, markers[m], to_blender(p), marker_radius), 4)
                                         for m, p in enumerate(positions)]
         truth_frames.append(entry)
         for p in positions:
