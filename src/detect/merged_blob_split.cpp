@@ -156,7 +156,7 @@ MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen:
     const double small = std::min(c[0].radius, c[1].radius), large = std::max(c[0].radius, c[1].radius);
     const double separation = (c[0].centre - c[1].centre).norm();
     out.ok = out.rms_px <= options.max_rms_px && out.single_rms_px >= options.min_improvement * out.rms_px &&
-             small >= options.min_radius_ratio * large && separation >= options.min_separation_of_radius * large &&
+             small >= options.min_radius_ratio * large && small >= options.min_radius_px && separation >= options.min_separation_of_radius * large &&
              separation < c[0].radius + c[1].radius && std::min(out.arc_deg[0], out.arc_deg[1]) >= options.min_arc_deg &&
              std::abs(union_area - weight) <= options.max_area_error * weight;
     return out;

@@ -27,6 +27,9 @@ struct MergedSplitOptions {
     // oval single marker is fitted by two nearly coincident discs just as well.
     double min_improvement = 2.0;
     double min_radius_ratio = 0.6;    // smaller over larger radius: markers are one physical size
+    // Smaller discs are not resolved by their outline: a sliver of a mostly hidden marker two or
+    // three pixels wide fits two tiny discs as well as anything.
+    double min_radius_px = 2.5;
     double min_separation_of_radius = 0.35;  // centres closer than this (in radii) look like one disc
     double max_area_error = 0.2;      // the union's area against the blob's coverage weight
     // Each disc shows at least this arc of its circle outside the other (at least 150 degrees
