@@ -2,7 +2,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <opencv2/imgproc.hpp>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -10,6 +12,7 @@
 #include "huecap/error.hpp"
 #include "huecap/exporters/bvh_writer.hpp"
 #include "huecap/exporters/marker_writers.hpp"
+#include "huecap/import/name_map.hpp"
 #include "huecap/render/body_scene.hpp"
 #include "huecap/render/frame_output.hpp"
 #include "huecap/solve/marker_set.hpp"
@@ -84,13 +87,35 @@ SynthPlan plan_synth(const Clip& source, const SynthOptions& options) {
     SynthPlan plan;
     plan.motion = source;
     if (!is_paper15(source.skeleton)) {
-        const double h = source.skeleton.rest_height();
+        // The rest pose's height, or the first frame's where that stands taller: a rig whose
+        // rest pose is not upright (Bandai-Namco's lies along x) would be scaled to a giant.
+        double h = source.skeleton.rest_height();
+        double lo = 1e300, hi = -1e300;
+        for (const Eigen::Vector3d& p : world_positions(source, 0)) {
+            lo = std::min(lo, p.y());
+            hi = std::max(hi, p.y());
+        }
+        if (hi > lo) h = std::max(h, hi - lo);
         if (!(h > 0)) throw Error("synth: the motion's skeleton has no height");
         scale_clip(plan.motion, options.body_height / h);
     }
     // Markers: the paper15 set's (non-optional) markers on the joints playing their roles.
     const SkeletonTemplate roles = template_from_skeleton(plan.motion.skeleton, "motion");
     const MarkerSet set = find_marker_set(options.marker_set);
+    // Joints the role guess does not know by name (Bandai-Namco's UpperArm_L) through the joint
+    // name maps, whose canonical names are the roles'.
+    std::optional<std::map<std::string, int>> mapped;
+    const auto mapped_joint = [&](const std::string& role) {
+        if (!mapped) {
+            mapped.emplace();
+            try {
+                *mapped = match_joints(plan.motion.skeleton, detect_name_map(plan.motion.skeleton, builtin_name_maps()));
+            } catch (const Error&) {  // no map fits: the role guess was all there is
+            }
+        }
+        const auto it = mapped->find(role);
+        return it == mapped->end() ? -1 : it->second;
+    };
     for (const auto& m : set.markers) {
         if (m.optional) continue;
         int joint = -1;
@@ -98,6 +123,7 @@ SynthPlan plan_synth(const Clip& source, const SynthOptions& options) {
             if (m.joint.empty() ? m.name == role_name(static_cast<Role>(r)) : m.joint == role_name(static_cast<Role>(r)))
                 joint = roles.roles[r];
         if (joint < 0) joint = plan.motion.skeleton.find(m.name);
+        if (joint < 0) joint = mapped_joint(m.joint.empty() ? m.name : m.joint);
         if (joint < 0) throw Error("synth: no joint of the motion carries the " + set.name + " marker '" + m.name + "'");
         plan.truth.names.push_back(m.name);
         plan.marker_joint.push_back(joint);
