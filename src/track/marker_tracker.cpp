@@ -72,6 +72,16 @@ MarkerTracker::MarkerTracker(TrackerModel model, TrackerOptions options)
     if (!(options_.rate > 0)) throw Error("tracker: the frame rate must be positive");
     tracks_.resize(model_.markers.size());
     pairs_.resize(model_.markers.size() * model_.markers.size());
+    // Markers on one bone or one rigid segment: a parent and its child, or two children of one
+    // marker (the hips off the pelvis). Others can be still relative to each other for a while
+    // (a hand resting by the hip) and then move apart.
+    const std::size_t n = model_.markers.size();
+    one_bone_.assign(n * n, 0);
+    for (std::size_t a = 0; a < n; ++a)
+        for (std::size_t b = a + 1; b < n; ++b) {
+            const int pa = model_.markers[a].parent, pb = model_.markers[b].parent;
+            one_bone_[a * n + b] = pa == static_cast<int>(b) || pb == static_cast<int>(a) || (pa >= 0 && pa == pb);
+        }
 }
 
 void MarkerTracker::check_rigid_pairs(TrackedFrame& frame, const std::vector<char>& found_again) {
@@ -83,16 +93,25 @@ void MarkerTracker::check_rigid_pairs(TrackedFrame& frame, const std::vector<cha
     if (options_.rigid_min_frames > 0)
         for (std::size_t m = 0; m < n; ++m) {
             if (!labelled(m) || !found_again[m]) continue;
+            // A broken bone refuses the point; a pair off one bone only when more such pairs
+            // break than hold (they were still for a while, which a moving limb ends).
+            int bone_broken = 0, other_broken = 0, held = 0;
             for (std::size_t k = 0; k < n; ++k) {
                 if (k == m || !labelled(k)) continue;
-                const PairDistance& p = pairs_[std::min(m, k) * n + std::max(m, k)];
+                const std::size_t pair = std::min(m, k) * n + std::max(m, k);
+                const PairDistance& p = pairs_[pair];
                 if (p.frames < options_.rigid_min_frames || p.std_dev() > options_.rigid_max_std_m) continue;
-                if (std::abs(distance(m, k) - p.mean) <= std::max(options_.rigid_tolerance_m, 4.0 * p.std_dev())) continue;
-                frame.positions[m] = missing_position();
-                frame.confidence[m] = kMissing;
-                frame.point_of_marker[m] = -1;
-                break;
+                if (std::abs(distance(m, k) - p.mean) <= std::max(options_.rigid_tolerance_m, 4.0 * p.std_dev()))
+                    ++held;
+                else if (one_bone_[pair])
+                    ++bone_broken;
+                else
+                    ++other_broken;
             }
+            if (bone_broken == 0 && 2 * other_broken <= held) continue;
+            frame.positions[m] = missing_position();
+            frame.confidence[m] = kMissing;
+            frame.point_of_marker[m] = -1;
         }
     for (std::size_t a = 0; a < n; ++a)
         for (std::size_t b = a + 1; b < n; ++b) {

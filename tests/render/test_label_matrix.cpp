@@ -103,9 +103,10 @@ void judge(const CellSpec& s, const CellResult& r) {
 
 // The CI cells (about 25 s on 2 busy cores): the limb-colour suit on the built-in walk at 30
 // frames per second and on CMU 131_01's large arm movements at 3, paper15 on CMU 131_01 at 10.
-// The limb suit on CMU 131_01 falls short of the bounds (3.2% mislabelled, RMS 0.41 of
-// the depth step at 3 fps): a same-coloured elbow and wrist overlapping in one view make one
-// blob, whose centre is neither, and merged blobs are not split yet; its cell holds what it does.
+// The limb suit on CMU 131_01 falls short of the bounds (3.5% mislabelled, RMS 0.42 of
+// the depth step at 3 fps): single-frame swaps along one limb (elbow and wrist, knee and ankle)
+// where the body fits both orders about equally at a frame interval of a third of a second;
+// its cell holds what it does.
 TEST(LabelMatrix, SmallTakes) {
     HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
     const std::filesystem::path data = bvh.parent_path().parent_path();

@@ -3,6 +3,8 @@
 // re-acquisition afterwards.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <random>
 
 #include "huecap/error.hpp"
@@ -166,4 +168,45 @@ TEST(MarkerTracker, AMarkerFoundAgainMustKeepItsDistanceToItsBone) {
     int hand_as_head = 0;
     for (int f = 62; f <= 90; ++f) hand_as_head += !loose.is_missing(f, head);
     EXPECT_GT(hand_as_head, 5);
+}
+
+// A body standing still with a hand resting by its hip, so that hip and wrist keep their distance
+// for 38 frames as if on one bone; then the hip is hidden for 5 frames while the forearm swings. The
+// hip must be taken again when it shows: one pair off its bone breaking does not refuse it.
+TEST(MarkerTracker, HipFoundAgainAfterAHandRestingByItMovesAway) {
+    WalkSettings s;
+    const std::vector<Eigen::Vector3d> pose = synthetic_walk(1, s)[0];
+    const int hip = index_of("r_hip"), wrist = index_of("r_wrist");
+    const std::vector<int> colours = paper15_colours();
+    std::mt19937 rng(5);
+    std::normal_distribution<double> n8(0, 0.008);
+    std::vector<std::vector<FramePoint>> frames;
+    for (int f = 0; f < 90; ++f) {
+        std::vector<FramePoint> points;
+        for (std::size_t m = 0; m < pose.size(); ++m) {
+            if (static_cast<int>(m) == hip && f >= 38 && f <= 42) continue;
+            FramePoint p;
+            p.position = pose[m] + Eigen::Vector3d(n8(rng), n8(rng), n8(rng));
+            if (static_cast<int>(m) == wrist) {
+                // The forearm swings forward about the elbow while the hip is hidden (the elbow to
+                // wrist bone kept), a quarter turn over those 5 frames, then stays.
+                const double turn = 1.5707963 * std::clamp((f - 37) / 5.0, 0.0, 1.0);
+                const Eigen::Vector3d elbow = pose[static_cast<std::size_t>(index_of("r_elbow"))];
+                p.position += (Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitX()) * (pose[m] - elbow) + elbow) - pose[m];
+            }
+            p.colour_class = colours[m];
+            p.depth_resolution_m = 0.10;
+            p.confidence = 0.9;
+            points.push_back(p);
+        }
+        frames.push_back(points);
+    }
+    const MarkerSequence seq = track_take(walk_tracker_model(), frames);
+    int found = 0;
+    for (int f = 43; f < 90; ++f)
+        if (!seq.is_missing(f, hip) && (seq.at(f, hip).cast<double>() - pose[static_cast<std::size_t>(hip)]).norm() < 0.05) ++found;
+    std::printf("  hip found again in %d of 47 frames after it shows\n", found);
+    // Refused while the wrist pair broke, the hip was lost for the first 2 frames here; on CMU
+    // 131_01 side-on, where the wrist stayed tracked, for the rest of the take.
+    EXPECT_EQ(found, 47);
 }

@@ -49,9 +49,12 @@ struct TrackerOptions {
     double ambiguity_ratio = 0.6;
     // Markers on one bone keep their distance. A pair whose distance has varied by less than
     // rigid_max_std_m over rigid_min_frames frames is rigid; a marker found again after a gap
-    // whose point is further than max(rigid_tolerance_m, 4 standard deviations) from a rigid
-    // partner's distance is not taken (a same-coloured marker elsewhere on the body, such as
-    // a hand passing the head). rigid_min_frames 0 turns this off.
+    // is not taken when its point is further than max(rigid_tolerance_m, 4 standard deviations)
+    // from the distance of a rigid partner on its bone (a marker and its parent, or two children
+    // of one marker), or from more rigid partners off its bone than it keeps: a same-coloured
+    // marker elsewhere on the body, such as a hand passing the head. (Pairs off one bone are
+    // rigid only while the body holds still, so one of them alone does not refuse a point.)
+    // rigid_min_frames 0 turns this off.
     double rigid_max_std_m = 0.03;
     int rigid_min_frames = 15;
     double rigid_tolerance_m = 0.12;
@@ -116,6 +119,7 @@ private:
     double scale_ = 1.0;  // the body's size over the rest pose's (from the start alignment)
     std::vector<Track> tracks_;
     std::vector<PairDistance> pairs_;  // n x n, [a * n + b] with a < b
+    std::vector<char> one_bone_;       // n x n as pairs_: the pair is on one bone or segment
     Eigen::Vector3d body_ = Eigen::Vector3d::Zero();  // accumulated body translation
     Eigen::Vector3d body_velocity_ = Eigen::Vector3d::Zero();  // per frame
     int frame_ = 0;
