@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Prints the label test matrix (scheme x motion x frame rate x facing on rendered takes) and
 # fails when a cell misses its bounds. Needs a build with tests (scripts/build.sh) and the shared
-# data (HUECAP_DATA, default ../shared/data). About 4 s of capture per cell, 72 cells.
+# data (HUECAP_DATA, default ../shared/data). 72 cells, about 20 minutes on 2 shared cores.
 set -euo pipefail
 top="$(cd "$(dirname "$0")/.." && pwd)"
 build="${HUECAP_BUILD:-$top/build}"
