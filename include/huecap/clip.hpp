@@ -52,7 +52,9 @@ private:
 // Whether a joint's translation is animated: the root, a joint with position channels, and any
 // joint whose translation leaves its rest offset at some frame. Writers key translation there.
 bool translation_moves(const Clip& clip, int joint);
-// Whether the joint's translation leaves its rest offset in some frame (by more than rounding).
+// Whether a translation differs from a rest offset by more than rounding.
+bool leaves_rest(const Eigen::Vector3d& rest, const Eigen::Vector3d& translation);
+// Whether the joint's translation leaves its rest offset in some frame (leaves_rest).
 bool translation_leaves_rest(const Clip& clip, int joint);
 // Names of the joints with position channels whose translation moves, in joint order (what
 // `huecap info` lists; an imported joint gets position channels only when it translates).

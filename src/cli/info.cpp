@@ -46,18 +46,18 @@ ordered_json describe_markers(const std::string& path, const MarkerSequence& m) 
     return j;
 }
 
-ordered_json describe_motion(const std::string& path, const Clip& c, const InputOptions& options) {
+ordered_json describe_motion(const std::string& path, const MotionSummary& c, const InputOptions& options) {
     ordered_json j;
     j["file"] = path;
     const bool bvh = lower_extension(path) == ".bvh";
     j["format"] = is_assimp_file(path) ? lower_extension(path).substr(1)
                   : bvh                ? "bvh"
                                        : "builtin";  // read_motion("builtin:walk")
-    j["frames"] = c.frame_count();
+    j["frames"] = c.frames;
     j["rate"] = c.rate;
     j["duration"] = c.duration();
     j["first_frame"] = c.first_frame;
-    j["joints"] = c.joint_count();
+    j["joints"] = c.skeleton.joint_count();
     const std::string units = bvh ? options.motion_units() : "m";  // only BVH names no unit
     j["units"] = units.empty() ? "unspecified" : units;
     j["up_axis"] = "Y";
@@ -80,7 +80,7 @@ ordered_json describe_motion(const std::string& path, const Clip& c, const Input
     j["channels"] = channels;
     j["rotation_orders"] = orders;
     j["root"] = c.skeleton.joints.front().name;
-    j["translating_joints"] = translating_joints(c);  // position channels that vary
+    j["translating_joints"] = c.translating_joints;  // position channels that vary
     j["joint_names"] = names;
     return j;
 }
@@ -102,7 +102,7 @@ void print_markers(const ordered_json& j) {
         std::printf("  %-24s %8d\n", name.c_str(), count.get<int>());
 }
 
-void print_motion(const ordered_json& j, const Clip& c) {
+void print_motion(const ordered_json& j, const MotionSummary& c) {
     std::printf("file       %s\n", j["file"].get<std::string>().c_str());
     std::printf("format     %s motion file\n", upper(j["format"].get<std::string>()).c_str());
     std::printf("frames     %d (first frame %d)\n", j["frames"].get<int>(), j["first_frame"].get<int>());
@@ -157,16 +157,16 @@ void add_info_command(CLI::App& app) {
                   "up_axis and markers + missing_per_marker, or joints + joint_names)");
     add_input_options(*cmd, args->input);
     cmd->callback([args] {
-        const LoadedInput in = load_input(args->file, args->input);
+        const LoadedInput in = load_input(args->file, args->input, /*poses=*/false);
         ordered_json j = in.is_markers ? describe_markers(args->file, in.markers)
-                                       : describe_motion(args->file, in.clip, args->input);
+                                       : describe_motion(args->file, in.motion, args->input);
         j["warnings"] = in.warnings;
         if (args->json) {
             std::cout << j.dump(2, ' ', false, ordered_json::error_handler_t::replace) << "\n";
             return;
         }
         if (in.is_markers) print_markers(j);
-        else print_motion(j, in.clip);
+        else print_motion(j, in.motion);
         for (const std::string& w : in.warnings) std::printf("note: %s\n", w.c_str());
     });
 }

@@ -35,7 +35,7 @@ void add_input_options(CLI::App& command, InputOptions& o) {
                      "C3D input: keep subject prefixes on labels (\"Male:LKNE\"; default: stripped)");
 }
 
-LoadedInput load_input(const std::string& path, const InputOptions& o) {
+LoadedInput load_input(const std::string& path, const InputOptions& o, bool poses) {
     LoadedInput in;
     if (o.rate > 0 && !is_assimp_file(path))
         throw Error("--rate applies to FBX, glTF and Collada input; " + path + " states its own rate");
@@ -61,12 +61,18 @@ LoadedInput load_input(const std::string& path, const InputOptions& o) {
         options.rate = o.rate;
         options.warnings = &in.warnings;
         in.clip = import_animation(path, options);
+        in.motion = summarise(in.clip);
         return in;
     }
     MotionReadOptions options;
     if (!o.input_units.empty()) options.scale = *metres_per_unit(o.input_units);
     if (o.input_scale > 0) options.scale = o.input_scale;
+    if (!poses) {
+        in.motion = read_motion_summary(path, options);
+        return in;
+    }
     in.clip = read_motion(path, options);
+    in.motion = summarise(in.clip);
     return in;
 }
 

@@ -29,13 +29,16 @@ void add_input_options(CLI::App& command, InputOptions& options);
 struct LoadedInput {
     bool is_markers = false;
     MarkerSequence markers;
-    Clip clip;
+    Clip clip;             // a motion's poses, unless only its summary was asked for
+    MotionSummary motion;  // a motion's summary
     std::vector<std::string> warnings;  // what the reader assumed or repaired
 };
 
 // Markers for .c3d/.trc/.csv, a motion for anything else (read_motion decides). Throws Error
 // when an option does not fit the input (--input-scale for a marker file, C3D options for a
 // BVH file) or the file is unreadable.
-LoadedInput load_input(const std::string& path, const InputOptions& options);
+// With `poses` false a motion is only summarised (`huecap info`): a BVH file's rotations are not
+// composed and `clip` stays empty.
+LoadedInput load_input(const std::string& path, const InputOptions& options, bool poses = true);
 
 }  // namespace huecap::cli

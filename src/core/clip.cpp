@@ -34,11 +34,14 @@ void Clip::resize(int frames) {
         for (int j = 0; j < joint_count(); ++j) translation(f, j) = skeleton.joints[j].offset;
 }
 
+bool leaves_rest(const Eigen::Vector3d& rest, const Eigen::Vector3d& translation) {
+    return (translation - rest).cwiseAbs().maxCoeff() > 1e-9 * std::max(1.0, rest.norm());
+}
+
 bool translation_leaves_rest(const Clip& clip, int joint) {
     const Eigen::Vector3d& rest = clip.skeleton.joints[joint].offset;
-    const double tolerance = 1e-9 * std::max(1.0, rest.norm());
     for (int f = 0; f < clip.frame_count(); ++f)
-        if ((clip.translation(f, joint) - rest).cwiseAbs().maxCoeff() > tolerance) return true;
+        if (leaves_rest(rest, clip.translation(f, joint))) return true;
     return false;
 }
 

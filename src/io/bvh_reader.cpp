@@ -261,25 +261,30 @@ Eigen::Quaterniond times_axis_rotation(const Eigen::Quaterniond& q, int axis, do
     }
 }
 
+// A joint's local translation in one frame: its offset, each position channel replacing its
+// component. `values` are the joint's own channel values.
+Eigen::Vector3d frame_translation(const Joint& joint, const double* values, double scale) {
+    Eigen::Vector3d t = joint.offset;
+    for (std::size_t c = 0; c < joint.channels.size(); ++c)
+        if (!is_rotation(joint.channels[c])) t[static_cast<int>(channel_axis(joint.channels[c]))] = values[c] * scale;
+    return t;
+}
+
 // Channel values of one frame -> local translations and rotations.
 void apply_frame(const Skeleton& skel, const double* values, double scale, Eigen::Vector3d* translations,
                  Eigen::Quaterniond* rotations) {
     std::size_t k = 0;
     for (int j = 0; j < skel.joint_count(); ++j) {
         const Joint& joint = skel.joints[j];
-        Eigen::Vector3d t = joint.offset;
+        translations[j] = frame_translation(joint, values + k, scale);
         Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
         for (Channel c : joint.channels) {
             const double v = values[k++];
-            const int axis = static_cast<int>(channel_axis(c));
-            if (!is_rotation(c)) {
-                t[axis] = v * scale;
-            } else {
+            if (is_rotation(c)) {
                 const double half = v * (M_PI / 360.0);
-                q = times_axis_rotation(q, axis, std::cos(half), std::sin(half));
+                q = times_axis_rotation(q, static_cast<int>(channel_axis(c)), std::cos(half), std::sin(half));
             }
         }
-        translations[j] = t;
         rotations[j] = q;  // a product of unit quaternions: unit to rounding
     }
 }
@@ -313,13 +318,19 @@ Skeleton read_bvh_skeleton(const std::filesystem::path& path, const BvhReadOptio
     return parse_bvh_skeleton(read_file(path), path.string(), options);
 }
 
-Clip parse_bvh(std::string_view text, const std::string& file, const BvhReadOptions& options) {
+namespace {
+
+// The hierarchy and the MOTION section, every check of the format made: `start(skeleton, rate,
+// frames)` once the header is read, then `frame(index, values)` for each motion line (the
+// channel values in hierarchy order, file units).
+template <class Start, class Frame>
+void scan_bvh(std::string_view text, const std::string& file, const BvhReadOptions& options, Start start,
+              Frame frame_values) {
     if (!(options.scale > 0) || !std::isfinite(options.scale))
         throw Error("BVH scale must be a positive number of metres per file unit");
     if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);  // a UTF-8 byte order mark
     BvhTokens tok(text, file);
-    Clip clip;
-    clip.skeleton = parse_hierarchy(tok, options.scale);
+    Skeleton skeleton = parse_hierarchy(tok, options.scale);
 
     tok.expect("MOTION", "after the hierarchy");
     tok.expect("Frames:", "after MOTION");
@@ -334,10 +345,10 @@ Clip parse_bvh(std::string_view text, const std::string& file, const BvhReadOpti
     if (!parse_double(time_text, frame_time) || !std::isfinite(frame_time) || !(frame_time > 0) ||
         !std::isfinite(1.0 / frame_time))
         throw tok.error("expected a positive 'Frame Time:' in seconds, found " + describe(time_text));
-    clip.rate = rate_from_frame_time(frame_time, time_text);
+    const double rate = rate_from_frame_time(frame_time, time_text);
 
     std::size_t channels = 0;
-    for (const Joint& j : clip.skeleton.joints) channels += j.channels.size();
+    for (const Joint& j : skeleton.joints) channels += j.channels.size();
     if (frames_value != std::floor(frames_value) || frames_value < 0) throw frames_error;
     // Every value takes at least two bytes (a digit and a separator): refuse counts the rest of
     // the file cannot hold before allocating for them.
@@ -349,20 +360,20 @@ Clip parse_bvh(std::string_view text, const std::string& file, const BvhReadOpti
                              " bytes of motion follow (truncated file or wrong count)");
     const int frames = static_cast<int>(frames_value);
     if (frames > 0 && channels == 0) throw tok.error("the hierarchy has no channels to animate");
-    // The clip stores every joint in every frame, animated or not: a few channels driving
+    // A clip stores every joint in every frame, animated or not: a few channels driving
     // thousands of channel-less joints would make a small file fill the memory. Real files
     // spend far more than a byte of text per joint and frame.
-    const double joint_frames = frames_value * static_cast<double>(clip.skeleton.joints.size());
+    const double joint_frames = frames_value * static_cast<double>(skeleton.joints.size());
     if (joint_frames > static_cast<double>(text.size()))
         throw ParseError(file, at_line(frames_line),
-                         "'Frames: " + std::to_string(frames) + "' of " + std::to_string(clip.skeleton.joint_count()) +
+                         "'Frames: " + std::to_string(frames) + "' of " + std::to_string(skeleton.joint_count()) +
                              " joints is more joint poses than the file's " + std::to_string(text.size()) +
                              " bytes describe (wrong count, or joints without channels by the thousand)");
 
     tok.skip_to_next_line();
     LineCursor lines(tok.remaining());
     const long first_line = tok.current_line();
-    clip.resize(frames);
+    start(std::move(skeleton), rate, frames);
     std::vector<double> values(channels);
     std::string_view line;
     int frame = 0;
@@ -373,21 +384,82 @@ Clip parse_bvh(std::string_view text, const std::string& file, const BvhReadOpti
                                  " frames (truncated file or wrong 'Frames:' count)");
         if (is_blank(line)) continue;
         parse_motion_line(line, channels, values.data(), file, first_line + lines.line_number() - 1, frame, frames);
-        const std::size_t at = static_cast<std::size_t>(frame) * clip.skeleton.joints.size();
-        apply_frame(clip.skeleton, values.data(), options.scale, clip.translations.data() + at,
-                    clip.rotations.data() + at);
+        frame_values(frame, values.data());
         ++frame;
     }
     while (lines.next(line))
         if (!is_blank(line))
             throw ParseError(file, at_line(first_line + lines.line_number() - 1),
                              "more motion lines than 'Frames: " + std::to_string(frames) + "' says");
+}
+
+}  // namespace
+
+Clip parse_bvh(std::string_view text, const std::string& file, const BvhReadOptions& options) {
+    Clip clip;
+    scan_bvh(
+        text, file, options,
+        [&](Skeleton skeleton, double rate, int frames) {
+            clip.skeleton = std::move(skeleton);
+            clip.rate = rate;
+            clip.resize(frames);
+        },
+        [&](int frame, const double* values) {
+            const std::size_t at = static_cast<std::size_t>(frame) * clip.skeleton.joints.size();
+            apply_frame(clip.skeleton, values, options.scale, clip.translations.data() + at, clip.rotations.data() + at);
+        });
     mark_translating_joints(clip);
     return clip;
 }
 
+MotionSummary parse_bvh_summary(std::string_view text, const std::string& file, const BvhReadOptions& options) {
+    // Only joints with position channels need their values: the frame-0 translation and whether
+    // a frame leaves it (or the file's offset) decide what mark_translating_joints decides.
+    struct Moving {
+        int joint;
+        std::size_t first_value;
+        Eigen::Vector3d first = Eigen::Vector3d::Zero();
+        bool leaves_first = false, leaves_offset = false;
+    };
+    MotionSummary out;
+    std::vector<Moving> moving;
+    scan_bvh(
+        text, file, options,
+        [&](Skeleton skeleton, double rate, int frames) {
+            out.skeleton = std::move(skeleton);
+            out.rate = rate;
+            out.frames = frames;
+            std::size_t k = 0;
+            for (int j = 0; j < out.skeleton.joint_count(); ++j) {
+                if (out.skeleton.joints[j].has_position_channels()) moving.push_back({j, k});
+                k += out.skeleton.joints[j].channels.size();
+            }
+        },
+        [&](int frame, const double* values) {
+            for (Moving& m : moving) {
+                const Joint& joint = out.skeleton.joints[m.joint];
+                const Eigen::Vector3d t = frame_translation(joint, values + m.first_value, options.scale);
+                if (frame == 0) m.first = t;
+                m.leaves_first = m.leaves_first || leaves_rest(m.first, t);
+                m.leaves_offset = m.leaves_offset || leaves_rest(joint.offset, t);
+            }
+        });
+    if (out.frames == 0) return out;
+    for (const Moving& m : moving) {
+        Joint& joint = out.skeleton.joints[m.joint];
+        joint.translates = m.leaves_first;
+        if (!joint.translates) joint.offset = m.first;  // the rest when the channels hold still
+        if (joint.translates && m.leaves_offset) out.translating_joints.push_back(joint.name);
+    }
+    return out;
+}
+
 Clip read_bvh(const std::filesystem::path& path, const BvhReadOptions& options) {
     return parse_bvh(read_file(path), path.string(), options);
+}
+
+MotionSummary read_bvh_summary(const std::filesystem::path& path, const BvhReadOptions& options) {
+    return parse_bvh_summary(read_file(path), path.string(), options);
 }
 
 }  // namespace huecap

@@ -41,4 +41,10 @@ Clip read_motion(const std::filesystem::path& path, const MotionReadOptions& opt
     throw Error(path.string() + ": not a file huecap reads (motion: .bvh; markers: .c3d, .trc, .csv)");
 }
 
+MotionSummary read_motion_summary(const std::filesystem::path& path, const MotionReadOptions& options) {
+    if (!is_builtin_motion_spec(path.string()) && lower_extension(path) == ".bvh")
+        return read_bvh_summary(path, BvhReadOptions{options.scale});
+    return summarise(read_motion(path, options));
+}
+
 }  // namespace huecap

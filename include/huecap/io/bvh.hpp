@@ -30,6 +30,7 @@
 #include <string_view>
 
 #include "huecap/clip.hpp"
+#include "huecap/motion_summary.hpp"
 #include "huecap/skeleton.hpp"
 
 namespace huecap {
@@ -40,6 +41,13 @@ struct BvhReadOptions {
 
 Clip read_bvh(const std::filesystem::path& path, const BvhReadOptions& options = {});
 Clip parse_bvh(std::string_view text, const std::string& file_name, const BvhReadOptions& options = {});
+
+// What read_bvh's clip would say of itself (skeleton with offsets and `translates`, rate, frame
+// count, translating joints) after the same checks of every line and value, without composing a
+// rotation: what `huecap info` prints.
+MotionSummary read_bvh_summary(const std::filesystem::path& path, const BvhReadOptions& options = {});
+MotionSummary parse_bvh_summary(std::string_view text, const std::string& file_name,
+                                const BvhReadOptions& options = {});
 
 // The hierarchy only, as a skeleton template (the MOTION section is not needed nor read): the
 // file's OFFSETs, no `translates` flags (read_bvh sets those from the motion).

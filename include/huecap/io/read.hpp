@@ -8,6 +8,7 @@
 
 #include "huecap/clip.hpp"
 #include "huecap/marker_sequence.hpp"
+#include "huecap/motion_summary.hpp"
 
 namespace huecap {
 
@@ -29,6 +30,8 @@ struct MotionReadOptions {
 // By extension: .bvh (more formats through assimp later). Throws ParseError / Error.
 Clip read_motion(const std::filesystem::path& path);
 Clip read_motion(const std::filesystem::path& path, const MotionReadOptions& options);
+// What read_motion's clip holds without its poses (a BVH file's rotations are never composed).
+MotionSummary read_motion_summary(const std::filesystem::path& path, const MotionReadOptions& options);
 
 // The extension in lower case with its dot (".c3d"), empty when there is none.
 std::string lower_extension(const std::filesystem::path& path);
