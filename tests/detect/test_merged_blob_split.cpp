@@ -123,7 +123,9 @@ TEST(MergedBlobSplit, LeavesOneCircleAndACutCircleWhole) {
 // Through the detector on rendered spheres: pairs of one colour at overlaps from barely touching
 // to 60% of a radius apart, 4 to 12 px, noise 0 to 4 levels, the near one hiding part of the far.
 TEST(MergedBlobSplit, DetectorSplitsTwoOverlappingMarkersOfOneColour) {
-    MarkerDetector detector(test::shared_lut());
+    DetectorOptions options;
+    options.merged_split_max_roundness = 0.95;
+    MarkerDetector detector(test::shared_lut(), options);
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     std::vector<Blob> blobs;
