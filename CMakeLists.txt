@@ -106,7 +106,7 @@ if(HUECAP_BUILD_RENDER)
   # render/ only draws; synthetic takes (filmed with a rig, written with their truth) and their
   # scoring are src/synth.
   huecap_library(huecap_render  render      huecap_solve huecap_detect glm::glm PkgConfig::OSMESA ${OpenCV_LIBS})
-  huecap_library(huecap_synth   src/synth   huecap_render huecap_capture huecap_exporters huecap_import_core)
+  huecap_library(huecap_synth   src/synth   huecap_render huecap_capture huecap_exporters)
 endif()
 
 # Data shipped with the project (skeleton templates, marker sets) is found by one function,

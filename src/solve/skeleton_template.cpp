@@ -42,7 +42,8 @@ static void guess_roles(SkeletonTemplate& t) {
         return e;
     }();
     std::set<int> taken(t.roles.begin(), t.roles.end());
-    for (const NameMap* map : name_maps_by_fit(t.skeleton, shipped_name_maps())) {
+    const std::vector<const NameMap*> maps = name_maps_by_fit(t.skeleton, shipped_name_maps());
+    for (const NameMap* map : maps) {
         for (const auto& [canonical, joint] : match_joints(t.skeleton, *map)) {
             const int r = role_of(canonical);
             if (r < 0 || t.roles[r] >= 0 || taken.count(joint)) continue;
@@ -53,12 +54,21 @@ static void guess_roles(SkeletonTemplate& t) {
     auto parent = [&](int joint) { return t.skeleton.joints[joint].parent; };
     if (t.roles[static_cast<int>(Role::Pelvis)] < 0) t.roles[static_cast<int>(Role::Pelvis)] = 0;
     // The chest is the spine joint the neck hangs from: where a rig has more spine joints than
-    // its scheme names (Spine1 named, the neck below Spine3), or none named, that joint.
+    // its scheme names (Spine1 named, the neck below Spine3), or none named, that joint. Joints
+    // the best-fitting map names (CMU's lowerneck, below its Neck) keep the chest where it is.
+    const auto named_by_best_map = [&](int joint) {
+        if (maps.empty()) return false;
+        const std::string key = joint_name_key(t.skeleton.joints[joint].name);
+        for (const auto& [canonical, spellings] : maps.front()->joints)
+            for (const auto& spelling : spellings)
+                if (joint_name_key(spelling) == key) return true;
+        return false;
+    };
     const int neck = t.role(Role::Neck);
     int& chest = t.roles[static_cast<int>(Role::Chest)];
     if (neck > 0 && !explicit_role[static_cast<int>(Role::Chest)]) {
         bool below_chest = false;
-        for (int j = parent(neck); chest >= 0 && j != kNoParent && !below_chest; j = parent(j))
+        for (int j = parent(neck); chest >= 0 && j != kNoParent && !below_chest && !named_by_best_map(j); j = parent(j))
             below_chest = parent(j) == chest;
         if (chest < 0 || below_chest) chest = parent(neck);
     }

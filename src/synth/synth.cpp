@@ -2,9 +2,7 @@
 
 #include <chrono>
 #include <cmath>
-#include <map>
 #include <opencv2/imgproc.hpp>
-#include <optional>
 #include <random>
 #include <sstream>
 
@@ -12,7 +10,6 @@
 #include "huecap/error.hpp"
 #include "huecap/exporters/bvh_writer.hpp"
 #include "huecap/exporters/marker_writers.hpp"
-#include "huecap/import/name_map.hpp"
 #include "huecap/render/body_scene.hpp"
 #include "huecap/render/frame_output.hpp"
 #include "huecap/solve/marker_set.hpp"
@@ -102,20 +99,6 @@ SynthPlan plan_synth(const Clip& source, const SynthOptions& options) {
     // Markers: the paper15 set's (non-optional) markers on the joints playing their roles.
     const SkeletonTemplate roles = template_from_skeleton(plan.motion.skeleton, "motion");
     const MarkerSet set = find_marker_set(options.marker_set);
-    // Joints the role guess does not know by name (Bandai-Namco's UpperArm_L) through the joint
-    // name maps, whose canonical names are the roles'.
-    std::optional<std::map<std::string, int>> mapped;
-    const auto mapped_joint = [&](const std::string& role) {
-        if (!mapped) {
-            mapped.emplace();
-            try {
-                *mapped = match_joints(plan.motion.skeleton, detect_name_map(plan.motion.skeleton, builtin_name_maps()));
-            } catch (const Error&) {  // no map fits: the role guess was all there is
-            }
-        }
-        const auto it = mapped->find(role);
-        return it == mapped->end() ? -1 : it->second;
-    };
     for (const auto& m : set.markers) {
         if (m.optional) continue;
         int joint = -1;
@@ -123,7 +106,6 @@ SynthPlan plan_synth(const Clip& source, const SynthOptions& options) {
             if (m.joint.empty() ? m.name == role_name(static_cast<Role>(r)) : m.joint == role_name(static_cast<Role>(r)))
                 joint = roles.roles[r];
         if (joint < 0) joint = plan.motion.skeleton.find(m.name);
-        if (joint < 0) joint = mapped_joint(m.joint.empty() ? m.name : m.joint);
         if (joint < 0) throw Error("synth: no joint of the motion carries the " + set.name + " marker '" + m.name + "'");
         plan.truth.names.push_back(m.name);
         plan.marker_joint.push_back(joint);

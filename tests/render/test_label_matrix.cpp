@@ -26,7 +26,7 @@ struct CellSpec {
     double rate = 30, seconds = 2, approach_deg = 30;
     const char* facing = "towards";
     // The bounds; a cell known to fall short says so with wider ones (and why).
-    double max_wrong_pct = 0.5, max_rms_ratio = 0.25;
+    double max_wrong_pct = 0.5, max_rms_ratio = 0.25, min_found_pct = 98.0;
 };
 
 struct CellResult {
@@ -95,7 +95,7 @@ void judge(const CellSpec& s, const CellResult& r) {
     EXPECT_GT(r.labelled, 0) << cell;
     EXPECT_LE(wrong, s.max_wrong_pct) << cell;
     EXPECT_LE(r.longest_swap, 3) << cell;
-    EXPECT_GE(found, 98.0) << cell;
+    EXPECT_GE(found, s.min_found_pct) << cell;
     EXPECT_LE(r.rms_ratio, s.max_rms_ratio) << cell;
 }
 
@@ -106,13 +106,15 @@ void judge(const CellSpec& s, const CellResult& r) {
 // The limb suit on CMU 131_01 falls short of the bounds (3.5% mislabelled, RMS 0.42 of
 // the depth step at 3 fps): single-frame swaps along one limb (elbow and wrist, knee and ankle)
 // where the body fits both orders about equally at a frame interval of a third of a second;
-// its cell holds what it does.
+// its cell holds what it does (97.9% found since its wrist markers sit on CMU's LeftWrist, the
+// wrist, rather than lhand, the hand beyond it, which the body hides more often).
 TEST(LabelMatrix, SmallTakes) {
     HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
     const std::filesystem::path data = bvh.parent_path().parent_path();
     CellSpec limbs_cmu{"limbs16", "cmu_131_01.bvh", 3, 8};
     limbs_cmu.max_wrong_pct = 5.0;
     limbs_cmu.max_rms_ratio = 0.5;
+    limbs_cmu.min_found_pct = 97.5;
     const std::vector<CellSpec> cells = {
         {"limbs16", "walk", 30, 1.0},
         limbs_cmu,

@@ -105,13 +105,14 @@ std::vector<RigJoint> joined(std::vector<RigJoint> a, const std::vector<RigJoint
 
 std::vector<RigStyle> styles() {
     std::vector<RigStyle> out;
-    // CMU as converted from ASF/AMC (cmu_131_01.bvh): the neck's base is lowerneck, the clavicles
-    // and the neck hang from Chest2, LeftShoulder is the upper arm, the wrist is LeftWrist (lhand,
+    // CMU as converted from ASF/AMC (cmu_131_01.bvh): the neck is Neck, the joint between lowerneck
+    // and upperneck (a marker at lowerneck, the neck's base, sits inside the chest), the clavicles
+    // and lowerneck hang from Chest2, LeftShoulder is the upper arm, the wrist is LeftWrist (lhand,
     // the hand bone beyond it, is not the wrist).
     out.push_back({"cmu", {{"Hips", "", "pelvis"}, {"{S}HipJoint", "Hips", ""}, {"{Side}Hip", "{S}HipJoint", "hip"},
                            {"{Side}Knee", "{Side}Hip", "knee"}, {"{Side}Ankle", "{Side}Knee", "ankle"},
                            {"{Side}Toe", "{Side}Ankle", "toe"}, {"lowerback", "Hips", ""}, {"Chest", "lowerback", ""},
-                           {"Chest2", "Chest", "chest"}, {"lowerneck", "Chest2", "neck"}, {"Neck", "lowerneck", ""},
+                           {"Chest2", "Chest", "chest"}, {"lowerneck", "Chest2", ""}, {"Neck", "lowerneck", "neck"},
                            {"Head", "Neck", "head"}, {"{Side}Collar", "Chest2", ""},
                            {"{Side}Shoulder", "{Side}Collar", "shoulder"}, {"{Side}Elbow", "{Side}Shoulder", "elbow"},
                            {"{Side}Wrist", "{Side}Elbow", "wrist"}, {"{s}hand", "{Side}Wrist", ""},
