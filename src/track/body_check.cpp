@@ -25,7 +25,6 @@ BodyCheck::BodyCheck(TrackerModel model, BodyCheckOptions options) : model_(std:
     model_.validate();
     const std::size_t n = model_.markers.size();
     grandparent_.assign(n, -1);
-    child_count_.assign(n, 0);
     side_.assign(n, 0);
     midline_anchor_.assign(n, -1);
     rest_length_.assign(n, std::numeric_limits<double>::quiet_NaN());
@@ -34,7 +33,6 @@ BodyCheck::BodyCheck(TrackerModel model, BodyCheckOptions options) : model_(std:
         const int p = model_.markers[m].parent;
         if (p < 0) continue;
         const TrackerMarker& parent = model_.markers[static_cast<std::size_t>(p)];
-        ++child_count_[static_cast<std::size_t>(p)];
         grandparent_[m] = parent.parent;
         rest_length_[m] = (model_.markers[m].rest_position - parent.rest_position).norm();
     }
@@ -76,9 +74,8 @@ double BodyCheck::unary_cost(std::size_t m, int point, const std::vector<FramePo
                              const std::vector<int>& tracker, const std::vector<int>& reference,
                              const std::vector<char>& steady) const {
     if (point < 0) {
-        const double children = options_.child_gap_cost * child_count_[m];
-        if (tracker[m] < 0) return options_.lost_gap_cost + children;
-        return children + (m < steady.size() && steady[m] ? options_.steady_gap_cost : options_.gap_cost);
+        if (tracker[m] < 0) return options_.lost_gap_cost;
+        return m < steady.size() && steady[m] ? options_.steady_gap_cost : options_.gap_cost;
     }
     double c = point == tracker[m] ? 0.0 : options_.change_cost;
     const auto placed = [&](int k) { return k >= 0 && reference[static_cast<std::size_t>(k)] >= 0; };
@@ -101,8 +98,10 @@ double BodyCheck::cost(const std::vector<FramePoint>& points, const std::vector<
     for (std::size_t m = 0; m < model_.markers.size(); ++m) {
         c += unary_cost(m, labels[m], points, tracker, labels, {});
         const int p = model_.markers[m].parent;
-        if (p >= 0 && labels[m] >= 0 && labels[static_cast<std::size_t>(p)] >= 0)
-            c += bone_cost(m, points[static_cast<std::size_t>(labels[m])], points[static_cast<std::size_t>(labels[static_cast<std::size_t>(p)])], scale);
+        if (p >= 0 && labels[m] >= 0)
+            c += labels[static_cast<std::size_t>(p)] >= 0
+                     ? bone_cost(m, points[static_cast<std::size_t>(labels[m])], points[static_cast<std::size_t>(labels[static_cast<std::size_t>(p)])], scale)
+                     : options_.child_gap_cost;
     }
     return c;
 }
@@ -163,6 +162,8 @@ std::vector<int> BodyCheck::check(const std::vector<FramePoint>& points, const s
                     double c = subtree[m][k];
                     if (a >= 0 && b >= 0)
                         c += bone_cost(m, points[static_cast<std::size_t>(a)], points[static_cast<std::size_t>(b)], scale);
+                    else if (a >= 0)
+                        c += options_.child_gap_cost;  // its bone goes unchecked
                     if (c < best) {
                         best = c;
                         choice[m][kp] = static_cast<int>(k);

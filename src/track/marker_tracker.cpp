@@ -158,7 +158,11 @@ TrackedFrame MarkerTracker::start(const std::vector<FramePoint>& points) {
     const std::size_t n = model_.markers.size();
     TrackedFrame frame = empty_frame(n);
     TemplateFit fit = align_template(model_, points, options_.alignment);
-    if (fit.labelled < std::max(1.0, options_.min_start_fraction * static_cast<double>(n))) return frame;
+    // Side-on, half the body is hidden from one camera or the other for the whole take, so the
+    // points seen, not the model's markers, say how many the alignment should place.
+    const double wanted = std::max(static_cast<double>(options_.min_start_markers),
+                                   options_.min_start_fraction * static_cast<double>(points.size()));
+    if (fit.labelled < std::min(wanted, static_cast<double>(n))) return frame;
     // The rest pose stands with its arms down; a take may start in any pose, so the body check
     // sorts out the same-colour markers the alignment placed by that pose alone.
     scale_ = fit.scale;
@@ -323,8 +327,13 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
         c.markers.push_back(static_cast<int>(m));
         c.predicted.push_back(predicted);
         c.from_body.push_back(from_body);
-        // A coasting marker is still near its last track: no wider gate than stage 1's.
-        c.gate_base.push_back(coasting ? track_gate(t) - options_.speed_gate * t.velocity.norm() : reacquire_gate());
+        // A coasting marker is still near its last track: no wider gate than stage 1's. One
+        // never seen (or lost too long) is placed by this frame's body alone, so how far it moved
+        // since an earlier frame does not widen its gate.
+        const bool by_body_alone = !t.ever_seen || t.missing > long_gap;
+        c.gate_base.push_back(coasting        ? track_gate(t) - options_.speed_gate * t.velocity.norm()
+                              : by_body_alone ? options_.reacquire_gate_m
+                                              : reacquire_gate());
     }
     run_stage(lost, 0.5);
     std::vector<char> steady(n, 0);

@@ -56,6 +56,44 @@ int longest_wrong_run(const MarkerSequence& captured, const MarkerSequence& trut
     return longest;
 }
 
+// Per truth marker (HUECAP_LABEL_DETAIL): samples both cameras saw and of those labelled,
+// labelled samples nearer another marker (with the first frame of each wrong run), and of the
+// seen ones left unlabelled, those with an unlabelled point within 10 cm and the frames of those
+// without (lost before the tracker: merged or rejected blobs).
+void print_detail(const MarkerSequence& captured, const MarkerSequence& truth, const synth::TakeVisibility& seen) {
+    for (int m = 0; m < truth.marker_count(); ++m) {
+        const int c = captured.find(truth.names[static_cast<std::size_t>(m)]);
+        int visible = 0, found = 0, labelled = 0, wrong = 0, unlabelled_near = 0;
+        std::string runs, lost;
+        bool was_wrong = false;
+        for (int f = 0; f < truth.frame_count() && f < captured.frame_count(); ++f) {
+            const bool seen_both = seen.seen_by_both(f, m, 0.95);
+            const bool has = c >= 0 && !captured.is_missing(f, c);
+            visible += seen_both;
+            found += seen_both && has;
+            if (seen_both && !has) {
+                int near = 0;
+                for (int u = 0; u < captured.marker_count(); ++u)
+                    if (captured.names[u][0] == '*' && !captured.is_missing(f, u) && (captured.at(f, u) - truth.at(f, m)).norm() < 0.1) near = 1;
+                unlabelled_near += near;
+                if (!near) lost += " " + std::to_string(f);
+            }
+            labelled += has;
+            bool w = false;
+            if (has) {
+                const double e = (captured.at(f, c) - truth.at(f, m)).norm();
+                for (int o = 0; o < truth.marker_count() && !w; ++o)
+                    w = o != m && (captured.at(f, c) - truth.at(f, o)).norm() < e;
+            }
+            wrong += w;
+            if (w && !was_wrong) runs += " " + std::to_string(f);
+            was_wrong = w;
+        }
+        std::printf("  %-11s visible %4d found %4d labelled %4d wrong %4d%s | unlabelled %d, lost%s\n", truth.names[static_cast<std::size_t>(m)].c_str(),
+                    visible, found, labelled, wrong, runs.c_str(), unlabelled_near, lost.c_str());
+    }
+}
+
 CellResult run_cell(const CellSpec& spec, const Clip& motion) {
     synth::SynthOptions options;
     options.marker_set = spec.scheme;
@@ -68,6 +106,7 @@ CellResult run_cell(const CellSpec& spec, const Clip& motion) {
     const synth::MarkerAccuracy acc = synth::compare_markers(capture.captured, plan.truth);
     const synth::VisibleCount seen = synth::count_visible(capture.captured, plan.truth, capture.seen, 0.95);
     const double step_mm = 1000 * depth_resolution(plan.rig, synth::mean_marker_depth_m(plan));
+    if (std::getenv("HUECAP_LABEL_DETAIL")) print_detail(capture.captured, plan.truth, capture.seen);
     CellResult r;
     r.labelled = acc.samples;
     r.mislabelled = acc.mislabelled;
@@ -86,12 +125,16 @@ void print_header() {
     std::printf("%-8s %-44s %4s %-8s %9s %8s %6s %7s\n", "scheme", "motion", "fps", "facing", "wrong%", "found%", "swap", "rms/dz");
 }
 
+std::string cell_name(const CellSpec& s) {
+    return s.scheme + " " + s.motion + " " + std::to_string(static_cast<int>(s.rate)) + " fps " + s.facing;
+}
+
 void judge(const CellSpec& s, const CellResult& r) {
     const double wrong = r.labelled > 0 ? 100.0 * r.mislabelled / r.labelled : 0.0;
     const double found = r.visible > 0 ? 100.0 * r.found / r.visible : 100.0;
     std::printf("%-8s %-44s %4.0f %-8s %9.2f %8.2f %6d %7.2f\n", s.scheme.c_str(), s.motion.c_str(), s.rate, s.facing, wrong,
                 found, r.longest_swap, r.rms_ratio);
-    const std::string cell = s.scheme + " " + s.motion + " " + std::to_string(static_cast<int>(s.rate)) + " fps " + s.facing;
+    const std::string cell = cell_name(s);
     EXPECT_GT(r.labelled, 0) << cell;
     EXPECT_LE(wrong, s.max_wrong_pct) << cell;
     EXPECT_LE(r.longest_swap, 3) << cell;
@@ -124,7 +167,23 @@ TEST(LabelMatrix, SmallTakes) {
     for (const CellSpec& c : cells) judge(c, run_cell(c, motion_named(c.motion, data)));
 }
 
-// Every cell, on longer takes: HUECAP_LABEL_MATRIX=full (scripts/label_matrix.sh).
+// Every cell, on longer takes: HUECAP_LABEL_MATRIX=full (scripts/label_matrix.sh). With
+// HUECAP_LABEL_CELLS set, only the cells whose name ("paper15 walk 30 fps side-on") contains
+// one of its '|'-separated parts; HUECAP_LABEL_DETAIL=1 prints each cell's markers.
+namespace {
+bool cell_selected(const std::string& name) {
+    const char* filter = std::getenv("HUECAP_LABEL_CELLS");
+    if (!filter || !*filter) return true;
+    const std::string f = filter;
+    for (std::size_t from = 0; from <= f.size();) {
+        const std::size_t to = std::min(f.find('|', from), f.size());
+        if (to > from && name.find(f.substr(from, to - from)) != std::string::npos) return true;
+        from = to + 1;
+    }
+    return false;
+}
+}  // namespace
+
 TEST(LabelMatrix, Full) {
     const char* mode = std::getenv("HUECAP_LABEL_MATRIX");
     if (!mode || std::string(mode) != "full") GTEST_SKIP() << "set HUECAP_LABEL_MATRIX=full (scripts/label_matrix.sh)";
@@ -140,7 +199,7 @@ TEST(LabelMatrix, Full) {
             for (double rate : {30.0, 10.0, 3.0})
                 for (const auto& [facing, approach] : facings) {
                     CellSpec c{scheme, motion_name, rate, rate >= 30 ? 4.0 : 8.0, approach, facing};
-                    judge(c, run_cell(c, motion));
+                    if (cell_selected(cell_name(c))) judge(c, run_cell(c, motion));
                 }
         }
 }

@@ -210,3 +210,39 @@ TEST(MarkerTracker, HipFoundAgainAfterAHandRestingByItMovesAway) {
     // 131_01 side-on, where the wrist stayed tracked, for the rest of the take.
     EXPECT_EQ(found, 47);
 }
+
+// Side-on to the cameras, the far arm and leg, the pelvis and both hips are hidden for the
+// whole take (8 of 16 markers seen, as on a rendered side-on bow): the tracker must still
+// start, mid-step, from what is seen, and keep the yellow neck off the hidden yellow pelvis.
+TEST(MarkerTracker, StartsSideOnWithHalfTheBodyHidden) {
+    const std::vector<const char*> hidden = {"pelvis", "l_shoulder", "l_elbow", "l_wrist", "l_hip", "l_knee", "l_ankle", "r_hip"};
+    unsigned seed = 40;
+    for (double rate : {30.0, 3.0})
+        for (double heading : {M_PI / 2, -M_PI / 2, 2.1}) {
+            WalkSettings s;
+            s.rate = rate;
+            s.heading_rad = heading;
+            s.start_s = 0.37;
+            const int frames = static_cast<int>(std::lround(6 * rate));
+            std::vector<std::tuple<const char*, int, int>> occlusions;
+            for (const char* name : hidden) occlusions.emplace_back(name, 0, frames);
+            const Scenario sc = make_scenario(s, frames, occlusions, ++seed);
+            TrackerOptions options;
+            options.rate = rate;
+            const MarkerSequence seq = track_take(walk_tracker_model(), sc.points, options);
+            int first = 0;
+            for (int m = 0; m < 16; ++m) first += !seq.is_missing(0, m);
+            const Score judged = score(sc, seq, false);
+            const std::string cell = std::to_string(int(rate)) + " fps, heading " + std::to_string(heading);
+            std::printf("%s: %d labelled in the first frame; %d of %d labelled wrong, %d of %d seen labelled, %d of %d "
+                        "hidden samples given a point\n",
+                        cell.c_str(), first, judged.wrong, judged.labelled, judged.labelled, judged.visible,
+                        judged.hidden_labelled, judged.hidden);
+            EXPECT_GE(first, 7) << cell;
+            EXPECT_LE(judged.wrong, 0.005 * judged.labelled) << cell;
+            EXPECT_GE(judged.labelled, 0.96 * judged.visible) << cell;
+            // The scenario's one false point a frame near the body may land in a never-seen
+            // marker's gate; a hidden marker on a seen one's point would be far more often.
+            EXPECT_LE(judged.hidden_labelled, 0.04 * judged.hidden) << cell;
+        }
+}

@@ -41,8 +41,10 @@ struct BodyCheckOptions {
     double steady_gap_cost = 6.0;
     double gap_cost = 3.0;
     double lost_gap_cost = 1.0;   // no point for a marker the tracker could not find
-    // Plus this per child marker: a gap leaves its children's bones unchecked, so without it
-    // dropping a pelvis would be a cheap way out of a swapped hip.
+    // Plus this per labelled child marker: a gap leaves its children's bones unchecked, so
+    // without it dropping a pelvis would be a cheap way out of a swapped hip. Children that are
+    // gaps themselves cost nothing: a pelvis hidden side-on with its far hip is no reason to
+    // put it on the neck's point.
     double child_gap_cost = 2.0;
     // Solves tried while settling markers of one colour that the tree alone put on one point.
     int max_conflict_solves = 64;
@@ -94,7 +96,6 @@ private:
     TrackerModel model_;
     BodyCheckOptions options_;
     std::vector<int> grandparent_;     // per marker, or -1
-    std::vector<int> child_count_;     // per marker
     std::vector<int> side_;            // per marker: +1 left, -1 right, 0 not sided
     std::vector<int> midline_anchor_;  // per sided marker: the midline marker it hangs from
     std::vector<double> rest_length_;  // per marker: rest distance to its parent (NaN without one)

@@ -60,7 +60,10 @@ struct TrackerOptions {
     double rigid_tolerance_m = 0.12;
     AlignmentOptions alignment;
     BodyCheckOptions body_check;  // body_check.enabled false: frame-to-frame labels only
-    // Start (or restart) needs this fraction of the model's markers labelled by the alignment.
+    // Start (or restart) needs the alignment to label at least min_start_markers markers and
+    // this fraction of the frame's points of the model's colours (a side-on take never shows
+    // more than half the body to both cameras).
+    int min_start_markers = 5;
     double min_start_fraction = 0.6;
 };
 
