@@ -36,6 +36,14 @@ BodyCheck::BodyCheck(TrackerModel model, BodyCheckOptions options) : model_(std:
         grandparent_[m] = parent.parent;
         rest_length_[m] = (model_.markers[m].rest_position - parent.rest_position).norm();
     }
+    // The trunk: midline markers and the markers hanging off them (shoulders, hips), where the
+    // rest pose placed on the body puts them within a few centimetres in any pose.
+    on_trunk_.assign(n, 0);
+    for (std::size_t m = 0; m < n; ++m) {
+        const int p = model_.markers[m].parent;
+        const auto midline = [&](int k) { return std::abs(model_.markers[static_cast<std::size_t>(k)].rest_position.x()) < kMidline_m; };
+        on_trunk_[m] = midline(static_cast<int>(m)) || (p >= 0 && midline(p));
+    }
     // Markers within two bones of a midline marker (shoulders, elbows, hips, knees) keep to their
     // side of it; the ends of the limbs (wrists, ankles) may cross over.
     for (std::size_t m = 0; m < n; ++m) {
@@ -70,21 +78,41 @@ double BodyCheck::bone_cost(std::size_t m, const FramePoint& a, const FramePoint
     return std::min(r * r, options_.max_bone_cost);
 }
 
+double BodyCheck::gap_parent_cost(std::size_t m, const FramePoint& a, const std::vector<Eigen::Vector3d>& placed,
+                                  double scale) const {
+    const int p = model_.markers[m].parent;
+    double c = options_.child_gap_cost;
+    if (p < 0 || !on_trunk_[static_cast<std::size_t>(p)] || static_cast<std::size_t>(p) >= placed.size() ||
+        !placed[static_cast<std::size_t>(p)].allFinite())
+        return c;
+    FramePoint parent = a;
+    parent.position = placed[static_cast<std::size_t>(p)];
+    double length = 0, tolerance = 1;
+    bone(m, a, parent, scale, length, tolerance);
+    const double r = ((a.position - parent.position).norm() - length) / (tolerance + options_.placed_tolerance_m);
+    return c + std::min(r * r, options_.max_bone_cost);
+}
+
 double BodyCheck::unary_cost(std::size_t m, int point, const std::vector<FramePoint>& points,
                              const std::vector<int>& tracker, const std::vector<int>& reference,
-                             const std::vector<char>& steady) const {
+                             const std::vector<char>& steady, const std::vector<Eigen::Vector3d>& placed) const {
     if (point < 0) {
         if (tracker[m] < 0) return options_.lost_gap_cost;
         return m < steady.size() && steady[m] ? options_.steady_gap_cost : options_.gap_cost;
     }
     double c = point == tracker[m] ? 0.0 : options_.change_cost;
-    const auto placed = [&](int k) { return k >= 0 && reference[static_cast<std::size_t>(k)] >= 0; };
+    const auto placed_at = [&](int k) { return k >= 0 && reference[static_cast<std::size_t>(k)] >= 0; };
     const Eigen::Vector3d x = at(points, point);
+    // A trunk marker moves with the body: far from where the body puts it, it is another marker.
+    if (on_trunk_[m] && m < placed.size() && placed[m].allFinite()) {
+        const double r = std::max(0.0, (x - placed[m]).norm() - options_.placed_tolerance_m) / options_.bone_tolerance_m;
+        c += std::min(r * r, options_.max_bone_cost);
+    }
     const int a = midline_anchor_[m];
-    if (side_[m] != 0 && placed(a) && side_[m] * (x - at(points, reference[static_cast<std::size_t>(a)])).dot(lateral_) < -kWrongSide_m)
+    if (side_[m] != 0 && placed_at(a) && side_[m] * (x - at(points, reference[static_cast<std::size_t>(a)])).dot(lateral_) < -kWrongSide_m)
         c += options_.side_cost;
     const int p = model_.markers[m].parent, g = grandparent_[m];
-    if (placed(p) && placed(g)) {
+    if (placed_at(p) && placed_at(g)) {
         const Eigen::Vector3d xg = at(points, reference[static_cast<std::size_t>(g)]);
         if ((xg - x).norm() < (xg - at(points, reference[static_cast<std::size_t>(p)])).norm() - options_.bone_tolerance_m)
             c += options_.order_cost;
@@ -93,15 +121,15 @@ double BodyCheck::unary_cost(std::size_t m, int point, const std::vector<FramePo
 }
 
 double BodyCheck::cost(const std::vector<FramePoint>& points, const std::vector<int>& labels,
-                       const std::vector<int>& tracker, double scale) const {
+                       const std::vector<int>& tracker, double scale, const std::vector<Eigen::Vector3d>& placed) const {
     double c = 0.0;
     for (std::size_t m = 0; m < model_.markers.size(); ++m) {
-        c += unary_cost(m, labels[m], points, tracker, labels, {});
+        c += unary_cost(m, labels[m], points, tracker, labels, {}, placed);
         const int p = model_.markers[m].parent;
         if (p >= 0 && labels[m] >= 0)
             c += labels[static_cast<std::size_t>(p)] >= 0
                      ? bone_cost(m, points[static_cast<std::size_t>(labels[m])], points[static_cast<std::size_t>(labels[static_cast<std::size_t>(p)])], scale)
-                     : options_.child_gap_cost;
+                     : gap_parent_cost(m, points[static_cast<std::size_t>(labels[m])], placed, scale);
     }
     return c;
 }
@@ -111,7 +139,8 @@ void BodyCheck::set_facing(double yaw_rad) {
 }
 
 std::vector<int> BodyCheck::check(const std::vector<FramePoint>& points, const std::vector<int>& tracker,
-                                  double scale, const std::vector<char>& steady) const {
+                                  double scale, const std::vector<char>& steady,
+                                  const std::vector<Eigen::Vector3d>& placed) const {
     const std::size_t n = model_.markers.size();
     if (tracker.size() != n)
         throw Error("body check: labels for " + std::to_string(tracker.size()) + " markers, the model has " + std::to_string(n));
@@ -145,7 +174,7 @@ std::vector<int> BodyCheck::check(const std::vector<FramePoint>& points, const s
         for (std::size_t m = 0; m < n; ++m) {
             subtree[m].resize(candidates[m].size());
             for (std::size_t k = 0; k < candidates[m].size(); ++k)
-                subtree[m][k] = forbidden[m][k] ? kInf : unary_cost(m, candidates[m][k], points, tracker, reference, steady);
+                subtree[m][k] = forbidden[m][k] ? kInf : unary_cost(m, candidates[m][k], points, tracker, reference, steady, placed);
         }
         for (int mi : order) {
             const auto m = static_cast<std::size_t>(mi);
@@ -163,7 +192,7 @@ std::vector<int> BodyCheck::check(const std::vector<FramePoint>& points, const s
                     if (a >= 0 && b >= 0)
                         c += bone_cost(m, points[static_cast<std::size_t>(a)], points[static_cast<std::size_t>(b)], scale);
                     else if (a >= 0)
-                        c += options_.child_gap_cost;  // its bone goes unchecked
+                        c += gap_parent_cost(m, points[static_cast<std::size_t>(a)], placed, scale);
                     if (c < best) {
                         best = c;
                         choice[m][kp] = static_cast<int>(k);

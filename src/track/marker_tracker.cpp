@@ -138,7 +138,23 @@ double MarkerTracker::reacquire_gate() const {
 
 void MarkerTracker::check_body(TrackedFrame& frame, const std::vector<FramePoint>& points,
                                const std::vector<char>& steady) {
-    const std::vector<int> checked = body_check_.check(points, frame.point_of_marker, scale_, steady);
+    // The trunk placed on the trunk's labels alone: swinging arms would pull a fit of the rest
+    // pose (arms down) off the shoulders.
+    const std::size_t n = model_.markers.size();
+    // The midline alone says nothing of the yaw: it needs two of the markers off it (shoulders,
+    // hips), and a fit that agrees with its labels.
+    std::vector<Eigen::Vector3d> trunk(n, Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+    int sided = 0;
+    for (std::size_t m = 0; m < n; ++m)
+        if (body_check_.on_trunk(m) && frame.point_of_marker[m] >= 0) {
+            trunk[m] = frame.positions[m].cast<double>();
+            sided += std::abs(model_.markers[m].rest_position.x()) >= 0.05;
+        }
+    const TemplateFit fit = fit_template(model_, trunk, options_.alignment);
+    std::vector<Eigen::Vector3d> placed;
+    if (fit.labelled >= 4 && sided >= 2 && fit.rms_m <= body_check_.options().placed_tolerance_m)
+        for (const TrackerMarker& m : model_.markers) placed.push_back(fit.place(m.rest_position));
+    const std::vector<int> checked = body_check_.check(points, frame.point_of_marker, scale_, steady, placed);
     for (std::size_t m = 0; m < checked.size(); ++m) {
         if (checked[m] == frame.point_of_marker[m]) continue;
         frame.repaired[m] = 1;

@@ -2,7 +2,8 @@
 // motion x facing. A few small cells run in CI; HUECAP_LABEL_MATRIX=full (scripts/label_matrix.sh)
 // runs every cell on longer takes and prints the table. Each cell is judged as the issue asks:
 // mislabelled <= 0.5% of labelled samples, no swap longer than 3 frames, >= 98% of the markers
-// both cameras see wholly found, 3-D marker RMS <= 0.25 of the eq. 11 depth step.
+// both cameras see wholly found (labelled, or left an unlabelled point; the table's labl% is
+// the labelled share alone), 3-D marker RMS <= 0.25 of the eq. 11 depth step.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -30,7 +31,9 @@ struct CellSpec {
 };
 
 struct CellResult {
-    long labelled = 0, mislabelled = 0, visible = 0, found = 0;
+    long labelled = 0, mislabelled = 0, visible = 0;
+    long found = 0;            // of the visible samples, labelled or an unlabelled point (unlabelled_here)
+    long found_labelled = 0;   // of the visible samples, labelled under their own name
     int longest_swap = 0;
     double rms_ratio = 0;
 };
@@ -56,6 +59,35 @@ int longest_wrong_run(const MarkerSequence& captured, const MarkerSequence& trut
     return longest;
 }
 
+// An unlabelled point (*N) at a truth marker: within 10 cm of it and nearer it than any other.
+bool unlabelled_here(const MarkerSequence& captured, const MarkerSequence& truth, int frame, int marker) {
+    for (int u = 0; u < captured.marker_count(); ++u) {
+        if (captured.names[static_cast<std::size_t>(u)][0] != '*' || captured.is_missing(frame, u)) continue;
+        const double e = (captured.at(frame, u) - truth.at(frame, marker)).norm();
+        bool nearest = e < 0.10;
+        for (int o = 0; o < truth.marker_count() && nearest; ++o)
+            nearest = o == marker || truth.is_missing(frame, o) || (captured.at(frame, u) - truth.at(frame, o)).norm() >= e;
+        if (nearest) return true;
+    }
+    return false;
+}
+
+// Samples both cameras saw (95% of the ball) and of those, found: labelled under their own
+// name (as synth::count_visible counts) or, as the issue's bound reads, left an unlabelled point.
+void count_found(const MarkerSequence& captured, const MarkerSequence& truth, const synth::TakeVisibility& seen,
+                 CellResult& r) {
+    for (int m = 0; m < truth.marker_count(); ++m) {
+        const int c = captured.find(truth.names[static_cast<std::size_t>(m)]);
+        for (int f = 0; f < truth.frame_count() && f < captured.frame_count() && f < seen.frame_count(); ++f) {
+            if (!seen.seen_by_both(f, m, 0.95)) continue;
+            ++r.visible;
+            const bool labelled = c >= 0 && !captured.is_missing(f, c);
+            r.found_labelled += labelled;
+            r.found += labelled || unlabelled_here(captured, truth, f, m);
+        }
+    }
+}
+
 // Per truth marker (HUECAP_LABEL_DETAIL): samples both cameras saw and of those labelled,
 // labelled samples nearer another marker (with the first frame of each wrong run), and of the
 // seen ones left unlabelled, those with an unlabelled point within 10 cm and the frames of those
@@ -72,9 +104,7 @@ void print_detail(const MarkerSequence& captured, const MarkerSequence& truth, c
             visible += seen_both;
             found += seen_both && has;
             if (seen_both && !has) {
-                int near = 0;
-                for (int u = 0; u < captured.marker_count(); ++u)
-                    if (captured.names[u][0] == '*' && !captured.is_missing(f, u) && (captured.at(f, u) - truth.at(f, m)).norm() < 0.1) near = 1;
+                const bool near = unlabelled_here(captured, truth, f, m);
                 unlabelled_near += near;
                 if (!near) lost += " " + std::to_string(f);
             }
@@ -104,14 +134,12 @@ CellResult run_cell(const CellSpec& spec, const Clip& motion) {
     const synth::SynthPlan plan = synth::plan_synth(motion, options);
     const test::SynthCapture capture = test::capture_synth_take(plan, options, find_marker_set(spec.scheme));
     const synth::MarkerAccuracy acc = synth::compare_markers(capture.captured, plan.truth);
-    const synth::VisibleCount seen = synth::count_visible(capture.captured, plan.truth, capture.seen, 0.95);
     const double step_mm = 1000 * depth_resolution(plan.rig, synth::mean_marker_depth_m(plan));
     if (std::getenv("HUECAP_LABEL_DETAIL")) print_detail(capture.captured, plan.truth, capture.seen);
     CellResult r;
     r.labelled = acc.samples;
     r.mislabelled = acc.mislabelled;
-    r.visible = seen.visible;
-    r.found = seen.found;
+    count_found(capture.captured, plan.truth, capture.seen, r);
     r.longest_swap = longest_wrong_run(capture.captured, plan.truth);
     r.rms_ratio = acc.rms_mm / step_mm;
     return r;
@@ -122,7 +150,8 @@ Clip motion_named(const std::string& name, const std::filesystem::path& data) {
 }
 
 void print_header() {
-    std::printf("%-8s %-44s %4s %-8s %9s %8s %6s %7s\n", "scheme", "motion", "fps", "facing", "wrong%", "found%", "swap", "rms/dz");
+    std::printf("%-8s %-44s %4s %-8s %9s %8s %8s %6s %7s\n", "scheme", "motion", "fps", "facing", "wrong%", "found%",
+                "labl%", "swap", "rms/dz");
 }
 
 std::string cell_name(const CellSpec& s) {
@@ -132,8 +161,9 @@ std::string cell_name(const CellSpec& s) {
 void judge(const CellSpec& s, const CellResult& r) {
     const double wrong = r.labelled > 0 ? 100.0 * r.mislabelled / r.labelled : 0.0;
     const double found = r.visible > 0 ? 100.0 * r.found / r.visible : 100.0;
-    std::printf("%-8s %-44s %4.0f %-8s %9.2f %8.2f %6d %7.2f\n", s.scheme.c_str(), s.motion.c_str(), s.rate, s.facing, wrong,
-                found, r.longest_swap, r.rms_ratio);
+    const double found_labelled = r.visible > 0 ? 100.0 * r.found_labelled / r.visible : 100.0;
+    std::printf("%-8s %-44s %4.0f %-8s %9.2f %8.2f %8.2f %6d %7.2f\n", s.scheme.c_str(), s.motion.c_str(), s.rate, s.facing,
+                wrong, found, found_labelled, r.longest_swap, r.rms_ratio);
     const std::string cell = cell_name(s);
     EXPECT_GT(r.labelled, 0) << cell;
     EXPECT_LE(wrong, s.max_wrong_pct) << cell;
@@ -144,20 +174,16 @@ void judge(const CellSpec& s, const CellResult& r) {
 
 }  // namespace
 
-// The CI cells (about 25 s on 2 busy cores): the limb-colour suit on the built-in walk at 30
+// The CI cells (about 9 s on 2 busy cores): the limb-colour suit on the built-in walk at 30
 // frames per second and on CMU 131_01's large arm movements at 3, paper15 on CMU 131_01 at 10.
-// The limb suit on CMU 131_01 falls short of the issue's bounds (3.5% mislabelled, RMS 0.42 of
-// the depth step at 3 fps): single-frame swaps along one limb (elbow and wrist, knee and ankle)
-// where the body fits both orders about equally at a frame interval of a third of a second;
-// its cell holds what it does (97.9% found since its wrist markers sit on CMU's LeftWrist, the
-// wrist, rather than lhand, the hand beyond it, which the body hides more often).
+// The limb suit on CMU 131_01 at 3 fps falls short of the issue's mislabelled bound (0.79%):
+// single-frame swaps on one arm (shoulder, elbow and wrist of one colour) where the body fits
+// two orders about equally at a frame interval of a third of a second; its cell holds 1%.
 TEST(LabelMatrix, SmallTakes) {
     HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
     const std::filesystem::path data = bvh.parent_path().parent_path();
     CellSpec limbs_cmu{"limbs16", "cmu_131_01.bvh", 3, 8};
-    limbs_cmu.max_wrong_pct = 5.0;
-    limbs_cmu.max_rms_ratio = 0.5;
-    limbs_cmu.min_found_pct = 97.5;
+    limbs_cmu.max_wrong_pct = 1.0;
     const std::vector<CellSpec> cells = {
         {"limbs16", "walk", 30, 1.0},
         limbs_cmu,

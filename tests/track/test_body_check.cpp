@@ -102,3 +102,46 @@ TEST(BodyCheck, SwitchedOffTheSwapStays) {
     EXPECT_GT(without.longest_wrong_run, 3);
     EXPECT_GT(without.wrong, 10 * std::max(1, with.wrong));
 }
+
+// Side-on, the far shoulder is hidden: an elbow and its wrist of one colour then fit their one
+// bone either way round. Where the body puts the hidden shoulder (the rest pose placed on this
+// frame's trunk) tells them apart; without that placement a swap made by the tracker stays.
+TEST(BodyCheck, AHiddenShoulderPlacedByTheBodyTellsElbowFromWrist) {
+    WalkSettings s = motions(10.0)[1].settings;  // fast arms
+    const std::vector<int> colours = limb_colours();
+    const std::vector<std::vector<Eigen::Vector3d>> truth = synthetic_walk(40, s);
+    const TrackerModel model = walk_tracker_model(colours);
+    const int shoulder = index_of("l_shoulder"), elbow = index_of("l_elbow"), wrist = index_of("l_wrist");
+    std::mt19937 rng(3);  // 1 cm noise on the points; the placement 4.7 cm off
+    std::normal_distribution<double> noise(0, 0.01);
+    int repaired = 0, repaired_without = 0, frames = 0;
+    for (std::size_t f = 0; f < truth.size(); ++f) {
+        // Frames where the wrist is clearly (20 cm) further from the shoulder than the elbow.
+        const double to_elbow = (truth[f][elbow] - truth[f][shoulder]).norm();
+        const double to_wrist = (truth[f][wrist] - truth[f][shoulder]).norm();
+        if (to_wrist - to_elbow < 0.2) continue;
+        ++frames;
+        std::vector<FramePoint> points;
+        std::vector<int> swapped(16, -1);
+        for (int m = 0; m < 16; ++m) {
+            if (m == shoulder) continue;
+            swapped[static_cast<std::size_t>(m)] = static_cast<int>(points.size());
+            points.push_back({truth[f][static_cast<std::size_t>(m)] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)),
+                              colours[static_cast<std::size_t>(m)], 0.05, 0.9});
+        }
+        std::vector<int> correct = swapped;
+        std::swap(swapped[static_cast<std::size_t>(elbow)], swapped[static_cast<std::size_t>(wrist)]);
+        std::vector<Eigen::Vector3d> placed(16, Eigen::Vector3d::Constant(std::nan("")));
+        placed[static_cast<std::size_t>(shoulder)] = truth[f][static_cast<std::size_t>(shoulder)] + Eigen::Vector3d(0.03, -0.03, 0.02);
+        const BodyCheck check(model);
+        repaired += check.check(points, swapped, 1.0, {}, placed) == correct;
+        repaired_without += check.check(points, swapped, 1.0) == correct;
+    }
+    std::printf("%d frames: the swap repaired in %d with the shoulder placed, in %d without\n", frames, repaired,
+                repaired_without);
+    ASSERT_GE(frames, 10);
+    // (26 frames: 23 with, 13 without; the misses with have the wrist 20-22 cm further out, where
+    // the placement's own tolerance still covers both orders.)
+    EXPECT_GE(repaired, 0.85 * frames);
+    EXPECT_LE(repaired_without, 0.5 * frames);
+}

@@ -46,6 +46,13 @@ struct BodyCheckOptions {
     // gaps themselves cost nothing: a pelvis hidden side-on with its far hip is no reason to
     // put it on the neck's point.
     double child_gap_cost = 2.0;
+    // Where the rest pose placed on this frame's body puts the trunk's markers (the midline and
+    // the markers hanging off it: shoulders, hips): a trunk marker further than this from its
+    // placement pays for the excess as for a bone error (in bone_tolerance_m); a child of a gap
+    // on the trunk (an elbow when its shoulder is hidden, side-on) is checked against that
+    // parent's placement, its bone's tolerance widened by this much: the one thing that tells an
+    // elbow from its wrist of one colour then.
+    double placed_tolerance_m = 0.08;
     // Solves tried while settling markers of one colour that the tree alone put on one point.
     int max_conflict_solves = 64;
 };
@@ -61,9 +68,12 @@ public:
     // A marker the tracker left a gap (lost, or a point two markers could claim) may take a
     // point that fits its bones.
     // `steady` (per marker, may be empty): the tracker followed the marker from the last frame,
-    // so taking its label away costs more.
+    // so taking its label away costs more. `placed` (per marker, may be empty, NaN for none):
+    // where the rest pose fitted to this frame's labels puts each marker; a trunk marker's
+    // placement stands in for it when it is a gap (see placed_tolerance_m).
     std::vector<int> check(const std::vector<FramePoint>& points, const std::vector<int>& point_of_marker,
-                           double scale, const std::vector<char>& steady = {}) const;
+                           double scale, const std::vector<char>& steady = {},
+                           const std::vector<Eigen::Vector3d>& placed = {}) const;
 
     // Learns bone lengths from a frame's final labels (bones within twice their tolerance) and
     // the body's facing from its trunk (the markers hanging off the midline: shoulders, hips).
@@ -74,9 +84,12 @@ public:
 
     // The cost of labels under the body model (what check minimises; for tests and reports).
     double cost(const std::vector<FramePoint>& points, const std::vector<int>& point_of_marker,
-                const std::vector<int>& tracker_labels, double scale) const;
+                const std::vector<int>& tracker_labels, double scale,
+                const std::vector<Eigen::Vector3d>& placed = {}) const;
 
     const BodyCheckOptions& options() const { return options_; }
+    // Marker m is on the trunk: on the midline or hanging off a midline marker.
+    bool on_trunk(std::size_t m) const { return on_trunk_.at(m) != 0; }
 
 private:
     struct BoneLength {
@@ -88,14 +101,21 @@ private:
     void bone(std::size_t m, const FramePoint& a, const FramePoint& b, double scale, double& length,
               double& tolerance) const;
     double bone_cost(std::size_t m, const FramePoint& a, const FramePoint& b, double scale) const;
+    // Marker m on point a while its parent is a gap: child_gap_cost, plus its bone to the
+    // parent's placement when the parent is on the trunk and placed.
+    double gap_parent_cost(std::size_t m, const FramePoint& a, const std::vector<Eigen::Vector3d>& placed,
+                           double scale) const;
     // Marker m on `point` (-1: none): agreement with the tracker, side and chain order, judged
-    // against the `reference` labels of its midline marker, parent and grandparent.
+    // against the `reference` labels of its midline marker, parent and grandparent, and a trunk
+    // marker's distance to its placement.
     double unary_cost(std::size_t m, int point, const std::vector<FramePoint>& points, const std::vector<int>& tracker,
-                      const std::vector<int>& reference, const std::vector<char>& steady) const;
+                      const std::vector<int>& reference, const std::vector<char>& steady,
+                      const std::vector<Eigen::Vector3d>& placed) const;
 
     TrackerModel model_;
     BodyCheckOptions options_;
     std::vector<int> grandparent_;     // per marker, or -1
+    std::vector<char> on_trunk_;       // per marker: on the midline or hanging off it
     std::vector<int> side_;            // per marker: +1 left, -1 right, 0 not sided
     std::vector<int> midline_anchor_;  // per sided marker: the midline marker it hangs from
     std::vector<double> rest_length_;  // per marker: rest distance to its parent (NaN without one)

@@ -110,7 +110,8 @@ private:
     double reacquire_gate() const;
     // Runs the body check on `frame`'s labels and applies what it changes (a moved label gets
     // the confidence of a re-acquired one); learns the bone lengths from the result.
-    // `steady`: per marker, labelled in stage 1 and seen in the last frame too.
+    // `steady`: per marker, labelled in stage 1 and seen in the last frame too. The trunk's
+    // placement comes from the rest pose fitted to the trunk's labels.
     void check_body(TrackedFrame& frame, const std::vector<FramePoint>& points, const std::vector<char>& steady);
     // Drops the labels of markers found again (`found_again`) that break a rigid pair's
     // distance, then learns the pair distances from the labels kept.
