@@ -183,6 +183,23 @@ TrackedFrame MarkerTracker::start(const std::vector<FramePoint>& points) {
     // sorts out the same-colour markers the alignment placed by that pose alone.
     scale_ = fit.scale;
     body_check_.set_facing(fit.yaw_rad);
+    // A point another marker of its colour, left without one, could be about as well (the one
+    // yellow point of a neck and head, the other hidden) is nobody's yet: a wrong label at the
+    // start would teach the body check the wrong bones.
+    std::vector<int> ambiguous;
+    for (std::size_t m = 0; m < n; ++m) {
+        const int p = fit.point_of_marker[m];
+        if (p < 0) continue;
+        const Eigen::Vector3d& x = points[static_cast<std::size_t>(p)].position;
+        const double d = (x - fit.place(model_.markers[m].rest_position)).norm();
+        for (std::size_t k = 0; k < n; ++k)
+            if (k != m && fit.point_of_marker[k] < 0 && model_.markers[k].colour_class == model_.markers[m].colour_class &&
+                d > options_.ambiguity_ratio * (x - fit.place(model_.markers[k].rest_position)).norm()) {
+                ambiguous.push_back(static_cast<int>(m));
+                break;
+            }
+    }
+    for (int m : ambiguous) fit.point_of_marker[static_cast<std::size_t>(m)] = -1;
     fit.point_of_marker = body_check_.check(points, fit.point_of_marker, scale_);
     for (std::size_t m = 0; m < n; ++m) {
         const int p = fit.point_of_marker[m];
