@@ -62,6 +62,10 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, con
             continue;
         }
         FramePoint p;
+        if (typical_size > 0) {
+            const double z = l.point.rig.z();
+            p.size_ratio = std::max(size_of(a, z), size_of(b, z)) / typical_size;
+        }
         p.position = l.point.world;
         p.colour_class = l.colour_class;
         p.depth_resolution_m = l.point.depth_resolution_m;

@@ -137,7 +137,7 @@ double MarkerTracker::reacquire_gate() const {
 }
 
 void MarkerTracker::check_body(TrackedFrame& frame, const std::vector<FramePoint>& points,
-                               const std::vector<char>& steady) {
+                               const std::vector<char>& steady, const std::vector<char>& merged) {
     // The trunk placed on the trunk's labels alone: swinging arms would pull a fit of the rest
     // pose (arms down) off the shoulders.
     const std::size_t n = model_.markers.size();
@@ -154,7 +154,9 @@ void MarkerTracker::check_body(TrackedFrame& frame, const std::vector<FramePoint
     std::vector<Eigen::Vector3d> placed;
     if (fit.labelled >= 4 && sided >= 2 && fit.rms_m <= body_check_.options().placed_tolerance_m)
         for (const TrackerMarker& m : model_.markers) placed.push_back(fit.place(m.rest_position));
-    const std::vector<int> checked = body_check_.check(points, frame.point_of_marker, scale_, steady, placed);
+    std::vector<int> checked = body_check_.check(points, frame.point_of_marker, scale_, steady, placed);
+    for (int& p : checked)
+        if (p >= 0 && merged[static_cast<std::size_t>(p)]) p = -1;
     for (std::size_t m = 0; m < checked.size(); ++m) {
         if (checked[m] == frame.point_of_marker[m]) continue;
         frame.repaired[m] = 1;
@@ -251,7 +253,7 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
     }
 
     TrackedFrame frame = empty_frame(n);
-    std::vector<char> point_used(points.size(), 0);
+    std::vector<char> point_used(points.size(), 0), merged(points.size(), 0);
     const double max_step = options_.max_speed_m_s / options_.rate;
 
     // Where every marker seen before is expected, for the ambiguity test: by its velocity
@@ -298,7 +300,9 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
                         continue;
                     const double gate_b = rival_gate[b] + options_.depth_sigma_px * pt.depth_resolution_m;
                     const double db = (pt.position - rival[b]).norm();
-                    ambiguous = db <= 2 * gate_b && da > options_.ambiguity_ratio * db;
+                    const bool two_in_one = pt.size_ratio > options_.merged_size_ratio;
+                    ambiguous = db <= 2 * gate_b && (two_in_one || da > options_.ambiguity_ratio * db);
+                    merged[static_cast<std::size_t>(p)] = ambiguous && two_in_one;
                 }
                 if (ambiguous) continue;
                 const double agreement = 1.0 - 0.5 * distance[a] * distance[a];
@@ -372,7 +376,7 @@ TrackedFrame MarkerTracker::track(const std::vector<FramePoint>& all_points) {
     std::vector<char> steady(n, 0);
     for (std::size_t m = 0; m < n; ++m)
         steady[m] = !found_again[m] && tracks_[m].ever_seen && tracks_[m].missing == 0;
-    check_body(frame, points, steady);
+    check_body(frame, points, steady, merged);
     for (std::size_t m = 0; m < n; ++m) found_again[m] = found_again[m] || frame.repaired[m];
     check_rigid_pairs(frame, found_again);
 

@@ -94,3 +94,82 @@ TEST(CaptureSession, DropsOptionalMarkersNeverSeen) {
     EXPECT_EQ(session.result({"l_toe"}).marker_count(), 16);
     EXPECT_EQ(session.result().marker_count(), 17);
 }
+
+// Knees passing side-on, both cyan: where their discs touch in a view the detector sees one
+// blob (here: one blob at the area-weighted centre with the union's area, as when the split is
+// off or fails). Touching, the size test refuses that blob; overlapping most of the way it is
+// only about 9% larger than one marker's and passes, and the tracker must see that two knees
+// could claim it: neither takes the merged point, each is a gap there, and both are labelled on
+// their own points again once the discs part.
+TEST(CaptureSession, AMergedBlobOfTwoKneesNeverBecomesOneKnee) {
+    StereoRig rig = StereoRig::paper();
+    rig.pose = RigPose::looking_at({0, 1.0, 0}, {0, 0.9, -6});
+    WalkSettings s;
+    s.heading_rad = M_PI / 2;
+    s.start = {-1.4, 0, -6.0};
+    const int frames = 70;
+    const auto truth = synthetic_walk(frames, s);
+    const int l_knee = 11, r_knee = 14;
+    ASSERT_EQ(walk_markers()[l_knee].colour, walk_markers()[r_knee].colour);
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> noise(-0.2, 0.2);
+    const double focal = rig.focal_px();
+    CaptureSession session(rig, walk_tracker_model(), {});
+    std::vector<char> merged(frames, 0);
+    for (int f = 0; f < frames; ++f) {
+        std::vector<Blob> views[2];
+        std::vector<StereoProjection> p(16);
+        for (std::size_t m = 0; m < 16; ++m) p[m] = project(rig, truth[static_cast<std::size_t>(f)][m]);
+        const auto blob_of = [&](std::size_t m, const Eigen::Vector2d& at) {
+            Blob b;
+            b.colour_class = walk_markers()[m].colour;
+            b.radius = focal * 0.045 / p[m].depth_m;
+            b.area = M_PI * b.radius * b.radius;
+            b.confidence = 0.9;
+            b.centre = at + Eigen::Vector2d(noise(rng), noise(rng));
+            return b;
+        };
+        for (int v = 0; v < 2; ++v) {
+            const auto at = [&](std::size_t m) { return v == 0 ? p[m].left : p[m].right; };
+            for (std::size_t m = 0; m < 16; ++m)
+                if (m != static_cast<std::size_t>(l_knee) && m != static_cast<std::size_t>(r_knee)) views[v].push_back(blob_of(m, at(m)));
+            Blob a = blob_of(l_knee, at(l_knee)), b = blob_of(r_knee, at(r_knee));
+            if ((a.centre - b.centre).norm() < a.radius + b.radius) {
+                merged[static_cast<std::size_t>(f)] = 1;
+                Blob u = a;
+                const double overlap = std::max(0.0, a.radius + b.radius - (a.centre - b.centre).norm()) / (a.radius + b.radius);
+                u.area = (a.area + b.area) * (1.0 - 0.5 * overlap);
+                u.centre = (a.area * a.centre + b.area * b.centre) / (a.area + b.area);
+                u.radius = std::sqrt(u.area / M_PI);
+                views[v].push_back(u);
+            } else {
+                views[v].push_back(a);
+                views[v].push_back(b);
+            }
+            std::shuffle(views[v].begin(), views[v].end(), rng);
+        }
+        session.add_frame(views[0], views[1]);
+    }
+    const MarkerSequence seq = session.result();
+    int merged_frames = 0, on_merged_point = 0, apart = 0, apart_labelled = 0, wrong = 0;
+    for (int f = 0; f < frames; ++f) {
+        merged_frames += merged[static_cast<std::size_t>(f)];
+        for (int m : {l_knee, r_knee}) {
+            const Eigen::Vector3d t = truth[static_cast<std::size_t>(f)][static_cast<std::size_t>(m)];
+            if (!merged[static_cast<std::size_t>(f)]) {
+                ++apart;
+                apart_labelled += !seq.is_missing(f, m);
+            }
+            if (seq.is_missing(f, m)) continue;
+            const double e = (seq.at(f, m).cast<double>() - t).norm();
+            if (merged[static_cast<std::size_t>(f)]) ++on_merged_point;
+            else if (e > 0.15) ++wrong;
+        }
+    }
+    std::printf("knees merged in %d of %d frames: %d knee samples on a merged point; apart, %d of %d labelled, %d wrong\n",
+                merged_frames, frames, on_merged_point, apart_labelled, apart, wrong);
+    ASSERT_GE(merged_frames, 5);
+    EXPECT_EQ(on_merged_point, 0);
+    EXPECT_EQ(wrong, 0);
+    EXPECT_GE(apart_labelled, 0.95 * apart);
+}

@@ -47,6 +47,10 @@ struct TrackerOptions {
     // the same colour has it within twice its gate and the matched marker's prediction is not at
     // least this much closer (distance ratio).
     double ambiguity_ratio = 0.6;
+    // A point whose blob is this much larger than a typical marker's (FramePoint::size_ratio)
+    // with an unmatched marker of its colour that near is two markers merged: nobody's, whatever
+    // the distances, and the body check may not give it out either.
+    double merged_size_ratio = 1.06;
     // Markers on one bone keep their distance. A pair whose distance has varied by less than
     // rigid_max_std_m over rigid_min_frames frames is rigid; a marker found again after a gap
     // is not taken when its point is further than max(rigid_tolerance_m, 4 standard deviations)
@@ -112,7 +116,9 @@ private:
     // the confidence of a re-acquired one); learns the bone lengths from the result.
     // `steady`: per marker, labelled in stage 1 and seen in the last frame too. The trunk's
     // placement comes from the rest pose fitted to the trunk's labels.
-    void check_body(TrackedFrame& frame, const std::vector<FramePoint>& points, const std::vector<char>& steady);
+    // `merged`: per point, refused as two merged markers (never given to one).
+    void check_body(TrackedFrame& frame, const std::vector<FramePoint>& points, const std::vector<char>& steady,
+                    const std::vector<char>& merged);
     // Drops the labels of markers found again (`found_again`) that break a rigid pair's
     // distance, then learns the pair distances from the labels kept.
     void check_rigid_pairs(TrackedFrame& frame, const std::vector<char>& found_again);

@@ -34,6 +34,9 @@ struct FramePoint {
     int colour_class = -1;
     double depth_resolution_m = 0.0;  // eq. 11 at this point (widens the gates far away)
     double confidence = 1.0;          // 0..1, from the detector
+    // The larger of its two blobs over a typical marker's blob at that depth (sqrt(area) x
+    // depth, the frame's median; 1 when unknown): well above 1, two markers merged into one blob.
+    double size_ratio = 1.0;
 };
 
 }  // namespace huecap
