@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Prints the label test matrix (scheme x motion x frame rate x facing on rendered takes) and
 # fails when a cell misses its bounds. Needs a build with tests (scripts/build.sh) and the shared
-# data (HUECAP_DATA, default ../shared/data). 72 cells, about 20 minutes on 2 shared cores.
+# data (HUECAP_DATA, default ../shared/data). 72 cells, about 10-20 minutes on 2 shared cores.
+# HUECAP_LABEL_CELLS='limbs16 walk 30 fps side-on|paper15 cmu' runs only the cells whose names
+# contain one of the parts; HUECAP_LABEL_DETAIL=1 prints each cell's markers (seen, labelled,
+# wrong and the frames they go wrong, lost before the tracker).
 set -euo pipefail
 top="$(cd "$(dirname "$0")/.." && pwd)"
 build="${HUECAP_BUILD:-$top/build}"
