@@ -222,6 +222,7 @@ void MarkerDetector::detect_components(const cv::Mat& bgr, std::vector<Blob>& bl
             const PartialDisc disc = recover_partial_disc(window, shape, options_.partial_disc_min_hidden_rays, ws);
             if (disc.ok) {
                 blob.centre = disc.centre;
+                blob.centroid_offset = shape.centre - disc.centre;
                 blob.radius = disc.radius;
                 blob.visible_fraction = disc.visible_fraction;
             }

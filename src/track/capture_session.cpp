@@ -42,9 +42,25 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, con
     }
     std::vector<FramePoint> points;
     points.reserve(links_.size());
-    for (const StereoLink& l : links_) {
+    for (StereoLink& l : links_) {
         const Blob& a = left[static_cast<std::size_t>(l.left)];
         const Blob& b = right[static_cast<std::size_t>(l.right)];
+        // The two views of one marker have about the same area; a blob merged with another
+        // or half hidden in one view does not.
+        const double area_agreement =
+            a.area > 0 && b.area > 0 ? std::min(a.area, b.area) / std::max(a.area, b.area) : 1.0;
+        // Views that see as much of the ball as each other see the same part of it (the cameras
+        // are a baseline apart, metres away): their visible centroids carry the same bias, which
+        // cancels in the disparity, where a disc recovered from a soft, blurred outline in one
+        // view only would not. Measured the same way, their radii agree, so the radius test
+        // below is for the views that do not see the same part.
+        const bool same_part = area_agreement >= options_.same_part_min_area_ratio &&
+                               (a.centroid_offset != Eigen::Vector2d::Zero() || b.centroid_offset != Eigen::Vector2d::Zero());
+        if (same_part) {
+            const StereoPoint by_centroids = triangulate(rig_, a.centre + a.centroid_offset, b.centre + b.centroid_offset);
+            if (std::abs(by_centroids.row_mismatch_px) <= options_.link.row_tolerance_px && by_centroids.rig.z() > 0)
+                l.point = by_centroids;
+        }
         if (typical_size > 0) {
             const double z = l.point.rig.z();
             const double big = std::max(size_of(a, z), size_of(b, z)) / typical_size;
@@ -56,7 +72,7 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, con
         }
         // Both views see one ball at one depth, so the same radius; a partly hidden marker whose
         // disc was recovered wrongly in one view (too little of its outline showed) does not.
-        if (options_.max_radius_mismatch > 0 && a.radius > 0 && b.radius > 0 &&
+        if (!same_part && options_.max_radius_mismatch > 0 && a.radius > 0 && b.radius > 0 &&
             std::abs(a.radius - b.radius) > options_.max_radius_mismatch * std::max(a.radius, b.radius)) {
             ++stats_.rejected_size;
             continue;
@@ -65,10 +81,6 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, con
         p.position = l.point.world;
         p.colour_class = l.colour_class;
         p.depth_resolution_m = l.point.depth_resolution_m;
-        // The two views of one marker have about the same area; a blob merged with another
-        // or half hidden in one view does not.
-        const double area_agreement =
-            a.area > 0 && b.area > 0 ? std::min(a.area, b.area) / std::max(a.area, b.area) : 1.0;
         p.confidence = std::clamp(std::min(a.confidence, b.confidence), 0.0, 1.0) * area_agreement *
                        (a.clipped || b.clipped ? 0.5 : 1.0);
         if (!(p.confidence > 0)) p.confidence = 0.01;

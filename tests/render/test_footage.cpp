@@ -139,20 +139,16 @@ void judge(const TakeSpec& spec) {
 // Each committed take (tests/data/footage/README.md says how it was made). Where a take falls
 // short of the issue's bounds, its spec holds what the capture does today, with a little room,
 // and says why, so a regression still fails and the table shows any gain:
-// - every take: depth RMS about 0.3 of the eq. 11 step on the samples labelled right (42-45 mm
-//   at 5.4-6.9 m) is mostly the video's: 12 frames of the walk rendered with 0.7 px optical blur
-//   give a depth RMS of 28 mm read as PNG, 37 mm as H.264 4:2:0 at CRF 10, 54 mm at CRF 20;
-// - walk_paper15: 3 of 524 wrong (r_hip and r_ankle, both green, swapped for a frame); 95% found:
-//   the capture session's radius test (the two views' disc radii within 7%) drops 1.3 balls a
-//   frame that both cameras see whole (off, 99.7% are found but 9 of 560 are wrong);
-// - cmu131_limbs16_10fps: elbow/wrist and knee/ankle of one colour swap for several frames
-//   (8.4% wrong), 90% found;
-// - cmu131_paper15_side: side-on, the first 9 frames label few markers and 2.2 points a frame
-//   stay unlabelled (68% found), 4.7% wrong (hip and neck points taken by other markers).
+// - walk_paper15: within the issue's bounds (0 of 550 wrong, 99.7% found, RMS 0.20 of the step);
+// - cmu131_limbs16_10fps: elbow/wrist and knee/ankle of one colour swap for several frames at
+//   10 fps (3.4% wrong, the tracker's), 94.5% found, RMS 0.31 of the step, most of it from the
+//   swapped samples;
+// - cmu131_paper15_side: side-on, the first 9 frames label few markers and points stay
+//   unlabelled (76% found), 0.6% wrong, RMS 0.35 of the step.
 TEST(FootageTakes, CapturedWithinTheIssuesBounds) {
     print_header();
-    for (const TakeSpec& spec : {TakeSpec{"walk_paper15", 1.0, 93.0, 0.40}, TakeSpec{"cmu131_limbs16_10fps", 10.0, 87.0, 0.65},
-                                 TakeSpec{"cmu131_paper15_side", 6.0, 63.0, 0.90}})
+    for (const TakeSpec& spec : {TakeSpec{"walk_paper15"}, TakeSpec{"cmu131_limbs16_10fps", 5.0, 92.0, 0.40},
+                                 TakeSpec{"cmu131_paper15_side", 1.5, 73.0, 0.45}})
         judge(spec);
 }
 

@@ -13,6 +13,10 @@ struct Blob {
     // the marker is hidden and its centre and radius come from the visible outline.
     double radius = 0.0;
     double visible_fraction = 1.0;
+    // The coverage-weighted centroid of the visible part minus `centre`: zero unless the centre
+    // came from the partial-disc fit. Two views that see the same part of a ball give centroids
+    // with the same bias, which cancels in the disparity (see CaptureSession).
+    Eigen::Vector2d centroid_offset = Eigen::Vector2d::Zero();
     double confidence = 0.0; // 0..1
     // sqrt(minor / major) of the blob's second moments: 1 for a disc.
     double roundness = 0.0;

@@ -25,7 +25,13 @@ struct CaptureOptions {
     double min_size_ratio = 0.7;
     // A link is dropped when its blobs' radii (of the whole disc, see Blob) differ by more than
     // this fraction of the larger: one view's partial disc was recovered wrongly. 0 turns it off.
+    // Links whose views see about as much of the ball as each other's are not radius-tested.
     double max_radius_mismatch = 0.07;
+    // A link whose blobs' visible areas agree within this ratio (smaller over larger) is taken
+    // as both views seeing the same part of the ball: it is triangulated from the two visible
+    // centroids (Blob::centroid_offset), not from a disc one view recovered alone. Above 1 turns
+    // it off.
+    double same_part_min_area_ratio = 0.9;
 };
 
 struct CaptureStats {
