@@ -177,9 +177,17 @@ MergedSplit split_merged_outline(const std::vector<OutlinePoint>& outline, const
         // One disc with one stretch of its outline hidden (a limb in front) explains it as well
         // or better: a partly hidden marker. The circle round two merged discs is hidden at both
         // waists, two stretches, or follows the outline less closely than the two discs do.
+        // A limb across a marker hides two stretches too, but there the union, with three more
+        // parameters, still follows the outline clearly less closely than the one disc (on
+        // `huecap demo`'s walk 1.2-2.6 times the disc's RMS; two merged markers: at most 1.09).
         const DiscFitOptions disc_options;
         const DiscFit disc = fit_visible_disc(outline, disc_options);
-        if (disc.ok && disc.rms_px <= split.rms_px && hidden_runs(outline, disc, disc_options) == 1) split.ok = false;
+        if (disc.ok) {
+            const int runs = hidden_runs(outline, disc, disc_options);
+            if ((disc.rms_px <= split.rms_px && runs == 1) ||
+                (runs <= 2 && split.rms_px > options.max_rms_of_single_disc * disc.rms_px))
+                split.ok = false;
+        }
     }
     return split;
 }

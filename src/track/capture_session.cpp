@@ -2,8 +2,91 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace huecap {
+
+namespace {
+
+double size_of(const Blob& b, double z) { return std::sqrt(std::max(b.area, 0.0)) * z; }
+
+// Every marker has the same physical size, so sqrt(area) * depth is about the same for all of
+// them: the median over the links (0 with fewer than 5).
+double typical_marker_size(const std::vector<Blob>& left, const std::vector<Blob>& right, const std::vector<StereoLink>& links) {
+    if (links.size() < 5) return 0.0;
+    std::vector<double> sizes;
+    for (const StereoLink& l : links) {
+        const double z = l.point.rig.z();
+        sizes.push_back(0.5 * (size_of(left[static_cast<std::size_t>(l.left)], z) + size_of(right[static_cast<std::size_t>(l.right)], z)));
+    }
+    std::nth_element(sizes.begin(), sizes.begin() + static_cast<std::ptrdiff_t>(sizes.size() / 2), sizes.end());
+    return sizes[sizes.size() / 2];
+}
+
+// Puts back together the two halves of a blob the detector split (merged_blob_split.hpp) when
+// together they cover no more than `max_area_ratio` times one marker's area at their depth: a
+// ball smeared by motion blur is a stadium, which two discs fit as well as two merged markers,
+// but blur does not change how much of the image a marker covers. `depth` holds each blob's
+// linked depth (NaN when unlinked). Returns how many blobs were put back together.
+int rejoin_single_marker_splits(std::vector<Blob>& blobs, const std::vector<double>& depth, double typical_size,
+                                double max_area_ratio) {
+    const std::size_t n = blobs.size();
+    std::vector<char> gone(n, 0);
+    int rejoined = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!blobs[i].split || gone[i]) continue;
+        // Its other half: the nearest split blob of its colour that overlaps it.
+        std::size_t other = n;
+        double nearest = 0.0;
+        for (std::size_t j = 0; j < n; ++j) {
+            if (j == i || gone[j] || !blobs[j].split || blobs[j].colour_class != blobs[i].colour_class) continue;
+            const double d = (blobs[j].centre - blobs[i].centre).norm();
+            if (d < blobs[i].radius + blobs[j].radius && (other == n || d < nearest)) {
+                other = j;
+                nearest = d;
+            }
+        }
+        if (other == n) continue;
+        const double z = std::isnan(depth[i]) ? depth[other]
+                         : std::isnan(depth[other]) ? depth[i]
+                                                    : 0.5 * (depth[i] + depth[other]);
+        if (!(z > 0)) continue;
+        const double area = blobs[i].area + blobs[other].area;
+        const double ratio = std::pow(std::sqrt(area) * z / typical_size, 2);
+        if (ratio > max_area_ratio) continue;
+        Blob& one = blobs[i];
+        const Blob& half = blobs[other];
+        one.centre = (one.area * one.centre + half.area * half.centre) / area;
+        one.centroid_offset = Eigen::Vector2d::Zero();
+        one.area = area;
+        one.radius = std::sqrt(area / 3.14159265358979323846);
+        one.visible_fraction = 1.0;
+        one.confidence = std::min(one.confidence, half.confidence);
+        one.split = false;
+        gone[other] = 1;
+        ++rejoined;
+    }
+    if (rejoined > 0) {
+        std::size_t kept = 0;
+        for (std::size_t i = 0; i < n; ++i)
+            if (!gone[i]) blobs[kept++] = blobs[i];
+        blobs.resize(kept);
+    }
+    return rejoined;
+}
+
+// Each blob's linked depth (NaN when unlinked), for one side.
+std::vector<double> linked_depths(std::size_t blobs, const std::vector<StereoLink>& links, bool left_side) {
+    std::vector<double> depth(blobs, std::numeric_limits<double>::quiet_NaN());
+    for (const StereoLink& l : links) depth[static_cast<std::size_t>(left_side ? l.left : l.right)] = l.point.rig.z();
+    return depth;
+}
+
+bool any_split(const std::vector<Blob>& blobs) {
+    return std::any_of(blobs.begin(), blobs.end(), [](const Blob& b) { return b.split; });
+}
+
+}  // namespace
 
 CaptureSession::CaptureSession(StereoRig rig, TrackerModel model, CaptureOptions options)
     : rig_(std::move(rig)), options_(options), tracker_(std::move(model), options.tracker) {
@@ -21,25 +104,31 @@ CaptureSession::CaptureSession(StereoRig rig, TrackerModel model, CaptureOptions
     missing_run_.assign(m.markers.size(), 0);
 }
 
-const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, const std::vector<Blob>& right) {
-    links_ = link_blobs(rig_, left, right, options_.link);
-    // Every marker has the same physical size, so sqrt(area) * depth is about the same for
-    // all of them. A blob much larger than that is two markers merged (or a marker and a
+const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blobs, const std::vector<Blob>& right_blobs) {
+    links_ = link_blobs(rig_, left_blobs, right_blobs, options_.link);
+    // A blob much larger than the typical marker size is two markers merged (or a marker and a
     // patch of its colour), one much smaller is mostly hidden: either way its centre is off,
     // and at the paper's 0.14 m per pixel of disparity that is a large depth error.
-    std::vector<double> sizes;
-    auto size_of = [](const Blob& b, double z) { return std::sqrt(std::max(b.area, 0.0)) * z; };
-    for (const StereoLink& l : links_) {
-        const double z = l.point.rig.z();
-        sizes.push_back(0.5 * (size_of(left[static_cast<std::size_t>(l.left)], z) +
-                               size_of(right[static_cast<std::size_t>(l.right)], z)));
+    double typical_size = typical_marker_size(left_blobs, right_blobs, links_);
+    // Split blobs that were one marker are put back together, then the frame is linked again.
+    const bool rejoin = options_.max_rejoined_area_ratio > 0 && typical_size > 0 && (any_split(left_blobs) || any_split(right_blobs));
+    std::vector<Blob> left_rejoined, right_rejoined;
+    if (rejoin) {
+        left_rejoined = left_blobs;
+        right_rejoined = right_blobs;
+        const int rejoined =
+            rejoin_single_marker_splits(left_rejoined, linked_depths(left_blobs.size(), links_, true), typical_size,
+                                        options_.max_rejoined_area_ratio) +
+            rejoin_single_marker_splits(right_rejoined, linked_depths(right_blobs.size(), links_, false), typical_size,
+                                        options_.max_rejoined_area_ratio);
+        stats_.rejoined += rejoined;
+        if (rejoined > 0) {
+            links_ = link_blobs(rig_, left_rejoined, right_rejoined, options_.link);
+            typical_size = typical_marker_size(left_rejoined, right_rejoined, links_);
+        }
     }
-    double typical_size = 0.0;
-    if (sizes.size() >= 5) {
-        std::vector<double> sorted = sizes;
-        std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-        typical_size = sorted[sorted.size() / 2];
-    }
+    const std::vector<Blob>& left = rejoin ? left_rejoined : left_blobs;
+    const std::vector<Blob>& right = rejoin ? right_rejoined : right_blobs;
     std::vector<FramePoint> points;
     points.reserve(links_.size());
     for (StereoLink& l : links_) {

@@ -180,3 +180,54 @@ TEST(MergedBlobSplit, DetectorSplitsTwoOverlappingMarkersOfOneColour) {
     EXPECT_LT(worst, 0.8);
     EXPECT_EQ(merged_as_one, 0);  // a merged blob never stands for one marker
 }
+
+// Through the detector: a marker with a bite out of it where a nearer marker of another colour
+// hides it (pelvis in front of a hip on `huecap demo`'s walk, which the split used to cut into
+// two discs 0.4 radii apart), bites of 5% to 45% of its radius, 4 to 9 px, noise 0 to 4 levels:
+// it stays one blob, near its true centre.
+TEST(MergedBlobSplit, DetectorLeavesAMarkerPartlyHiddenByAnotherWhole) {
+    DetectorOptions options;
+    options.merged_split_max_roundness = 0.95;
+    MarkerDetector detector(test::shared_lut(), options);
+    const int classes = static_cast<int>(test::shipped_colours().classes.size());
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::vector<Blob> blobs;
+    int markers = 0, split = 0, found = 0;
+    for (const double noise : {0.0, 2.0, 4.0})
+        for (int image = 0; image < 4; ++image) {
+            SyntheticImageSpec spec;
+            spec.noise_sigma = noise;
+            spec.seed = static_cast<std::uint32_t>(7 + 100 * noise + image);
+            std::vector<std::pair<Eigen::Vector2d, int>> hidden;  // centre and class of each bitten marker
+            for (int k = 0; k < 12; ++k) {
+                const double r = 4.0 + 5.0 * unit(rng);
+                const double bite = 0.05 + 0.4 * unit(rng);  // of r: how deep the nearer marker cuts
+                const double angle = 2 * kPi * unit(rng);
+                const Eigen::Vector2d u(std::cos(angle), std::sin(angle));
+                const Eigen::Vector2d at(60 + 100 * (k % 6) + 10 * unit(rng), 110 + 230 * (k / 6) + 10 * unit(rng));
+                const int cls = k % classes, front_cls = (k + 1 + k / 6) % classes;
+                const double depth = 5000 + 400 * unit(rng);
+                spec.spheres.push_back(sphere_at(spec, at, r, depth, cls));
+                spec.spheres.push_back(sphere_at(spec, at + (2.0 - bite) * r * u, r, depth - 80, front_cls));
+                hidden.emplace_back(at, cls);
+            }
+            const cv::Mat picture = render_synthetic_markers(spec);
+            detector.detect(picture, blobs);
+            for (const auto& [at, cls] : hidden) {
+                ++markers;
+                int near = 0;
+                bool any_split = false;
+                for (const Blob& blob : blobs)
+                    if (blob.colour_class == cls && (blob.centre - at).norm() < 6.0) {
+                        ++near;
+                        any_split = any_split || blob.split;
+                    }
+                split += any_split;
+                found += near == 1;
+            }
+        }
+    std::printf("  markers bitten by a nearer one: %d of %d split, %d found as one blob\n", split, markers, found);
+    EXPECT_EQ(split, 0);
+    EXPECT_GE(found, markers * 95 / 100);
+}

@@ -123,3 +123,87 @@ TEST(CaptureSessionPairing, ViewsSeeingDifferentPartsStillFaceTheRadiusTest) {
         EXPECT_EQ(f.kept, 0) << "seed " << seed;
     }
 }
+
+namespace {
+
+struct SplitFigures {
+    long rejoined = 0;
+    long points_near = 0;       // triangulated points within 60 mm of the split marker's truth
+    double worst_depth_m = 0.0; // of those, along the rig's axis
+};
+
+// The walk as blobs, every view's blob of the r_knee marker handed over as the two halves the
+// detector's merged split would give (Blob::split): `offset_px` either side of the true centre
+// along x in both views, each covering `area_share` of one marker's area. About 0.5 each is one
+// ball smeared by motion blur; 0.7 each is two markers merged.
+SplitFigures run_split(double offset_px, double area_share, unsigned seed) {
+    StereoRig rig = StereoRig::paper();
+    rig.pose = RigPose::looking_at({0, 1.0, 0}, {0, 0.9, -6});
+    WalkSettings s;
+    s.start = {-0.3, 0, -6.5};
+    const int frames = 12, r_knee = 14;
+    const auto truth = synthetic_walk(frames, s);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> noise(-0.1, 0.1);
+    CaptureSession session(rig, walk_tracker_model(), {});
+    SplitFigures out;
+    for (int f = 0; f < frames; ++f) {
+        std::vector<Blob> left, right;
+        for (std::size_t m = 0; m < 16; ++m) {
+            const StereoProjection p = project(rig, truth[static_cast<std::size_t>(f)][m]);
+            if (!p.visible()) continue;
+            Blob b;
+            b.colour_class = walk_markers()[m].colour;
+            b.radius = rig.focal_px() * 0.0225 / p.depth_m;  // a 45 mm ball
+            b.area = 3.14159 * b.radius * b.radius;
+            b.confidence = 0.9;
+            b.roundness = 1.0;
+            for (int side = 0; side < 2; ++side) {
+                const Eigen::Vector2d at = (side == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng));
+                std::vector<Blob>& view = side == 0 ? left : right;
+                if (static_cast<int>(m) != r_knee) {
+                    b.centre = at;
+                    view.push_back(b);
+                    continue;
+                }
+                for (const double sign : {-1.0, 1.0}) {
+                    Blob half = b;
+                    half.split = true;
+                    half.centre = at + Eigen::Vector2d(sign * offset_px, 0.0);
+                    half.area = area_share * b.area;
+                    half.radius = std::sqrt(half.area / 3.14159) * 1.2;
+                    view.push_back(half);
+                }
+            }
+        }
+        session.add_frame(left, right);
+        const Eigen::Vector3d t = rig.world_to_rig(truth[static_cast<std::size_t>(f)][static_cast<std::size_t>(r_knee)]);
+        for (const StereoLink& l : session.last_links()) {
+            if ((l.point.rig - t).norm() > 0.06) continue;
+            ++out.points_near;
+            out.worst_depth_m = std::max(out.worst_depth_m, std::abs((l.point.rig - t).z()));
+        }
+    }
+    out.rejoined = session.stats().rejoined;
+    return out;
+}
+
+}  // namespace
+
+TEST(CaptureSessionPairing, SplitHalvesOfOneMarkerArePutBackTogether) {
+    const double step = depth_resolution(StereoRig::paper(), 6.5);
+    for (unsigned seed : {1u, 2u})
+        for (const double offset : {1.0, 1.5, 2.5}) {
+            // One blurred ball: halves of half its area each, in both views.
+            const SplitFigures one = run_split(offset, 0.5, seed);
+            std::printf("one marker split %.1f px either side: %ld rejoined, %ld points near it, worst depth %.0f mm\n", offset,
+                        one.rejoined, one.points_near, 1000 * one.worst_depth_m);
+            EXPECT_EQ(one.rejoined, 24) << "12 frames, both views";
+            EXPECT_EQ(one.points_near, 12) << "one point a frame";
+            EXPECT_LT(one.worst_depth_m, 0.2 * step);
+            // Two merged markers: halves of 0.7 of a marker each stay two blobs, two points a frame.
+            const SplitFigures two = run_split(offset, 0.7, seed);
+            EXPECT_EQ(two.rejoined, 0);
+            EXPECT_EQ(two.points_near, 24) << "offset " << offset;
+        }
+}

@@ -51,10 +51,8 @@ struct DetectorOptions {
     double partial_disc_max_roundness = 0.97;
     // A blob less round than this (not at the border) is tried as two merged markers of its
     // colour, split by shape into two discs when the union of two fits (merged_blob_split.hpp);
-    // 0 turns splitting off. Off by default for now: on `huecap demo`'s walk it moved the marker
-    // RMS from 17.2 to 17.7 mm and found 1387 instead of 1390 samples (blobs it split there
-    // are still to be looked at); 0.95 turns it on.
-    double merged_split_max_roundness = 0.0;
+    // 0 turns splitting off.
+    double merged_split_max_roundness = 0.95;
     MergedSplitOptions merged_split;
     // The paper's method.
     int paper_window = 3;                       // n of the n x n neighbourhood (odd)

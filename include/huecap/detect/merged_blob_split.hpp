@@ -30,7 +30,14 @@ struct MergedSplitOptions {
     // Smaller discs are not resolved by their outline: a sliver of a mostly hidden marker two or
     // three pixels wide fits two tiny discs as well as anything.
     double min_radius_px = 2.5;
-    double min_separation_of_radius = 0.35;  // centres closer than this (in radii) look like one disc
+    // Centres closer than this (in radii of the larger disc) look like one disc: on `huecap demo`'s
+    // walk, single markers with a shallow bite out of them (a ball in front) fitted two discs
+    // 0.36-0.43 radii apart. Two balls of one size that close in the image sit one behind the
+    // other, the far one mostly hidden.
+    double min_separation_of_radius = 0.44;
+    // A partly hidden single disc (fit_visible_disc, at most two hidden stretches) whose RMS
+    // times this is below the union's explains the outline: no split.
+    double max_rms_of_single_disc = 1.12;
     double max_area_error = 0.2;      // the union's area against the blob's coverage weight
     // Each disc shows at least this arc of its circle outside the other (at least 150 degrees
     // for two markers of one size); an occluder's straight edge fitted by a second disc does not.

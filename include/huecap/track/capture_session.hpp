@@ -32,6 +32,11 @@ struct CaptureOptions {
     // centroids (Blob::centroid_offset), not from a disc one view recovered alone. Above 1 turns
     // it off.
     double same_part_min_area_ratio = 0.9;
+    // The two halves of a blob the detector split (Blob::split) are put back into one blob when
+    // together they cover at most this times one marker's area (the frame's typical size) at
+    // their depth: one marker smeared by motion blur, not two merged (whose union covers 1.28
+    // or more at the separations the split accepts). 0 turns it off.
+    double max_rejoined_area_ratio = 1.2;
 };
 
 struct CaptureStats {
@@ -39,6 +44,7 @@ struct CaptureStats {
     long left_blobs = 0, right_blobs = 0;  // summed over frames
     long points = 0;                       // triangulated links, summed
     long rejected_size = 0;                // links dropped by the size or radius test, summed
+    long rejoined = 0;                     // split blobs put back together (one marker), summed
     long labelled = 0;                     // labelled marker samples, summed
     double abs_row_mismatch_px = 0.0;      // summed over links
     double depth_resolution_m = 0.0;       // eq. 11, summed over links
