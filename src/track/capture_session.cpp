@@ -23,6 +23,63 @@ double typical_marker_size(const std::vector<Blob>& left, const std::vector<Blob
     return sizes[sizes.size() / 2];
 }
 
+// The other half of split blob i: the nearest split blob of its colour that overlaps it, not
+// `gone`; blobs.size() when there is none.
+std::size_t other_half(const std::vector<Blob>& blobs, std::size_t i, const std::vector<char>& gone) {
+    std::size_t other = blobs.size();
+    double nearest = 0.0;
+    for (std::size_t j = 0; j < blobs.size(); ++j) {
+        if (j == i || gone[j] || !blobs[j].split || blobs[j].colour_class != blobs[i].colour_class) continue;
+        const double d = (blobs[j].centre - blobs[i].centre).norm();
+        if (d < blobs[i].radius + blobs[j].radius && (other == blobs.size() || d < nearest)) {
+            other = j;
+            nearest = d;
+        }
+    }
+    return other;
+}
+
+// Two merged markers that one view split and the other did not (its blob was too round, or its
+// outline too soft, for the split): a half linked to the other view's unsplit blob while its
+// partner stays unlinked, and that blob covering about as much as both halves. The two views see
+// the pair from nearly the same place, so the blob is cut as the split view was: two halves at
+// its centre plus each half's offset from the split pair's centroid. `links` index `split_view`
+// on side `split_side`. Returns how many blobs of `whole_view` were cut.
+int split_like_other_view(std::vector<Blob>& whole_view, const std::vector<Blob>& split_view, const std::vector<StereoLink>& links,
+                          bool split_is_left, double min_area_share) {
+    std::vector<char> linked(split_view.size(), 0), none(split_view.size(), 0), cut(whole_view.size(), 0);
+    for (const StereoLink& l : links) linked[static_cast<std::size_t>(split_is_left ? l.left : l.right)] = 1;
+    std::vector<Blob> added;
+    for (const StereoLink& l : links) {
+        const std::size_t i = static_cast<std::size_t>(split_is_left ? l.left : l.right);
+        const std::size_t w = static_cast<std::size_t>(split_is_left ? l.right : l.left);
+        const Blob& half = split_view[i];
+        if (!half.split || whole_view[w].split || cut[w]) continue;
+        const std::size_t k = other_half(split_view, i, none);
+        if (k == split_view.size() || linked[k]) continue;
+        const Blob& partner = split_view[k];
+        const double pair_area = half.area + partner.area;
+        Blob& whole = whole_view[w];
+        if (whole.area < min_area_share * pair_area) continue;  // it sees one of the two
+        const Eigen::Vector2d pair_centre = (half.area * half.centre + partner.area * partner.centre) / pair_area;
+        const Eigen::Vector2d centre = whole.centre + whole.centroid_offset;
+        const double scale = whole.area / pair_area;
+        Blob second = whole;
+        for (auto [piece, from] : {std::pair<Blob*, const Blob*>{&whole, &half}, std::pair<Blob*, const Blob*>{&second, &partner}}) {
+            piece->centre = centre + (from->centre - pair_centre);
+            piece->centroid_offset = Eigen::Vector2d::Zero();
+            piece->area = from->area * scale;
+            piece->radius = from->radius;
+            piece->visible_fraction = from->visible_fraction;
+            piece->split = true;
+        }
+        cut[w] = 1;
+        added.push_back(second);
+    }
+    whole_view.insert(whole_view.end(), added.begin(), added.end());
+    return static_cast<int>(added.size());
+}
+
 // Puts back together the two halves of a blob the detector split (merged_blob_split.hpp) when
 // together they cover no more than `max_area_ratio` times one marker's area at their depth: a
 // ball smeared by motion blur is a stadium, which two discs fit as well as two merged markers,
@@ -35,17 +92,7 @@ int rejoin_single_marker_splits(std::vector<Blob>& blobs, const std::vector<doub
     int rejoined = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (!blobs[i].split || gone[i]) continue;
-        // Its other half: the nearest split blob of its colour that overlaps it.
-        std::size_t other = n;
-        double nearest = 0.0;
-        for (std::size_t j = 0; j < n; ++j) {
-            if (j == i || gone[j] || !blobs[j].split || blobs[j].colour_class != blobs[i].colour_class) continue;
-            const double d = (blobs[j].centre - blobs[i].centre).norm();
-            if (d < blobs[i].radius + blobs[j].radius && (other == n || d < nearest)) {
-                other = j;
-                nearest = d;
-            }
-        }
+        const std::size_t other = other_half(blobs, i, gone);
         if (other == n) continue;
         const double z = std::isnan(depth[i]) ? depth[other]
                          : std::isnan(depth[other]) ? depth[i]
@@ -110,25 +157,35 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
     // patch of its colour), one much smaller is mostly hidden: either way its centre is off,
     // and at the paper's 0.14 m per pixel of disparity that is a large depth error.
     double typical_size = typical_marker_size(left_blobs, right_blobs, links_);
-    // Split blobs that were one marker are put back together, then the frame is linked again.
-    const bool rejoin = options_.max_rejoined_area_ratio > 0 && typical_size > 0 && (any_split(left_blobs) || any_split(right_blobs));
-    std::vector<Blob> left_rejoined, right_rejoined;
-    if (rejoin) {
-        left_rejoined = left_blobs;
-        right_rejoined = right_blobs;
+    // Split blobs that were one marker are put back together, a merged pair that only one view
+    // split is cut in the other view too; after either the frame is linked again.
+    const bool fix_splits = options_.max_rejoined_area_ratio > 0 && typical_size > 0 && (any_split(left_blobs) || any_split(right_blobs));
+    std::vector<Blob> left_fixed, right_fixed;
+    if (fix_splits) {
+        left_fixed = left_blobs;
+        right_fixed = right_blobs;
         const int rejoined =
-            rejoin_single_marker_splits(left_rejoined, linked_depths(left_blobs.size(), links_, true), typical_size,
+            rejoin_single_marker_splits(left_fixed, linked_depths(left_blobs.size(), links_, true), typical_size,
                                         options_.max_rejoined_area_ratio) +
-            rejoin_single_marker_splits(right_rejoined, linked_depths(right_blobs.size(), links_, false), typical_size,
+            rejoin_single_marker_splits(right_fixed, linked_depths(right_blobs.size(), links_, false), typical_size,
                                         options_.max_rejoined_area_ratio);
         stats_.rejoined += rejoined;
         if (rejoined > 0) {
-            links_ = link_blobs(rig_, left_rejoined, right_rejoined, options_.link);
-            typical_size = typical_marker_size(left_rejoined, right_rejoined, links_);
+            links_ = link_blobs(rig_, left_fixed, right_fixed, options_.link);
+            typical_size = typical_marker_size(left_fixed, right_fixed, links_);
         }
     }
-    const std::vector<Blob>& left = rejoin ? left_rejoined : left_blobs;
-    const std::vector<Blob>& right = rejoin ? right_rejoined : right_blobs;
+    if (fix_splits && options_.min_other_view_area_share > 0) {
+        const int cut = split_like_other_view(right_fixed, left_fixed, links_, true, options_.min_other_view_area_share) +
+                        split_like_other_view(left_fixed, right_fixed, links_, false, options_.min_other_view_area_share);
+        stats_.split_from_other_view += cut;
+        if (cut > 0) {
+            links_ = link_blobs(rig_, left_fixed, right_fixed, options_.link);
+            typical_size = typical_marker_size(left_fixed, right_fixed, links_);
+        }
+    }
+    const std::vector<Blob>& left = fix_splits ? left_fixed : left_blobs;
+    const std::vector<Blob>& right = fix_splits ? right_fixed : right_blobs;
     std::vector<FramePoint> points;
     points.reserve(links_.size());
     for (StereoLink& l : links_) {

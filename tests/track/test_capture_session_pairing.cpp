@@ -127,7 +127,7 @@ TEST(CaptureSessionPairing, ViewsSeeingDifferentPartsStillFaceTheRadiusTest) {
 namespace {
 
 struct SplitFigures {
-    long rejoined = 0;
+    long rejoined = 0, split_from_other_view = 0;
     long points_near = 0;       // triangulated points within 60 mm of the split marker's truth
     double worst_depth_m = 0.0; // of those, along the rig's axis
 };
@@ -135,8 +135,10 @@ struct SplitFigures {
 // The walk as blobs, every view's blob of the r_knee marker handed over as the two halves the
 // detector's merged split would give (Blob::split): `offset_px` either side of the true centre
 // along x in both views, each covering `area_share` of one marker's area. About 0.5 each is one
-// ball smeared by motion blur; 0.7 each is two markers merged.
-SplitFigures run_split(double offset_px, double area_share, unsigned seed) {
+// ball smeared by motion blur; 0.7 each is two markers merged. Unless `right_split`, the right
+// view keeps one blob covering `right_area_share` of one marker at the truth.
+SplitFigures run_split(double offset_px, double area_share, unsigned seed, bool right_split = true,
+                       double right_area_share = 1.4) {
     StereoRig rig = StereoRig::paper();
     rig.pose = RigPose::looking_at({0, 1.0, 0}, {0, 0.9, -6});
     WalkSettings s;
@@ -161,7 +163,8 @@ SplitFigures run_split(double offset_px, double area_share, unsigned seed) {
             for (int side = 0; side < 2; ++side) {
                 const Eigen::Vector2d at = (side == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng));
                 std::vector<Blob>& view = side == 0 ? left : right;
-                if (static_cast<int>(m) != r_knee) {
+                if (static_cast<int>(m) != r_knee || (side == 1 && !right_split)) {
+                    if (static_cast<int>(m) == r_knee) b.area = right_area_share * 3.14159 * b.radius * b.radius;
                     b.centre = at;
                     view.push_back(b);
                     continue;
@@ -185,6 +188,7 @@ SplitFigures run_split(double offset_px, double area_share, unsigned seed) {
         }
     }
     out.rejoined = session.stats().rejoined;
+    out.split_from_other_view = session.stats().split_from_other_view;
     return out;
 }
 
@@ -205,5 +209,23 @@ TEST(CaptureSessionPairing, SplitHalvesOfOneMarkerArePutBackTogether) {
             const SplitFigures two = run_split(offset, 0.7, seed);
             EXPECT_EQ(two.rejoined, 0);
             EXPECT_EQ(two.points_near, 24) << "offset " << offset;
+        }
+}
+
+TEST(CaptureSessionPairing, MergedPairSplitInOneViewIsCutInTheOther) {
+    const double step = depth_resolution(StereoRig::paper(), 6.5);
+    for (unsigned seed : {1u, 2u})
+        for (const double offset : {1.0, 1.5, 2.5}) {  // 0.55-1.35 radii apart
+            // Left: two halves of 0.7 of a marker each; right: one blob covering both.
+            const SplitFigures f = run_split(offset, 0.7, seed, false, 1.4);
+            std::printf("merged pair split %.1f px either side in the left view only: %ld cut in the right, %ld points near, "
+                        "worst depth %.0f mm\n",
+                        offset, f.split_from_other_view, f.points_near, 1000 * f.worst_depth_m);
+            EXPECT_EQ(f.split_from_other_view, 12);
+            EXPECT_EQ(f.points_near, 24) << "two points a frame";
+            EXPECT_LT(f.worst_depth_m, 0.2 * step);
+            // The right view sees only one of the two (the other hidden there): not cut.
+            const SplitFigures one = run_split(offset, 0.7, seed, false, 1.0);
+            EXPECT_EQ(one.split_from_other_view, 0);
         }
 }

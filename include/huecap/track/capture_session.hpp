@@ -37,6 +37,10 @@ struct CaptureOptions {
     // their depth: one marker smeared by motion blur, not two merged (whose union covers 1.28
     // or more at the separations the split accepts). 0 turns it off.
     double max_rejoined_area_ratio = 1.2;
+    // A blob linked to one half of a split pair in the other view, whose other half found no
+    // partner, is cut the same way when it covers at least this share of the pair's area (two
+    // merged markers whose split failed in this view). 0 turns it off.
+    double min_other_view_area_share = 0.75;
 };
 
 struct CaptureStats {
@@ -45,6 +49,7 @@ struct CaptureStats {
     long points = 0;                       // triangulated links, summed
     long rejected_size = 0;                // links dropped by the size or radius test, summed
     long rejoined = 0;                     // split blobs put back together (one marker), summed
+    long split_from_other_view = 0;        // blobs cut as the other view split them, summed
     long labelled = 0;                     // labelled marker samples, summed
     double abs_row_mismatch_px = 0.0;      // summed over links
     double depth_resolution_m = 0.0;       // eq. 11, summed over links
