@@ -144,7 +144,7 @@ void judge(const TakeSpec& spec) {
 //   10 fps (3.4% wrong, the tracker's), 94.5% found, RMS 0.31 of the step, most of it from the
 //   swapped samples;
 // - cmu131_paper15_side (H.264 at CRF 10): side-on, the first 9 frames label few markers and
-//   points stay unlabelled (76% found), 2 of 350 wrong (0.6%); RMS 0.19 of the step.
+//   points stay unlabelled (76% found), 2 of 351 wrong (0.6%); RMS 0.19 of the step.
 TEST(FootageTakes, CapturedWithinTheIssuesBounds) {
     print_header();
     for (const TakeSpec& spec : {TakeSpec{"walk_paper15"}, TakeSpec{"cmu131_limbs16_10fps", 5.0, 92.0, 0.40},
