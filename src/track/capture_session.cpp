@@ -2,8 +2,138 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace huecap {
+
+namespace {
+
+double size_of(const Blob& b, double z) { return std::sqrt(std::max(b.area, 0.0)) * z; }
+
+// Every marker has the same physical size, so sqrt(area) * depth is about the same for all of
+// them: the median over the links (0 with fewer than 5).
+double typical_marker_size(const std::vector<Blob>& left, const std::vector<Blob>& right, const std::vector<StereoLink>& links) {
+    if (links.size() < 5) return 0.0;
+    std::vector<double> sizes;
+    for (const StereoLink& l : links) {
+        const double z = l.point.rig.z();
+        sizes.push_back(0.5 * (size_of(left[static_cast<std::size_t>(l.left)], z) + size_of(right[static_cast<std::size_t>(l.right)], z)));
+    }
+    std::nth_element(sizes.begin(), sizes.begin() + static_cast<std::ptrdiff_t>(sizes.size() / 2), sizes.end());
+    return sizes[sizes.size() / 2];
+}
+
+// The other half of split blob i: the nearest split blob of its colour that overlaps it, not
+// `gone`; blobs.size() when there is none.
+std::size_t other_half(const std::vector<Blob>& blobs, std::size_t i, const std::vector<char>& gone) {
+    std::size_t other = blobs.size();
+    double nearest = 0.0;
+    for (std::size_t j = 0; j < blobs.size(); ++j) {
+        if (j == i || gone[j] || !blobs[j].split || blobs[j].colour_class != blobs[i].colour_class) continue;
+        const double d = (blobs[j].centre - blobs[i].centre).norm();
+        if (d < blobs[i].radius + blobs[j].radius && (other == blobs.size() || d < nearest)) {
+            other = j;
+            nearest = d;
+        }
+    }
+    return other;
+}
+
+// Two merged markers that one view split and the other did not (its blob was too round, or its
+// outline too soft, for the split): a half linked to the other view's unsplit blob while its
+// partner stays unlinked, and that blob covering about as much as both halves. The two views see
+// the pair from nearly the same place, so the blob is cut as the split view was: two halves at
+// its centre plus each half's offset from the split pair's centroid. `links` index `split_view`
+// on side `split_side`. Returns how many blobs of `whole_view` were cut.
+int split_like_other_view(std::vector<Blob>& whole_view, const std::vector<Blob>& split_view, const std::vector<StereoLink>& links,
+                          bool split_is_left, double min_area_share) {
+    std::vector<char> linked(split_view.size(), 0), none(split_view.size(), 0), cut(whole_view.size(), 0);
+    for (const StereoLink& l : links) linked[static_cast<std::size_t>(split_is_left ? l.left : l.right)] = 1;
+    std::vector<Blob> added;
+    for (const StereoLink& l : links) {
+        const std::size_t i = static_cast<std::size_t>(split_is_left ? l.left : l.right);
+        const std::size_t w = static_cast<std::size_t>(split_is_left ? l.right : l.left);
+        const Blob& half = split_view[i];
+        if (!half.split || whole_view[w].split || cut[w]) continue;
+        const std::size_t k = other_half(split_view, i, none);
+        if (k == split_view.size() || linked[k]) continue;
+        const Blob& partner = split_view[k];
+        const double pair_area = half.area + partner.area;
+        Blob& whole = whole_view[w];
+        if (whole.area < min_area_share * pair_area) continue;  // it sees one of the two
+        const Eigen::Vector2d pair_centre = (half.area * half.centre + partner.area * partner.centre) / pair_area;
+        const Eigen::Vector2d centre = whole.centre + whole.centroid_offset;
+        const double scale = whole.area / pair_area;
+        Blob second = whole;
+        for (auto [piece, from] : {std::pair<Blob*, const Blob*>{&whole, &half}, std::pair<Blob*, const Blob*>{&second, &partner}}) {
+            piece->centre = centre + (from->centre - pair_centre);
+            piece->centroid_offset = Eigen::Vector2d::Zero();
+            piece->area = from->area * scale;
+            piece->radius = from->radius;
+            piece->visible_fraction = from->visible_fraction;
+            piece->split = true;
+        }
+        cut[w] = 1;
+        added.push_back(second);
+    }
+    whole_view.insert(whole_view.end(), added.begin(), added.end());
+    return static_cast<int>(added.size());
+}
+
+// Puts back together the two halves of a blob the detector split (merged_blob_split.hpp) when
+// together they cover no more than `max_area_ratio` times one marker's area at their depth: a
+// ball smeared by motion blur is a stadium, which two discs fit as well as two merged markers,
+// but blur does not change how much of the image a marker covers. `depth` holds each blob's
+// linked depth (NaN when unlinked). Returns how many blobs were put back together.
+int rejoin_single_marker_splits(std::vector<Blob>& blobs, const std::vector<double>& depth, double typical_size,
+                                double max_area_ratio) {
+    const std::size_t n = blobs.size();
+    std::vector<char> gone(n, 0);
+    int rejoined = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!blobs[i].split || gone[i]) continue;
+        const std::size_t other = other_half(blobs, i, gone);
+        if (other == n) continue;
+        const double z = std::isnan(depth[i]) ? depth[other]
+                         : std::isnan(depth[other]) ? depth[i]
+                                                    : 0.5 * (depth[i] + depth[other]);
+        if (!(z > 0)) continue;
+        const double area = blobs[i].area + blobs[other].area;
+        const double ratio = std::pow(std::sqrt(area) * z / typical_size, 2);
+        if (ratio > max_area_ratio) continue;
+        Blob& one = blobs[i];
+        const Blob& half = blobs[other];
+        one.centre = (one.area * one.centre + half.area * half.centre) / area;
+        one.centroid_offset = Eigen::Vector2d::Zero();
+        one.area = area;
+        one.radius = std::sqrt(area / 3.14159265358979323846);
+        one.visible_fraction = 1.0;
+        one.confidence = std::min(one.confidence, half.confidence);
+        one.split = false;
+        gone[other] = 1;
+        ++rejoined;
+    }
+    if (rejoined > 0) {
+        std::size_t kept = 0;
+        for (std::size_t i = 0; i < n; ++i)
+            if (!gone[i]) blobs[kept++] = blobs[i];
+        blobs.resize(kept);
+    }
+    return rejoined;
+}
+
+// Each blob's linked depth (NaN when unlinked), for one side.
+std::vector<double> linked_depths(std::size_t blobs, const std::vector<StereoLink>& links, bool left_side) {
+    std::vector<double> depth(blobs, std::numeric_limits<double>::quiet_NaN());
+    for (const StereoLink& l : links) depth[static_cast<std::size_t>(left_side ? l.left : l.right)] = l.point.rig.z();
+    return depth;
+}
+
+bool any_split(const std::vector<Blob>& blobs) {
+    return std::any_of(blobs.begin(), blobs.end(), [](const Blob& b) { return b.split; });
+}
+
+}  // namespace
 
 CaptureSession::CaptureSession(StereoRig rig, TrackerModel model, CaptureOptions options)
     : rig_(std::move(rig)), options_(options), tracker_(std::move(model), options.tracker) {
@@ -21,30 +151,62 @@ CaptureSession::CaptureSession(StereoRig rig, TrackerModel model, CaptureOptions
     missing_run_.assign(m.markers.size(), 0);
 }
 
-const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, const std::vector<Blob>& right) {
-    links_ = link_blobs(rig_, left, right, options_.link);
-    // Every marker has the same physical size, so sqrt(area) * depth is about the same for
-    // all of them. A blob much larger than that is two markers merged (or a marker and a
+const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blobs, const std::vector<Blob>& right_blobs) {
+    links_ = link_blobs(rig_, left_blobs, right_blobs, options_.link);
+    // A blob much larger than the typical marker size is two markers merged (or a marker and a
     // patch of its colour), one much smaller is mostly hidden: either way its centre is off,
     // and at the paper's 0.14 m per pixel of disparity that is a large depth error.
-    std::vector<double> sizes;
-    auto size_of = [](const Blob& b, double z) { return std::sqrt(std::max(b.area, 0.0)) * z; };
-    for (const StereoLink& l : links_) {
-        const double z = l.point.rig.z();
-        sizes.push_back(0.5 * (size_of(left[static_cast<std::size_t>(l.left)], z) +
-                               size_of(right[static_cast<std::size_t>(l.right)], z)));
+    double typical_size = typical_marker_size(left_blobs, right_blobs, links_);
+    // Split blobs that were one marker are put back together, a merged pair that only one view
+    // split is cut in the other view too; after either the frame is linked again.
+    const bool fix_splits = options_.max_rejoined_area_ratio > 0 && typical_size > 0 && (any_split(left_blobs) || any_split(right_blobs));
+    std::vector<Blob> left_fixed, right_fixed;
+    if (fix_splits) {
+        left_fixed = left_blobs;
+        right_fixed = right_blobs;
+        const int rejoined =
+            rejoin_single_marker_splits(left_fixed, linked_depths(left_blobs.size(), links_, true), typical_size,
+                                        options_.max_rejoined_area_ratio) +
+            rejoin_single_marker_splits(right_fixed, linked_depths(right_blobs.size(), links_, false), typical_size,
+                                        options_.max_rejoined_area_ratio);
+        stats_.rejoined += rejoined;
+        if (rejoined > 0) {
+            links_ = link_blobs(rig_, left_fixed, right_fixed, options_.link);
+            typical_size = typical_marker_size(left_fixed, right_fixed, links_);
+        }
     }
-    double typical_size = 0.0;
-    if (sizes.size() >= 5) {
-        std::vector<double> sorted = sizes;
-        std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
-        typical_size = sorted[sorted.size() / 2];
+    if (fix_splits && options_.min_other_view_area_share > 0) {
+        const int cut = split_like_other_view(right_fixed, left_fixed, links_, true, options_.min_other_view_area_share) +
+                        split_like_other_view(left_fixed, right_fixed, links_, false, options_.min_other_view_area_share);
+        stats_.split_from_other_view += cut;
+        if (cut > 0) {
+            links_ = link_blobs(rig_, left_fixed, right_fixed, options_.link);
+            typical_size = typical_marker_size(left_fixed, right_fixed, links_);
+        }
     }
+    const std::vector<Blob>& left = fix_splits ? left_fixed : left_blobs;
+    const std::vector<Blob>& right = fix_splits ? right_fixed : right_blobs;
     std::vector<FramePoint> points;
     points.reserve(links_.size());
-    for (const StereoLink& l : links_) {
+    for (StereoLink& l : links_) {
         const Blob& a = left[static_cast<std::size_t>(l.left)];
         const Blob& b = right[static_cast<std::size_t>(l.right)];
+        // The two views of one marker have about the same area; a blob merged with another
+        // or half hidden in one view does not.
+        const double area_agreement =
+            a.area > 0 && b.area > 0 ? std::min(a.area, b.area) / std::max(a.area, b.area) : 1.0;
+        // Views that see as much of the ball as each other see the same part of it (the cameras
+        // are a baseline apart, metres away): their visible centroids carry the same bias, which
+        // cancels in the disparity, where a disc recovered from a soft, blurred outline in one
+        // view only would not. Measured the same way, their radii agree, so the radius test
+        // below is for the views that do not see the same part.
+        const bool same_part = area_agreement >= options_.same_part_min_area_ratio &&
+                               (a.centroid_offset != Eigen::Vector2d::Zero() || b.centroid_offset != Eigen::Vector2d::Zero());
+        if (same_part) {
+            const StereoPoint by_centroids = triangulate(rig_, a.centre + a.centroid_offset, b.centre + b.centroid_offset);
+            if (std::abs(by_centroids.row_mismatch_px) <= options_.link.row_tolerance_px && by_centroids.rig.z() > 0)
+                l.point = by_centroids;
+        }
         if (typical_size > 0) {
             const double z = l.point.rig.z();
             const double big = std::max(size_of(a, z), size_of(b, z)) / typical_size;
@@ -56,7 +218,7 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, con
         }
         // Both views see one ball at one depth, so the same radius; a partly hidden marker whose
         // disc was recovered wrongly in one view (too little of its outline showed) does not.
-        if (options_.max_radius_mismatch > 0 && a.radius > 0 && b.radius > 0 &&
+        if (!same_part && options_.max_radius_mismatch > 0 && a.radius > 0 && b.radius > 0 &&
             std::abs(a.radius - b.radius) > options_.max_radius_mismatch * std::max(a.radius, b.radius)) {
             ++stats_.rejected_size;
             continue;
@@ -69,10 +231,6 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left, con
         p.position = l.point.world;
         p.colour_class = l.colour_class;
         p.depth_resolution_m = l.point.depth_resolution_m;
-        // The two views of one marker have about the same area; a blob merged with another
-        // or half hidden in one view does not.
-        const double area_agreement =
-            a.area > 0 && b.area > 0 ? std::min(a.area, b.area) / std::max(a.area, b.area) : 1.0;
         p.confidence = std::clamp(std::min(a.confidence, b.confidence), 0.0, 1.0) * area_agreement *
                        (a.clipped || b.clipped ? 0.5 : 1.0);
         if (!(p.confidence > 0)) p.confidence = 0.01;

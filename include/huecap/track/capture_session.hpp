@@ -25,7 +25,22 @@ struct CaptureOptions {
     double min_size_ratio = 0.7;
     // A link is dropped when its blobs' radii (of the whole disc, see Blob) differ by more than
     // this fraction of the larger: one view's partial disc was recovered wrongly. 0 turns it off.
+    // Links whose views see about as much of the ball as each other's are not radius-tested.
     double max_radius_mismatch = 0.07;
+    // A link whose blobs' visible areas agree within this ratio (smaller over larger) is taken
+    // as both views seeing the same part of the ball: it is triangulated from the two visible
+    // centroids (Blob::centroid_offset), not from a disc one view recovered alone. Above 1 turns
+    // it off.
+    double same_part_min_area_ratio = 0.9;
+    // The two halves of a blob the detector split (Blob::split) are put back into one blob when
+    // together they cover at most this times one marker's area (the frame's typical size) at
+    // their depth: one marker smeared by motion blur, not two merged (whose union covers 1.28
+    // or more at the separations the split accepts). 0 turns it off.
+    double max_rejoined_area_ratio = 1.2;
+    // A blob linked to one half of a split pair in the other view, whose other half found no
+    // partner, is cut the same way when it covers at least this share of the pair's area (two
+    // merged markers whose split failed in this view). 0 turns it off.
+    double min_other_view_area_share = 0.75;
 };
 
 struct CaptureStats {
@@ -33,6 +48,8 @@ struct CaptureStats {
     long left_blobs = 0, right_blobs = 0;  // summed over frames
     long points = 0;                       // triangulated links, summed
     long rejected_size = 0;                // links dropped by the size or radius test, summed
+    long rejoined = 0;                     // split blobs put back together (one marker), summed
+    long split_from_other_view = 0;        // blobs cut as the other view split them, summed
     long labelled = 0;                     // labelled marker samples, summed
     double abs_row_mismatch_px = 0.0;      // summed over links
     double depth_resolution_m = 0.0;       // eq. 11, summed over links
