@@ -107,13 +107,13 @@ CaptureResult StereoCapture::result() const {
 }
 
 CaptureResult capture_take(FrameSource& left, FrameSource& right, StereoCapture& capture,
-                           const CaptureFrameCallback& on_frame, int max_frames) {
+                           const CaptureFrameCallback& on_frame) {
     // Each view is read and detected ahead on a thread of its own; this thread links and tracks.
-    DetectingReader left_frames(left, capture.detector(), max_frames), right_frames(right, capture.detector(), max_frames);
+    DetectingReader left_frames(left, capture.detector()), right_frames(right, capture.detector());
     DetectedFrame l, r;
     bool left_ended = false, right_ended = false;
     int index = 0;
-    while (max_frames <= 0 || index < max_frames) {
+    for (;;) {
         left_ended = !left_frames.next(l);
         right_ended = !right_frames.next(r);
         if (left_ended || right_ended) break;

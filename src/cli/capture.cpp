@@ -109,7 +109,7 @@ void run(const CaptureArgs& a) {
     const CaptureResult result = capture_take(*left, *right, capture, [&](const CaptureFrameView& frame) {
         if (debug) (*debug)(frame);
         progress.update(frame.index + 1);
-    }, a.max_frames);
+    });
     progress.finish();
     // Views of different lengths are not two views of one take (or one was cut): refuse, write nothing.
     if (!result.longer_view.empty()) {

@@ -139,4 +139,6 @@ std::unique_ptr<FrameSource> open_frame_source(const std::string& spec, int max_
     return std::make_unique<PrefetchedFrames>(std::make_unique<ImageSequence>(list_images(spec)), 3, max_frames);
 }
 
+bool image_held_alone(const cv::Mat& image) { return !image.empty() && image.u && image.u->refcount == 1; }
+
 }  // namespace huecap

@@ -162,9 +162,11 @@ TEST(StereoCapture, TakeFromTwoSourcesEqualsFramesInMemory) {
     EXPECT_EQ(result.stats.left_blobs, in_memory.stats().left_blobs);
     EXPECT_EQ(result.stats.points, in_memory.stats().points);
 
-    auto left2 = open_frame_source(take.left), right2 = open_frame_source(take.right);
+    auto left2 = open_frame_source(take.left, 2), right2 = open_frame_source(take.right, 2);
     StereoCapture first_two(rig, model, lut());
-    EXPECT_EQ(capture_take(*left2, *right2, first_two, {}, 2).markers.frame_count(), 2);
+    const CaptureResult two = capture_take(*left2, *right2, first_two);
+    EXPECT_EQ(two.markers.frame_count(), 2);
+    EXPECT_EQ(two.longer_view, "");  // both views end at the limit
 }
 
 TEST(StereoCapture, ReportAgreesWithTheSequence) {

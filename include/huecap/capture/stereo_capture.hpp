@@ -108,12 +108,12 @@ struct CaptureFrameView {
 };
 using CaptureFrameCallback = std::function<void(const CaptureFrameView&)>;
 
-// Reads both sources frame by frame (at most `max_frames`, 0 for all) into `capture`, calling
-// `on_frame` after each. Each view is read and detected a few frames ahead on a thread of its
+// Reads both sources frame by frame to the end of the shorter (a source limits its own frames:
+// open_frame_source) into `capture`, calling `on_frame` after each. Each view is read and detected a few frames ahead on a thread of its
 // own (with a copy of the capture's detector), while the caller's thread links and tracks. Throws Error when a frame's size differs from the other view's or the
 // rig's (naming both), when no frame could be read, or when no marker was captured in any frame.
 CaptureResult capture_take(FrameSource& left, FrameSource& right, StereoCapture& capture,
-                           const CaptureFrameCallback& on_frame = {}, int max_frames = 0);
+                           const CaptureFrameCallback& on_frame = {});
 
 // Frames capture_take will read from the two sources (for a progress bar), or -1 when neither
 // says.
