@@ -44,10 +44,10 @@ void DebugFrameWriter::operator()(const CaptureFrameView& frame) {
     char stem[32];
     std::snprintf(stem, sizeof stem, "frame%05d", frame.index + 1);
     const MarkerDetector& detector = frame.capture.detector();
-    write_detection_debug_images(dir_, std::string(stem) + "_left", frame.left, frame.capture.left_blobs(), detector);
-    write_detection_debug_images(dir_, std::string(stem) + "_right", frame.right, frame.capture.right_blobs(), detector);
+    write_detection_debug_images(dir_, std::string(stem) + "_left", frame.left(), frame.capture.left_blobs(), detector);
+    write_detection_debug_images(dir_, std::string(stem) + "_right", frame.right(), frame.capture.right_blobs(), detector);
     const fs::path file = dir_ / (std::string(stem) + "_labels.png");
-    write_image(file, draw_labels(frame.left, frame.capture));
+    write_image(file, draw_labels(frame.left(), frame.capture));
     ++(first ? first_written_ : trouble_written_);
 }
 

@@ -1,17 +1,28 @@
 #include "detecting_reader.hpp"
 
+#include "huecap/stereo/yuv420_colour_tiles.hpp"
+
 namespace huecap {
 
 DetectingReader::DetectingReader(FrameSource& source, const MarkerDetector& detector, int depth)
     : source_(source), detector_(detector),
       // A frame goes back for reuse unless someone else still holds its image.
       ahead_([this](DetectedFrame& frame) { return produce(frame); }, depth,
-             [](const DetectedFrame& frame) { return image_held_alone(frame.image); }) {}
+             [](const DetectedFrame& frame) { return frame.frame.bgr.empty() || image_held_alone(frame.frame.bgr); }) {}
 
-bool DetectingReader::produce(DetectedFrame& frame) {
-    if (!source_.read(frame.image)) return false;
-    frame.name = source_.last_frame_name();
-    detector_.detect(frame.image, frame.blobs);
+bool DetectingReader::produce(DetectedFrame& f) {
+    if (!source_.read_frame(f.frame)) return false;
+    if (f.frame.planar && detector_.options().centres == CentreMethod::components) {
+        // Measuring a blob reads BGR up to fringe + 2 pixels around it: within the next tile.
+        static_assert(ImageTiles::kSize >= 8 + 2, "a tile spans the widest fringe and its background ring");
+        const MarkerClassLut::ChromaBound& bound = detector_.lut().marker_chroma_bound();
+        yuv420_colour_tiles(f.frame.planes(), bound.shift, bound.offset, colour_, scratch_);
+        colour_.grown(around_);
+        f.frame.convert(around_, scratch_);
+        detector_.detect(f.frame.bgr, colour_, f.blobs);
+    } else {
+        detector_.detect(f.frame.whole_bgr(scratch_), f.blobs);
+    }
     return true;
 }
 

@@ -6,7 +6,10 @@
 // runs dry. At most `depth` frames wait; their images and blob lists are reused, so memory does
 // not grow with the take. An error of the source or the detector is thrown by the next() that
 // reaches it.
-#include <string>
+//
+// A video frame is converted to BGR and scanned only in the tiles that may hold marker colour
+// and the tiles around them (yuv420_colour_tiles.hpp): the blobs are those of the whole frame,
+// for a fraction of the work. The rest is converted only when asked (whole_bgr).
 #include <vector>
 
 #include "huecap/detect/marker_detector.hpp"
@@ -16,9 +19,8 @@
 namespace huecap {
 
 struct DetectedFrame {
-    cv::Mat image;
+    CameraFrame frame;  // BGR at least where the detector read it
     std::vector<Blob> blobs;
-    std::string name;  // the source's last_frame_name() for it
 };
 
 class DetectingReader {
@@ -35,6 +37,8 @@ private:
 
     FrameSource& source_;
     MarkerDetector detector_;
+    ImageTiles colour_, around_;  // tiles that may hold marker colour; those and their neighbours
+    Yuv420Scratch scratch_;
     ReadAhead<DetectedFrame> ahead_;  // last: its thread uses the members above
 };
 

@@ -11,13 +11,13 @@ namespace huecap {
 
 namespace {
 
-std::string size_text(const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); }
+std::string size_text(const cv::Size& s) { return std::to_string(s.width) + "x" + std::to_string(s.height); }
 
 // Both views must have the rig's image size; `left_name`, `right_name` say which frames they
 // were, when known.
-void check_frame_sizes(const StereoRig& rig, const cv::Mat& left, const cv::Mat& right, int frame,
+void check_frame_sizes(const StereoRig& rig, const cv::Size& left, const cv::Size& right, int frame,
                        const std::string& left_name = {}, const std::string& right_name = {}) {
-    if (left.cols == rig.width() && left.rows == rig.height() && right.size() == left.size()) return;
+    if (left.width == rig.width() && left.height == rig.height() && right == left) return;
     const auto named = [](const std::string& n) { return n.empty() ? std::string() : " " + n; };
     throw Error("frame " + std::to_string(frame + 1) + ": left" + named(left_name) + " is " + size_text(left) +
                 ", right" + named(right_name) + " is " + size_text(right) + ", but the rig is " +
@@ -55,7 +55,7 @@ const MarkerDetector& StereoCapture::detector() const {
 
 const TrackedFrame& StereoCapture::add_frame(const cv::Mat& left, const cv::Mat& right) {
     if (!detector_) detector();  // throws
-    check_frame_sizes(rig_, left, right, frames());
+    check_frame_sizes(rig_, left.size(), right.size(), frames());
     if (!right_job_) right_job_ = std::make_unique<BackgroundJob>();
     right_job_->start([&] { right_detector_->detect(right, right_blobs_); });
     try {
@@ -106,20 +106,24 @@ CaptureResult StereoCapture::result() const {
     return out;
 }
 
+const cv::Mat& CaptureFrameView::left() const { return left_.whole_bgr(scratch_); }
+const cv::Mat& CaptureFrameView::right() const { return right_.whole_bgr(scratch_); }
+
 CaptureResult capture_take(FrameSource& left, FrameSource& right, StereoCapture& capture,
                            const CaptureFrameCallback& on_frame) {
     // Each view is read and detected ahead on a thread of its own; this thread links and tracks.
     DetectingReader left_frames(left, capture.detector()), right_frames(right, capture.detector());
     DetectedFrame l, r;
+    Yuv420Scratch scratch;  // converts a frame in full when on_frame asks for its image
     bool left_ended = false, right_ended = false;
     int index = 0;
     for (;;) {
         left_ended = !left_frames.next(l);
         right_ended = !right_frames.next(r);
         if (left_ended || right_ended) break;
-        check_frame_sizes(capture.rig(), l.image, r.image, index, l.name, r.name);
+        check_frame_sizes(capture.rig(), l.frame.size(), r.frame.size(), index, l.frame.name, r.frame.name);
         capture.add_blobs(l.blobs, r.blobs);
-        if (on_frame) on_frame(CaptureFrameView{index, l.image, r.image, capture});
+        if (on_frame) on_frame(CaptureFrameView(index, l.frame, r.frame, capture, scratch));
         ++index;
     }
     if (index == 0) throw Error("no frame could be read from both views");

@@ -19,12 +19,12 @@ void check_image(const cv::Mat& bgr) {
     if (bgr.type() != CV_8UC3) throw Error("marker detection needs an 8-bit, 3-channel BGR image");
 }
 
-// Calls visit(x) for every pixel the bound admits and neutral(x_begin, x_end) for stretches it
-// rejects, left to right.
+// Calls visit(x) for every pixel of [x_begin, x_end) the bound admits and neutral(x_begin, x_end)
+// for stretches it rejects, left to right. The row is `width` pixels long.
 template <class Visit, class Neutral>
-inline void scan_row(const std::uint8_t* row, int width, const MarkerClassLut::ChromaBound& bound, Visit&& visit,
-                     Neutral&& neutral) {
-    int x = 0;
+inline void scan_row(const std::uint8_t* row, int x_begin, int x_end, int width, const MarkerClassLut::ChromaBound& bound,
+                     Visit&& visit, Neutral&& neutral) {
+    int x = x_begin;
 #if defined(__SSE2__)
     // Blocks of 5 pixels (15 bytes) read as 16 at offsets 0, 1 and 2: at lane 3j, max(v0, v1, v2)
     // is pixel j's brightest channel, and max(|v0 - v1|, |v0 - v2|, |v1 - v2|) its chroma.
@@ -32,7 +32,7 @@ inline void scan_row(const std::uint8_t* row, int width, const MarkerClassLut::C
     const __m128i keep = _mm_set1_epi8(static_cast<char>(0xFF >> std::clamp(bound.shift, 0, 8)));
     const __m128i shift = _mm_cvtsi32_si128(std::clamp(bound.shift, 0, 8));
     const __m128i zero = _mm_setzero_si128();
-    for (; x + 6 <= width; x += 5) {
+    for (; x + 5 <= x_end && x + 6 <= width; x += 5) {  // the loads reach one pixel past the block
         const std::uint8_t* p = row + 3 * x;
         const __m128i v0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
         const __m128i v1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 1));
@@ -55,7 +55,7 @@ inline void scan_row(const std::uint8_t* row, int width, const MarkerClassLut::C
         }
     }
 #endif
-    for (; x < width; ++x) {
+    for (; x < x_end; ++x) {
         const std::uint8_t* p = row + 3 * x;
         const int top = std::max({p[0], p[1], p[2]});
         if (bound.admits(top, top - std::min({p[0], p[1], p[2]})))
@@ -65,15 +65,15 @@ inline void scan_row(const std::uint8_t* row, int width, const MarkerClassLut::C
     }
 }
 
-// Appends one row's runs.
-void row_runs(const std::uint8_t* row, int width, int y, const std::uint8_t* coarse, const std::uint8_t* table,
-              const MarkerClassLut::ChromaBound& bound, std::vector<ClassRun>& runs) {
+// Appends the runs of pixels [x_begin, x_end) of one row `width` pixels long.
+void row_runs(const std::uint8_t* row, int x_begin, int x_end, int width, int y, const std::uint8_t* coarse,
+              const std::uint8_t* table, const MarkerClassLut::ChromaBound& bound, std::vector<ClassRun>& runs) {
     int open_class = MarkerClassLut::kNoClass, open_x = 0;
     auto close = [&](int x) {
         if (open_class != MarkerClassLut::kNoClass) runs.push_back({open_x, x, y, open_class});
     };
     scan_row(
-        row, width, bound,
+        row, x_begin, x_end, width, bound,
         [&](int x) {
             const std::uint8_t* p = row + 3 * x;
             int c = coarse[(p[0] >> 3) | (p[1] >> 3) << 5 | (p[2] >> 3) << 10];
@@ -87,7 +87,7 @@ void row_runs(const std::uint8_t* row, int width, int y, const std::uint8_t* coa
             close(x_begin);
             open_class = MarkerClassLut::kNoClass;
         });
-    close(width);
+    close(x_end);
 }
 
 }  // namespace
@@ -100,7 +100,35 @@ void extract_class_runs(const cv::Mat& bgr, const MarkerClassLut& lut, int row_b
     const std::uint8_t* table = lut.class_table();
     for (int y = row_begin; y < row_end; ++y) {
         row_first_run.push_back(static_cast<int>(runs.size()));
-        row_runs(bgr.ptr<std::uint8_t>(y), bgr.cols, y, lut.coarse_class_table(), table, lut.marker_chroma_bound(), runs);
+        row_runs(bgr.ptr<std::uint8_t>(y), 0, bgr.cols, bgr.cols, y, lut.coarse_class_table(), table,
+                 lut.marker_chroma_bound(), runs);
+    }
+    row_first_run.push_back(static_cast<int>(runs.size()));
+}
+
+void extract_class_runs(const cv::Mat& bgr, const MarkerClassLut& lut, const ImageTiles& where, std::vector<ClassRun>& runs,
+                        std::vector<int>& row_first_run) {
+    check_image(bgr);
+    if (where.columns != (bgr.cols + ImageTiles::kSize - 1) / ImageTiles::kSize ||
+        where.rows != (bgr.rows + ImageTiles::kSize - 1) / ImageTiles::kSize)
+        throw Error("class runs: the tiles are of another image size");
+    runs.clear();
+    row_first_run.clear();
+    const std::uint8_t* table = lut.class_table();
+    for (int y = 0; y < bgr.rows; ++y) {
+        row_first_run.push_back(static_cast<int>(runs.size()));
+        const int row = y / ImageTiles::kSize;
+        for (int c = 0; c < where.columns;) {
+            if (!where.at(c, row)) {
+                ++c;
+                continue;
+            }
+            int end = c + 1;  // consecutive tiles scan as one span: a run may cross between them
+            while (end < where.columns && where.at(end, row)) ++end;
+            row_runs(bgr.ptr<std::uint8_t>(y), c * ImageTiles::kSize, std::min(bgr.cols, end * ImageTiles::kSize), bgr.cols,
+                     y, lut.coarse_class_table(), table, lut.marker_chroma_bound(), runs);
+            c = end;
+        }
     }
     row_first_run.push_back(static_cast<int>(runs.size()));
 }
@@ -116,7 +144,7 @@ void classify_pixels(const cv::Mat& bgr, const MarkerClassLut& lut, cv::Mat& cla
         const std::uint8_t* in = bgr.ptr<std::uint8_t>(y);
         std::uint8_t* out = classes.ptr<std::uint8_t>(y);
         scan_row(
-            in, bgr.cols, bound, [&](int x) { out[x] = table[bgr_index(in + 3 * x)]; },
+            in, 0, bgr.cols, bgr.cols, bound, [&](int x) { out[x] = table[bgr_index(in + 3 * x)]; },
             [&](int x_begin, int x_end) { std::fill(out + x_begin, out + x_end, empty); });
     }
 }

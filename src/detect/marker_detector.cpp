@@ -114,7 +114,14 @@ void MarkerDetector::detect(const cv::Mat& bgr, std::vector<Blob>& blobs) {
     if (options_.centres == CentreMethod::paper)
         detect_paper(bgr, blobs);
     else
-        detect_components(bgr, blobs);
+        detect_components(bgr, nullptr, blobs);
+}
+
+void MarkerDetector::detect(const cv::Mat& bgr, const ImageTiles& where, std::vector<Blob>& blobs) {
+    if (bgr.empty() || bgr.type() != CV_8UC3) throw Error("marker detection needs an 8-bit, 3-channel BGR image");
+    if (options_.centres == CentreMethod::paper) throw Error("marker detector: the paper's method reads whole frames");
+    blobs.clear();
+    detect_components(bgr, &where, blobs);
 }
 
 void MarkerDetector::Workspace::label_runs() {
@@ -169,9 +176,12 @@ void MarkerDetector::Workspace::label_runs() {
     }
 }
 
-void MarkerDetector::detect_components(const cv::Mat& bgr, std::vector<Blob>& blobs) {
+void MarkerDetector::detect_components(const cv::Mat& bgr, const ImageTiles* where, std::vector<Blob>& blobs) {
     Workspace& w = *work_;
-    extract_class_runs(bgr, *lut_, 0, bgr.rows, w.runs, w.row_first_run);
+    if (where)
+        extract_class_runs(bgr, *lut_, *where, w.runs, w.row_first_run);
+    else
+        extract_class_runs(bgr, *lut_, 0, bgr.rows, w.runs, w.row_first_run);
     w.label_runs();
     const int fringe = options_.fringe_px;
     MeasureWorkspace& ws = w.measure;

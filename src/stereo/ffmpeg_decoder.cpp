@@ -142,7 +142,11 @@ bool FfmpegDecoder::next_frame() {
     }
 }
 
-bool FfmpegDecoder::read(cv::Mat& bgr) {
+bool FfmpegDecoder::read(cv::Mat& bgr) { return read_into(&bgr, nullptr); }
+
+bool FfmpegDecoder::read(CameraFrame& frame) { return read_into(nullptr, &frame); }
+
+bool FfmpegDecoder::read_into(cv::Mat* bgr, CameraFrame* frame) {
     if (ended_) return false;
     last_ffmpeg_message.clear();
     if (!next_frame()) {
@@ -151,11 +155,21 @@ bool FfmpegDecoder::read(cv::Mat& bgr) {
     }
     const bool even = width_ % 2 == 0 && height_ % 2 == 0;
     const auto format = static_cast<AVPixelFormat>(frame_->format);
+    const std::size_t luma = static_cast<std::size_t>(width_) * height_;
     if (even && format == AV_PIX_FMT_YUV420P && frame_->width == width_ && frame_->height == height_) {
-        // The decoder's planes as they are.
+        // The decoder's planes as they are: converted straight to BGR, or copied for a
+        // CameraFrame (the decoder reuses its own buffers).
         const Yuv420Planes in{frame_->data[0], frame_->data[1], frame_->data[2], frame_->linesize[0],
                               frame_->linesize[1], width_, height_};
-        yuv420_to_bgr(in, bgr, scratch_);
+        if (bgr) {
+            yuv420_to_bgr(in, *bgr, scratch_);
+        } else {
+            frame->make_planar(width_, height_);
+            std::uint8_t* out = frame->yuv.data();
+            av_image_copy_plane(out, width_, in.y, in.y_stride, width_, height_);
+            av_image_copy_plane(out + luma, width_ / 2, in.u, in.uv_stride, width_ / 2, height_ / 2);
+            av_image_copy_plane(out + luma + luma / 4, width_ / 2, in.v, in.uv_stride, width_ / 2, height_ / 2);
+        }
     } else {
         // Any other 4:2:0 flavour (full range, another subsampling, more bits) is brought to
         // video-range yuv420p; odd sizes go to BGR with full-resolution colour.
@@ -168,17 +182,25 @@ bool FfmpegDecoder::read(cv::Mat& bgr) {
             if (!convert_) fail("frames in pixel format " + std::to_string(frame_->format) + " cannot be converted", 0);
         }
         if (even) {
-            const std::size_t luma = static_cast<std::size_t>(width_) * height_;
-            planes_.resize(luma * 3 / 2);
-            std::uint8_t* out[4] = {planes_.data(), planes_.data() + luma, planes_.data() + luma + luma / 4, nullptr};
+            std::uint8_t* planes = nullptr;
+            if (bgr) {
+                planes_.resize(luma * 3 / 2);
+                planes = planes_.data();
+            } else {
+                frame->make_planar(width_, height_);
+                planes = frame->yuv.data();
+            }
+            std::uint8_t* out[4] = {planes, planes + luma, planes + luma + luma / 4, nullptr};
             const int strides[4] = {width_, width_ / 2, width_ / 2, 0};
             sws_scale(convert_, frame_->data, frame_->linesize, 0, frame_->height, out, strides);
             const Yuv420Planes in{out[0], out[1], out[2], width_, width_ / 2, width_, height_};
-            yuv420_to_bgr(in, bgr, scratch_);
+            if (bgr) yuv420_to_bgr(in, *bgr, scratch_);
         } else {
-            bgr.create(height_, width_, CV_8UC3);
-            std::uint8_t* out[4] = {bgr.data, nullptr, nullptr, nullptr};
-            const int strides[4] = {static_cast<int>(bgr.step[0]), 0, 0, 0};
+            cv::Mat& image = bgr ? *bgr : frame->bgr;
+            if (frame) frame->planar = false;
+            image.create(height_, width_, CV_8UC3);
+            std::uint8_t* out[4] = {image.data, nullptr, nullptr, nullptr};
+            const int strides[4] = {static_cast<int>(image.step[0]), 0, 0, 0};
             sws_scale(convert_, frame_->data, frame_->linesize, 0, frame_->height, out, strides);
         }
     }

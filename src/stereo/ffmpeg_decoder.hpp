@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "huecap/stereo/camera_frame.hpp"
 #include "huecap/stereo/yuv420_to_bgr.hpp"
 
 struct AVFormatContext;
@@ -44,8 +45,12 @@ public:
     // The next frame as width x height 8-bit BGR; false at the end of the video. Throws Error
     // naming the file when the video cannot be decoded.
     bool read(cv::Mat& bgr);
+    // The same frame as 4:2:0 planes (copied), to be converted where needed; frames of odd size
+    // come as BGR.
+    bool read(CameraFrame& frame);
 
 private:
+    bool read_into(cv::Mat* bgr, CameraFrame* frame);  // one of them
     bool next_frame();  // the next decoded frame into frame_; false at the end
     void release();     // frees whatever is open
     [[noreturn]] void fail(const std::string& what, int code) const;

@@ -91,6 +91,12 @@ public:
         ++frames_read_;
         return true;
     }
+    bool read_frame(CameraFrame& frame) override {
+        if (!decoder_.read(frame)) return false;
+        ++frames_read_;
+        frame.name = last_frame_name();
+        return true;
+    }
     int frame_count() const override { return decoder_.frame_count(); }
     double fps() const override { return decoder_.fps(); }
     std::string last_frame_name() const override {
@@ -137,6 +143,13 @@ std::unique_ptr<FrameSource> open_frame_source(const std::string& spec, int max_
     if (!has_wildcard(spec) && !fs::exists(spec, ec))
         throw Error("no such file or folder: " + spec);
     return std::make_unique<PrefetchedFrames>(std::make_unique<ImageSequence>(list_images(spec)), 3, max_frames);
+}
+
+bool FrameSource::read_frame(CameraFrame& frame) {
+    frame.planar = false;
+    if (!read(frame.bgr)) return false;
+    frame.name = last_frame_name();
+    return true;
 }
 
 bool image_held_alone(const cv::Mat& image) { return !image.empty() && image.u && image.u->refcount == 1; }

@@ -9,26 +9,31 @@ PrefetchedFrames::PrefetchedFrames(std::unique_ptr<FrameSource> inner, int depth
     : inner_(std::move(inner)), limit_(std::max(0, limit)),
       frame_count_(limit_ > 0 && inner_->frame_count() >= 0 ? std::min(limit_, inner_->frame_count()) : inner_->frame_count()),
       fps_(inner_->fps()),
-      // An image goes back to the reader unless someone else still holds it.
-      ahead_([this](Frame& frame) { return produce(frame); }, depth,
-             [](const Frame& frame) { return image_held_alone(frame.image); }) {}
+      // A frame goes back to the reader unless someone else still holds its image.
+      ahead_([this](CameraFrame& frame) { return produce(frame); }, depth,
+             [](const CameraFrame& frame) { return frame.bgr.empty() || image_held_alone(frame.bgr); }) {}
 
-bool PrefetchedFrames::produce(Frame& frame) {
+bool PrefetchedFrames::produce(CameraFrame& frame) {
     if (limit_ > 0 && produced_ >= limit_) return false;
-    if (!inner_->read(frame.image)) return false;
+    if (!inner_->read_frame(frame)) return false;
     ++produced_;
-    frame.name = inner_->last_frame_name();
+    return true;
+}
+
+bool PrefetchedFrames::read_frame(CameraFrame& frame) {
+    if (!ahead_.next(frame)) return false;
+    last_name_ = frame.name;
     return true;
 }
 
 bool PrefetchedFrames::read(cv::Mat& bgr) {
-    Frame frame{std::move(bgr), {}};  // the caller's previous image, to be decoded into again
-    if (!ahead_.next(frame)) {
-        bgr = std::move(frame.image);
+    // The caller's previous image is held_'s: let go of it, so held_ can be decoded into again.
+    if (bgr.data && bgr.data == held_.bgr.data) bgr.release();
+    if (!read_frame(held_)) {
+        bgr = held_.bgr;
         return false;
     }
-    bgr = std::move(frame.image);
-    last_name_ = std::move(frame.name);
+    bgr = held_.whole_bgr(scratch_);
     return true;
 }
 

@@ -1,9 +1,10 @@
 #pragma once
 // Reads a frame source ahead on a thread of its own (read_ahead.hpp), so decoding the next
 // frames overlaps with whatever the caller does with this one (detecting markers). At most
-// `depth` frames wait; the images the caller hands back are decoded into again, so memory does
+// `depth` frames wait; the frames the caller hands back are decoded into again, so memory does
 // not grow with the take and a frame costs no allocation. An error in the reader is thrown by
-// the read() that reaches it.
+// the read that reaches it. Video frames travel as their planes (camera_frame.hpp): read_frame()
+// hands them on so, read() converts them to BGR on the caller's thread.
 #include <memory>
 #include <string>
 
@@ -20,16 +21,13 @@ public:
     explicit PrefetchedFrames(std::unique_ptr<FrameSource> inner, int depth = 3, int limit = 0);
 
     bool read(cv::Mat& bgr) override;
+    bool read_frame(CameraFrame& frame) override;
     int frame_count() const override { return frame_count_; }
     double fps() const override { return fps_; }
     std::string last_frame_name() const override { return last_name_; }
 
 private:
-    struct Frame {
-        cv::Mat image;
-        std::string name;
-    };
-    bool produce(Frame& frame);  // on the reader thread
+    bool produce(CameraFrame& frame);  // on the reader thread
 
     std::unique_ptr<FrameSource> inner_;
     const int limit_;
@@ -37,7 +35,9 @@ private:
     const double fps_;
     int produced_ = 0;  // frames read from inner_ (reader thread only)
     std::string last_name_;
-    ReadAhead<Frame> ahead_;  // last: its thread uses the members above
+    CameraFrame held_;  // read(): the frame whose image the caller has
+    Yuv420Scratch scratch_;
+    ReadAhead<CameraFrame> ahead_;  // last: its thread uses the members above
 };
 
 }  // namespace huecap

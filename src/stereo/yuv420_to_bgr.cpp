@@ -149,39 +149,78 @@ Interleave best_interleave() {
     return interleave_plain;
 }
 
-// Colour row for output row r: samples sit halfway between luma rows 2j and 2j + 1, so row 2j
-// weighs sample row j by 3/4 and row j - 1 by 1/4, row 2j + 1 row j by 3/4 and j + 1 by 1/4.
-void vertical(const std::uint8_t* plane, int stride, int rows, int r, int half, std::int16_t* out) {
+// Colour row for output row r, columns [c0, c1) of it (clipped to the plane): samples sit
+// halfway between luma rows 2j and 2j + 1, so row 2j weighs sample row j by 3/4 and row j - 1 by
+// 1/4, row 2j + 1 row j by 3/4 and j + 1 by 1/4. At the plane's edges the first sample is copied
+// to out[-1] and the last to the eight after it (the vector loads read up to 8 past).
+void vertical(const std::uint8_t* plane, int stride, int rows, int r, int half, int c0, int c1, std::int16_t* out) {
     const int j = r / 2;
     const int k = std::clamp(r % 2 ? j + 1 : j - 1, 0, rows - 1);
     const std::uint8_t* a = plane + static_cast<std::ptrdiff_t>(j) * stride;
     const std::uint8_t* b = plane + static_cast<std::ptrdiff_t>(k) * stride;
-    for (int i = 0; i < half; ++i) out[i] = static_cast<std::int16_t>(3 * a[i] + b[i]);
-    out[-1] = out[0];
-    for (int i = half; i < half + 8; ++i) out[i] = out[half - 1];  // the vector loads read up to 8 past
+    const int begin = std::max(0, c0), end = std::min(half, c1);
+    for (int i = begin; i < end; ++i) out[i] = static_cast<std::int16_t>(3 * a[i] + b[i]);
+    if (c0 <= 0) out[-1] = static_cast<std::int16_t>(3 * a[0] + b[0]);
+    if (c1 >= half)
+        for (int i = half; i < half + 8; ++i) out[i] = static_cast<std::int16_t>(3 * a[half - 1] + b[half - 1]);
+}
+
+void check_planes(const Yuv420Planes& in) {
+    if (in.width <= 0 || in.height <= 0 || in.width % 2 || in.height % 2)
+        throw Error("4:2:0 frame of " + std::to_string(in.width) + "x" + std::to_string(in.height) +
+                    ": expected an even width and height");
+}
+
+void prepare(const Yuv420Planes& in, cv::Mat& bgr, Yuv420Scratch& scratch) {
+    check_planes(in);
+    bgr.create(in.height, in.width, CV_8UC3);
+    const auto half = static_cast<std::size_t>(in.width / 2);
+    scratch.u_row.resize(half + 9);  // one before, eight after
+    scratch.v_row.resize(half + 9);
+    scratch.planar.resize(static_cast<std::size_t>(in.width) * 3);
+}
+
+// Pixels [x0, x1) of output row r; x0 even. Each pixel comes out the same whatever span it is
+// converted in.
+void convert_span(const Yuv420Planes& in, int r, int x0, int x1, cv::Mat& bgr, Yuv420Scratch& scratch) {
+    const int half = in.width / 2, chroma_rows = in.height / 2;
+    std::int16_t* u = scratch.u_row.data() + 1;
+    std::int16_t* v = scratch.v_row.data() + 1;
+    // Pixel x reads colour columns x / 2 - 1 .. x / 2 + 1, and the vector path up to x1 / 2.
+    vertical(in.u, in.uv_stride, chroma_rows, r, half, x0 / 2 - 1, x1 / 2 + 1, u);
+    vertical(in.v, in.uv_stride, chroma_rows, r, half, x0 / 2 - 1, x1 / 2 + 1, v);
+    static const Interleave interleave = best_interleave();
+    std::uint8_t* out = bgr.ptr<std::uint8_t>(r) + 3 * x0;
+    const int planar = convert_row(in.y + static_cast<std::ptrdiff_t>(r) * in.y_stride + x0, u + x0 / 2, v + x0 / 2,
+                                   x1 - x0, scratch.planar.data(), out);
+    interleave(scratch.planar.data(), x1 - x0, planar, out);
 }
 
 }  // namespace
 
 void yuv420_to_bgr(const Yuv420Planes& in, cv::Mat& bgr, Yuv420Scratch& scratch) {
-    if (in.width <= 0 || in.height <= 0 || in.width % 2 || in.height % 2)
+    prepare(in, bgr, scratch);
+    for (int r = 0; r < in.height; ++r) convert_span(in, r, 0, in.width, bgr, scratch);
+}
+
+void yuv420_to_bgr_tiles(const Yuv420Planes& in, const ImageTiles& tiles, cv::Mat& bgr, Yuv420Scratch& scratch) {
+    prepare(in, bgr, scratch);
+    if (tiles.columns != (in.width + ImageTiles::kSize - 1) / ImageTiles::kSize ||
+        tiles.rows != (in.height + ImageTiles::kSize - 1) / ImageTiles::kSize)
         throw Error("4:2:0 frame of " + std::to_string(in.width) + "x" + std::to_string(in.height) +
-                    ": expected an even width and height");
-    bgr.create(in.height, in.width, CV_8UC3);
-    const int half = in.width / 2, chroma_rows = in.height / 2;
-    scratch.u_row.resize(static_cast<std::size_t>(half) + 9);  // one before, eight after
-    scratch.v_row.resize(static_cast<std::size_t>(half) + 9);
-    scratch.planar.resize(static_cast<std::size_t>(in.width) * 3);
-    std::int16_t* u = scratch.u_row.data() + 1;
-    std::int16_t* v = scratch.v_row.data() + 1;
-    static const Interleave interleave = best_interleave();
+                    ": its tiles are of another frame size");
     for (int r = 0; r < in.height; ++r) {
-        vertical(in.u, in.uv_stride, chroma_rows, r, half, u);
-        vertical(in.v, in.uv_stride, chroma_rows, r, half, v);
-        std::uint8_t* out = bgr.ptr<std::uint8_t>(r);
-        const int planar = convert_row(in.y + static_cast<std::ptrdiff_t>(r) * in.y_stride, u, v, in.width,
-                                       scratch.planar.data(), out);
-        interleave(scratch.planar.data(), in.width, planar, out);
+        const int row = r / ImageTiles::kSize;
+        for (int c = 0; c < tiles.columns;) {
+            if (!tiles.at(c, row)) {
+                ++c;
+                continue;
+            }
+            int end = c + 1;  // consecutive tiles convert as one span
+            while (end < tiles.columns && tiles.at(end, row)) ++end;
+            convert_span(in, r, c * ImageTiles::kSize, std::min(in.width, end * ImageTiles::kSize), bgr, scratch);
+            c = end;
+        }
     }
 }
 

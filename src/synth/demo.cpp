@@ -94,7 +94,7 @@ DemoResult run_demo(const DemoOptions& o, const fs::path& folder, const DemoProg
     const std::vector<int> sheet_frames{0, n / 4, n / 2, 3 * n / 4};
     std::vector<cv::Mat> sheet_views;
     const CaptureResult captured = capture_take(*left, *right, capture, [&](const CaptureFrameView& frame) {
-        if (is_sheet_frame(sheet_frames, frame.index)) sheet_views.push_back(frame.left.clone());
+        if (is_sheet_frame(sheet_frames, frame.index)) sheet_views.push_back(frame.left().clone());
         report("capture", frame.index + 1, n);
     });
     write_markers(captured.markers, take_dir / "markers.trc");

@@ -153,7 +153,7 @@ TEST(StereoCapture, TakeFromTwoSourcesEqualsFramesInMemory) {
     const CaptureResult result = capture_take(*left, *right, capture, [&](const CaptureFrameView& frame) {
         seen.push_back(frame.index);
         EXPECT_EQ(frame.capture.frames(), frame.index + 1);
-        EXPECT_EQ(frame.left.size(), cv::Size(rig.width(), rig.height()));
+        EXPECT_EQ(frame.left().size(), cv::Size(rig.width(), rig.height()));
     });
     EXPECT_EQ(seen, (std::vector<int>{0, 1, 2, 3, 4}));
     EXPECT_EQ(result.longer_view, "right");

@@ -15,6 +15,7 @@
 #include "huecap/error.hpp"
 #include "huecap/detect/synthetic_markers.hpp"
 #include "huecap/stereo/frame_source.hpp"
+#include "huecap/stereo/yuv420_colour_tiles.hpp"
 #include "support/test_support.hpp"
 
 using namespace huecap;
@@ -112,4 +113,69 @@ TEST(VideoDecoding, ABrokenVideoIsAnErrorNamingTheFile) {
     } catch (const Error& e) {
         EXPECT_NE(std::string(e.what()).find("broken.mp4"), std::string::npos) << e.what();
     }
+}
+
+TEST(VideoDecoding, DetectingInTheColourTilesOnlyFindsTheBlobsOfTheWholeFrame) {
+    // Capture converts and scans a video frame only in the tiles that may hold marker colour and
+    // the tiles around them: the blobs must be those of the whole frame, to the last bit, on
+    // scenes with distractors, markers cut by the border, of many sizes, light and dark.
+    if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg is not installed";
+    const MarkerColourSet colours = default_marker_colours();
+    const auto dir = huecap::test::scratch_dir("video_colour_tiles");
+    constexpr int kFrames = 8;
+    for (int f = 0; f < kFrames; ++f) {
+        RandomSceneOptions o;
+        o.distractors = 2 + f % 4;
+        o.edge_markers = f % 3;
+        o.min_radius_px = 2 + f % 3;
+        o.max_radius_px = 6 + 2 * f;
+        const SyntheticImageSpec spec = random_marker_scene(colours, 336, 208, 70 + f, o);  // 21 x 13 tiles
+        char name[32];
+        std::snprintf(name, sizeof name, "f%02d.png", f);
+        ASSERT_TRUE(cv::imwrite((dir / name).string(), render_synthetic_markers(spec)));
+    }
+    const auto video = dir / "take.mp4";
+    const std::string encode = "ffmpeg -nostdin -y -loglevel error -framerate 30 -i " + (dir / "f%02d.png").string() +
+                               " -c:v libx264 -crf 20 -pix_fmt yuv420p " + video.string();
+    ASSERT_EQ(std::system(encode.c_str()), 0);
+
+    MarkerDetector whole_detector(colours), tile_detector(whole_detector.shared_lut());
+    const MarkerClassLut::ChromaBound& bound = whole_detector.lut().marker_chroma_bound();
+    auto whole = open_frame_source(video.string()), planar = open_frame_source(video.string());
+    cv::Mat bgr;
+    CameraFrame frame;
+    Yuv420Scratch scratch;
+    ImageTiles colour, around;
+    int frames = 0;
+    std::size_t blobs = 0, flagged = 0, converted = 0, tiles = 0;
+    while (whole->read(bgr)) {
+        ASSERT_TRUE(planar->read_frame(frame));
+        ASSERT_TRUE(frame.planar);
+        yuv420_colour_tiles(frame.planes(), bound.shift, bound.offset, colour, scratch);
+        colour.grown(around);
+        frame.convert(around, scratch);
+        std::vector<Blob> from_tiles;
+        tile_detector.detect(frame.bgr, colour, from_tiles);
+        const std::vector<Blob> expected = whole_detector.detect(bgr);
+        ASSERT_EQ(from_tiles.size(), expected.size()) << "frame " << frames;
+        for (std::size_t i = 0; i < expected.size(); ++i) {
+            EXPECT_EQ(from_tiles[i].centre, expected[i].centre) << "frame " << frames << " blob " << i;
+            EXPECT_EQ(from_tiles[i].colour_class, expected[i].colour_class);
+            EXPECT_EQ(from_tiles[i].area, expected[i].area);
+            EXPECT_EQ(from_tiles[i].radius, expected[i].radius);
+            EXPECT_EQ(from_tiles[i].confidence, expected[i].confidence);
+        }
+        // The rest of the frame, converted on demand, is the whole conversion.
+        EXPECT_EQ(cv::norm(frame.whole_bgr(scratch), bgr, cv::NORM_INF), 0.0) << "frame " << frames;
+        ++frames;
+        blobs += expected.size();
+        flagged += static_cast<std::size_t>(std::count(colour.flags.begin(), colour.flags.end(), 1));
+        converted += static_cast<std::size_t>(std::count(around.flags.begin(), around.flags.end(), 1));
+        tiles += colour.flags.size();
+    }
+    EXPECT_FALSE(planar->read_frame(frame));
+    EXPECT_EQ(frames, kFrames);
+    EXPECT_GT(blobs, static_cast<std::size_t>(kFrames * 5));
+    std::printf("  %zu blobs in %d frames, identical; %.0f%% of tiles scanned, %.0f%% converted\n", blobs, frames,
+                100.0 * flagged / tiles, 100.0 * converted / tiles);
 }

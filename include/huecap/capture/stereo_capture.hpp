@@ -99,12 +99,22 @@ private:
 };
 
 // What a per-frame callback sees: the frame's number (0-based), both images and the capture
-// with that frame added.
-struct CaptureFrameView {
-    int index = 0;
-    const cv::Mat& left;
-    const cv::Mat& right;
+// with that frame added. A video frame is converted to BGR in full only when its image is asked
+// for (detection converts just the parts near marker colour).
+class CaptureFrameView {
+public:
+    CaptureFrameView(int index, CameraFrame& left, CameraFrame& right, const StereoCapture& capture, Yuv420Scratch& scratch)
+        : index(index), capture(capture), left_(left), right_(right), scratch_(scratch) {}
+    const cv::Mat& left() const;
+    const cv::Mat& right() const;
+
+    const int index;
     const StereoCapture& capture;
+
+private:
+    CameraFrame& left_;
+    CameraFrame& right_;
+    Yuv420Scratch& scratch_;
 };
 using CaptureFrameCallback = std::function<void(const CaptureFrameView&)>;
 

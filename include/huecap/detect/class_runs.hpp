@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "huecap/colour/marker_class_lut.hpp"
+#include "huecap/image_tiles.hpp"
 
 namespace huecap {
 
@@ -23,6 +24,11 @@ struct ClassRun {
 // last element the total (so it has row_end - row_begin + 1 entries). Reuses the vectors' storage.
 void extract_class_runs(const cv::Mat& bgr, const MarkerClassLut& lut, int row_begin, int row_end,
                         std::vector<ClassRun>& runs, std::vector<int>& row_first_run);
+
+// The same for the whole image, scanning only the flagged tiles of `where`: the caller knows
+// that every pixel of the others fails the class table's chroma bound (so none is in a run).
+void extract_class_runs(const cv::Mat& bgr, const MarkerClassLut& lut, const ImageTiles& where, std::vector<ClassRun>& runs,
+                        std::vector<int>& row_first_run);
 
 // The class of every pixel (MarkerClassLut::kNoClass elsewhere) as an 8-bit image, for debug
 // output and tests; `codes` true gives the paper's wavelength codes instead.

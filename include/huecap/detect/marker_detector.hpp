@@ -79,6 +79,11 @@ public:
     // image is 8-bit BGR.
     void detect(const cv::Mat& bgr, std::vector<Blob>& blobs);
     std::vector<Blob> detect(const cv::Mat& bgr);
+    // The same blobs from an image that is known to hold marker colour only in the flagged tiles
+    // of `where` (every pixel of the others fails the table's marker_chroma_bound()); it reads
+    // pixels only in those tiles and the tiles next to them, so the rest need not be valid
+    // (stereo/yuv420_colour_tiles.hpp finds such tiles in video frames). `components` only.
+    void detect(const cv::Mat& bgr, const ImageTiles& where, std::vector<Blob>& blobs);
 
     const MarkerClassLut& lut() const { return *lut_; }
     const std::shared_ptr<const MarkerClassLut>& shared_lut() const { return lut_; }
@@ -95,7 +100,7 @@ public:
 private:
     struct Workspace;  // per-frame buffers, reused (marker_detector.cpp)
 
-    void detect_components(const cv::Mat& bgr, std::vector<Blob>& blobs);
+    void detect_components(const cv::Mat& bgr, const ImageTiles* where, std::vector<Blob>& blobs);
     void detect_paper(const cv::Mat& bgr, std::vector<Blob>& blobs);
 
     std::shared_ptr<const MarkerClassLut> lut_;

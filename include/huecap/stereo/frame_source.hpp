@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "huecap/stereo/camera_frame.hpp"
+
 namespace huecap {
 
 // The images a folder or a glob names, in natural order (left2 before left10). Throws Error
@@ -21,6 +23,9 @@ public:
     // Next frame as 8-bit BGR (grey images are expanded); false at the end. Throws Error on a
     // file that cannot be decoded.
     virtual bool read(cv::Mat& bgr) = 0;
+    // The next frame as the capture chain takes it (camera_frame.hpp): video as its planes, to
+    // be converted where needed; other sources BGR, through read(). Sets the frame's name.
+    virtual bool read_frame(CameraFrame& frame);
     // Number of frames, or -1 when the container does not say.
     virtual int frame_count() const = 0;
     // Frames per second, or 0 when unknown (image sequences).

@@ -1,0 +1,34 @@
+#pragma once
+// One frame of a view as the capture chain hands it on. From video it is the decoder's 4:2:0
+// planes, converted to BGR only in the tiles that are asked for (the marker detector reads BGR
+// only near marker colour: yuv420_colour_tiles.hpp); from images it is BGR throughout. Its
+// buffers are reused from frame to frame.
+#include <cstdint>
+#include <opencv2/core/mat.hpp>
+#include <string>
+#include <vector>
+
+#include "huecap/image_tiles.hpp"
+#include "huecap/stereo/yuv420_to_bgr.hpp"
+
+namespace huecap {
+
+struct CameraFrame {
+    cv::Mat bgr;         // BGR throughout, or, when planar, in the tiles `converted` flags
+    bool planar = false;
+    int width = 0, height = 0;       // planar: the frame's size (even)
+    std::vector<std::uint8_t> yuv;   // planar: Y (width x height), then U and V (width/2 x height/2)
+    ImageTiles converted;            // planar: the tiles of `bgr` converted so far
+    std::string name;                // what the frame was, for messages
+
+    cv::Size size() const { return planar ? cv::Size(width, height) : bgr.size(); }
+    Yuv420Planes planes() const;
+    // Planar, width x height (even), nothing converted yet; returns the planes to fill in.
+    void make_planar(int frame_width, int frame_height);
+    // BGR in the flagged tiles as well (of a planar frame; BGR frames are whole already).
+    void convert(const ImageTiles& tiles, Yuv420Scratch& scratch);
+    // BGR everywhere.
+    const cv::Mat& whole_bgr(Yuv420Scratch& scratch);
+};
+
+}  // namespace huecap
