@@ -13,11 +13,10 @@ DetectingReader::DetectingReader(FrameSource& source, const MarkerDetector& dete
 bool DetectingReader::produce(DetectedFrame& f) {
     if (!source_.read_frame(f.frame)) return false;
     if (f.frame.planar && detector_.options().centres == CentreMethod::components) {
-        // Measuring a blob reads BGR up to fringe + 2 pixels around it: within the next tile.
-        static_assert(ImageTiles::kSize >= 8 + 2, "a tile spans the widest fringe and its background ring");
+        // Measuring a blob reads BGR up to fringe + 2 pixels around it (its background ring).
         const MarkerClassLut::ChromaBound& bound = detector_.lut().marker_chroma_bound();
         yuv420_colour_tiles(f.frame.planes(), bound.shift, bound.offset, colour_, scratch_);
-        colour_.grown(around_);
+        colour_.around(f.frame.width, f.frame.height, detector_.options().fringe_px + 2, CameraFrame::kConvertTile, around_);
         f.frame.convert(around_, scratch_);
         detector_.detect(f.frame.bgr, colour_, f.blobs);
     } else {

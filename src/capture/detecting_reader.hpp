@@ -8,7 +8,7 @@
 // reaches it.
 //
 // A video frame is converted to BGR and scanned only in the tiles that may hold marker colour
-// and the tiles around them (yuv420_colour_tiles.hpp): the blobs are those of the whole frame,
+// and within the blobs' background ring of them (yuv420_colour_tiles.hpp): the blobs are those of the whole frame,
 // for a fraction of the work. The rest is converted only when asked (whole_bgr).
 #include <vector>
 
@@ -37,7 +37,7 @@ private:
 
     FrameSource& source_;
     MarkerDetector detector_;
-    ImageTiles colour_, around_;  // tiles that may hold marker colour; those and their neighbours
+    ImageTiles colour_, around_;  // tiles that may hold marker colour; the finer tiles to convert
     Yuv420Scratch scratch_;
     ReadAhead<DetectedFrame> ahead_;  // last: its thread uses the members above
 };

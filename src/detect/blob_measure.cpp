@@ -31,33 +31,38 @@ void paint_component_mask(const std::vector<ClassRun>& runs, const std::vector<i
     }
 }
 
+namespace {
+
+// row[x] = min(row[x], near[x - 1] + 1, near[x] + 1, near[x + 1] + 1): the three neighbours in
+// the row `near` (above in the forward pass, below in the backward one).
+void relax_from_row(std::uint8_t* row, const std::uint8_t* near, int w) {
+    const auto relaxed = [](int here, int d) { return static_cast<std::uint8_t>(std::min(here, d + 1)); };
+    for (int x = 0; x < w; ++x) row[x] = relaxed(row[x], near[x]);
+    for (int x = 1; x < w; ++x) row[x] = relaxed(row[x], near[x - 1]);
+    for (int x = 0; x + 1 < w; ++x) row[x] = relaxed(row[x], near[x + 1]);
+}
+
+}  // namespace
+
 void chessboard_distance(const std::vector<std::uint8_t>& mask, int w, int h, std::vector<std::uint8_t>& distance) {
+    // The two chamfer passes, each row first from the row already done (a loop the compiler
+    // vectorises), then along itself: the same minima as relaxing pixel by pixel.
     const int n = w * h;
     distance.resize(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) distance[i] = mask[i] ? 0 : 255;
-    const auto relax = [&](int i, int j) {
-        if (distance[j] + 1 < distance[i]) distance[i] = static_cast<std::uint8_t>(distance[j] + 1);
-    };
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const int i = y * w + x;
-            if (x > 0) relax(i, i - 1);
-            if (y > 0) {
-                relax(i, i - w);
-                if (x > 0) relax(i, i - w - 1);
-                if (x + 1 < w) relax(i, i - w + 1);
-            }
-        }
-    for (int y = h - 1; y >= 0; --y)
-        for (int x = w - 1; x >= 0; --x) {
-            const int i = y * w + x;
-            if (x + 1 < w) relax(i, i + 1);
-            if (y + 1 < h) {
-                relax(i, i + w);
-                if (x + 1 < w) relax(i, i + w + 1);
-                if (x > 0) relax(i, i + w - 1);
-            }
-        }
+    std::uint8_t* d = distance.data();
+    for (int y = 0; y < h; ++y) {
+        std::uint8_t* row = d + static_cast<std::ptrdiff_t>(y) * w;
+        if (y > 0) relax_from_row(row, row - w, w);
+        for (int x = 1; x < w; ++x)
+            if (row[x - 1] + 1 < row[x]) row[x] = static_cast<std::uint8_t>(row[x - 1] + 1);
+    }
+    for (int y = h - 1; y >= 0; --y) {
+        std::uint8_t* row = d + static_cast<std::ptrdiff_t>(y) * w;
+        if (y + 1 < h) relax_from_row(row, row + w, w);
+        for (int x = w - 2; x >= 0; --x)
+            if (row[x + 1] + 1 < row[x]) row[x] = static_cast<std::uint8_t>(row[x + 1] + 1);
+    }
 }
 
 long split_window(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindow& window, int fringe_px,
@@ -164,12 +169,14 @@ void spread_reference_colour(const cv::Mat& bgr, const BlobWindow& window, int f
                 const int x = i % w, y = i / w;
                 Eigen::Vector2f sum = Eigen::Vector2f::Zero();
                 int known = 0;
+                const bool inside = x > 0 && y > 0 && x + 1 < w && y + 1 < h;  // all 8 neighbours exist
                 for (int dy = -1; dy <= 1; ++dy)
                     for (int dx = -1; dx <= 1; ++dx) {
                         const int nx = x + dx, ny = y + dy;
-                        if (nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
-                        const int j = ny * w + nx;
-                        if (ws.known[j] == 0 || ws.known[j] > pass) continue;
+                        if (!inside && (nx < 0 || ny < 0 || nx >= w || ny >= h)) continue;
+                        const int j = i + dy * w + dx;
+                        const std::uint8_t k = ws.known[j];
+                        if (k == 0 || k > pass) continue;
                         sum += ws.reference[j];
                         ++known;
                     }

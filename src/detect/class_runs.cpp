@@ -109,15 +109,14 @@ void extract_class_runs(const cv::Mat& bgr, const MarkerClassLut& lut, int row_b
 void extract_class_runs(const cv::Mat& bgr, const MarkerClassLut& lut, const ImageTiles& where, std::vector<ClassRun>& runs,
                         std::vector<int>& row_first_run) {
     check_image(bgr);
-    if (where.columns != (bgr.cols + ImageTiles::kSize - 1) / ImageTiles::kSize ||
-        where.rows != (bgr.rows + ImageTiles::kSize - 1) / ImageTiles::kSize)
+    if (!where.fits(bgr.cols, bgr.rows))
         throw Error("class runs: the tiles are of another image size");
     runs.clear();
     row_first_run.clear();
     const std::uint8_t* table = lut.class_table();
     for (int y = 0; y < bgr.rows; ++y) {
         row_first_run.push_back(static_cast<int>(runs.size()));
-        const int row = y / ImageTiles::kSize;
+        const int row = y / where.size;
         for (int c = 0; c < where.columns;) {
             if (!where.at(c, row)) {
                 ++c;
@@ -125,8 +124,8 @@ void extract_class_runs(const cv::Mat& bgr, const MarkerClassLut& lut, const Ima
             }
             int end = c + 1;  // consecutive tiles scan as one span: a run may cross between them
             while (end < where.columns && where.at(end, row)) ++end;
-            row_runs(bgr.ptr<std::uint8_t>(y), c * ImageTiles::kSize, std::min(bgr.cols, end * ImageTiles::kSize), bgr.cols,
-                     y, lut.coarse_class_table(), table, lut.marker_chroma_bound(), runs);
+            row_runs(bgr.ptr<std::uint8_t>(y), c * where.size, std::min(bgr.cols, end * where.size), bgr.cols, y,
+                     lut.coarse_class_table(), table, lut.marker_chroma_bound(), runs);
             c = end;
         }
     }

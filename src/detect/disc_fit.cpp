@@ -14,14 +14,31 @@ constexpr double kPi = 3.14159265358979323846;
 
 void ray_outline(const std::vector<float>& coverage, int width, int height, const Eigen::Vector2d& origin,
                  const Eigen::Vector2d& centre, int rays, std::vector<OutlinePoint>& outline) {
-    // Coverage between pixel centres, bilinear; 0 outside the map.
+    // Coverage between pixel centres, bilinear; 0 outside the map. Samples are never below -1
+    // (the loop below stops there), so truncation after the correction is the floor.
+    const float* map = coverage.data();
     const auto at = [&](double x, double y) {
-        const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+        int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+        x0 -= x0 > x;
+        y0 -= y0 > y;
         const double fx = x - x0, fy = y - y0;
-        const auto px = [&](int xi, int yi) {
-            return xi < 0 || yi < 0 || xi >= width || yi >= height ? 0.0 : static_cast<double>(coverage[static_cast<std::size_t>(yi * width + xi)]);
-        };
-        return (1 - fy) * ((1 - fx) * px(x0, y0) + fx * px(x0 + 1, y0)) + fy * ((1 - fx) * px(x0, y0 + 1) + fx * px(x0 + 1, y0 + 1));
+        double a, b, c, d;
+        if (x0 >= 0 && y0 >= 0 && x0 + 1 < width && y0 + 1 < height) {  // inside: no test per pixel
+            const float* p = map + static_cast<std::ptrdiff_t>(y0) * width + x0;
+            a = p[0];
+            b = p[1];
+            c = p[width];
+            d = p[width + 1];
+        } else {
+            const auto px = [&](int xi, int yi) {
+                return xi < 0 || yi < 0 || xi >= width || yi >= height ? 0.0 : static_cast<double>(map[static_cast<std::ptrdiff_t>(yi) * width + xi]);
+            };
+            a = px(x0, y0);
+            b = px(x0 + 1, y0);
+            c = px(x0, y0 + 1);
+            d = px(x0 + 1, y0 + 1);
+        }
+        return (1 - fy) * ((1 - fx) * a + fx * b) + fy * ((1 - fx) * c + fx * d);
     };
     const Eigen::Vector2d start = centre - origin;
     const double reach = std::hypot(width, height);
@@ -116,17 +133,27 @@ DiscFit fit_visible_disc(const std::vector<OutlinePoint>& outline, const DiscFit
         const double len = d.norm(), r = len - k.radius;
         return r >= -inside && r <= options.outside_tolerance_px && len > 1e-9 && p.outward.dot(d) >= min_cos * len;
     };
+    // Which points are on the circle a round began with (asked once per round, not per step).
+    std::array<std::uint8_t, 128> on_stack{};
+    std::vector<std::uint8_t> on_heap;
+    std::uint8_t* on = on_stack.data();
+    if (outline.size() > on_stack.size()) {
+        on_heap.resize(outline.size());
+        on = on_heap.data();
+    }
     for (int round = 0; round < options.rounds; ++round) {
         const Circle from = circle;
         inside = std::max(options.inside_tolerance_px,
                           std::ldexp(options.first_inside_tolerance_px + options.first_inside_tolerance_of_radius * circle.radius, -round));
+        for (std::size_t k = 0; k < outline.size(); ++k) on[k] = on_circle(from, outline[k]);
         // Gauss-Newton on the geometric distance, over the points on the circle this round began with.
         for (int it = 0; it < 5; ++it) {
             Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
             Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
             int used = 0;
-            for (const OutlinePoint& p : outline) {
-                if (!on_circle(from, p)) continue;
+            for (std::size_t k = 0; k < outline.size(); ++k) {
+                if (!on[k]) continue;
+                const OutlinePoint& p = outline[k];
                 const Eigen::Vector2d d = p.at - circle.centre;
                 const double len = d.norm();
                 if (len < 1e-9) continue;

@@ -14,15 +14,15 @@ void CameraFrame::make_planar(int frame_width, int frame_height) {
     width = frame_width;
     height = frame_height;
     yuv.resize(static_cast<std::size_t>(width) * height * 3 / 2);
-    converted.reset(width, height);
+    converted.reset(width, height, 0, kConvertTile);
 }
 
 void CameraFrame::convert(const ImageTiles& tiles, Yuv420Scratch& scratch) {
     if (!planar) return;
-    if (tiles.columns != converted.columns || tiles.rows != converted.rows)
-        throw Error("frame " + name + ": tiles of another frame size");
+    if (tiles.size != kConvertTile || !tiles.fits(width, height))
+        throw Error("frame " + name + ": tiles of another frame or tile size");
     ImageTiles& left = scratch.tiles;  // flagged and not converted yet
-    left.reset(width, height);
+    left.reset(width, height, 0, kConvertTile);
     bool any = false;
     for (std::size_t t = 0; t < left.flags.size(); ++t) {
         left.flags[t] = tiles.flags[t] && !converted.flags[t];
@@ -35,7 +35,7 @@ void CameraFrame::convert(const ImageTiles& tiles, Yuv420Scratch& scratch) {
 
 const cv::Mat& CameraFrame::whole_bgr(Yuv420Scratch& scratch) {
     if (planar) {
-        scratch.all_tiles.reset(width, height, 1);
+        scratch.all_tiles.reset(width, height, 1, kConvertTile);
         convert(scratch.all_tiles, scratch);
     }
     return bgr;

@@ -205,22 +205,32 @@ void yuv420_to_bgr(const Yuv420Planes& in, cv::Mat& bgr, Yuv420Scratch& scratch)
 
 void yuv420_to_bgr_tiles(const Yuv420Planes& in, const ImageTiles& tiles, cv::Mat& bgr, Yuv420Scratch& scratch) {
     prepare(in, bgr, scratch);
-    if (tiles.columns != (in.width + ImageTiles::kSize - 1) / ImageTiles::kSize ||
-        tiles.rows != (in.height + ImageTiles::kSize - 1) / ImageTiles::kSize)
+    if (!tiles.fits(in.width, in.height) || tiles.size % 2)
         throw Error("4:2:0 frame of " + std::to_string(in.width) + "x" + std::to_string(in.height) +
-                    ": its tiles are of another frame size");
-    for (int r = 0; r < in.height; ++r) {
-        const int row = r / ImageTiles::kSize;
+                    ": its tiles are of another frame size, or odd");
+    std::vector<std::pair<int, int>>& spans = scratch.spans;
+    for (int row = 0; row < tiles.rows; ++row) {
+        // The row of tiles as spans of consecutive flagged tiles, each a multiple of 16 pixels
+        // wide where it can be (so it runs wholly on the vector path): widened by up to 8.
+        spans.clear();
         for (int c = 0; c < tiles.columns;) {
             if (!tiles.at(c, row)) {
                 ++c;
                 continue;
             }
-            int end = c + 1;  // consecutive tiles convert as one span
+            int end = c + 1;
             while (end < tiles.columns && tiles.at(end, row)) ++end;
-            convert_span(in, r, c * ImageTiles::kSize, std::min(in.width, end * ImageTiles::kSize), bgr, scratch);
+            int x0 = c * tiles.size, x1 = std::min(in.width, end * tiles.size);
+            if ((x1 - x0) % 16 == 8) {
+                if (x1 + 8 <= in.width) x1 += 8;
+                else if (x0 >= 8) x0 -= 8;
+            }
+            spans.emplace_back(x0, x1);
             c = end;
         }
+        const int r1 = std::min(in.height, (row + 1) * tiles.size);
+        for (int r = row * tiles.size; r < r1; ++r)
+            for (const auto& [x0, x1] : spans) convert_span(in, r, x0, x1, bgr, scratch);
     }
 }
 

@@ -117,8 +117,9 @@ TEST(VideoDecoding, ABrokenVideoIsAnErrorNamingTheFile) {
 
 TEST(VideoDecoding, DetectingInTheColourTilesOnlyFindsTheBlobsOfTheWholeFrame) {
     // Capture converts and scans a video frame only in the tiles that may hold marker colour and
-    // the tiles around them: the blobs must be those of the whole frame, to the last bit, on
-    // scenes with distractors, markers cut by the border, of many sizes, light and dark.
+    // the pixels within reach of the blob measurement (fringe + 2): the blobs must be those of
+    // the whole frame, to the last bit, on scenes with distractors, markers cut by the border,
+    // of many sizes, for several fringes.
     if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffmpeg is not installed";
     const MarkerColourSet colours = default_marker_colours();
     const auto dir = huecap::test::scratch_dir("video_colour_tiles");
@@ -139,43 +140,48 @@ TEST(VideoDecoding, DetectingInTheColourTilesOnlyFindsTheBlobsOfTheWholeFrame) {
                                " -c:v libx264 -crf 20 -pix_fmt yuv420p " + video.string();
     ASSERT_EQ(std::system(encode.c_str()), 0);
 
-    MarkerDetector whole_detector(colours), tile_detector(whole_detector.shared_lut());
-    const MarkerClassLut::ChromaBound& bound = whole_detector.lut().marker_chroma_bound();
-    auto whole = open_frame_source(video.string()), planar = open_frame_source(video.string());
-    cv::Mat bgr;
-    CameraFrame frame;
-    Yuv420Scratch scratch;
-    ImageTiles colour, around;
-    int frames = 0;
-    std::size_t blobs = 0, flagged = 0, converted = 0, tiles = 0;
-    while (whole->read(bgr)) {
-        ASSERT_TRUE(planar->read_frame(frame));
-        ASSERT_TRUE(frame.planar);
-        yuv420_colour_tiles(frame.planes(), bound.shift, bound.offset, colour, scratch);
-        colour.grown(around);
-        frame.convert(around, scratch);
-        std::vector<Blob> from_tiles;
-        tile_detector.detect(frame.bgr, colour, from_tiles);
-        const std::vector<Blob> expected = whole_detector.detect(bgr);
-        ASSERT_EQ(from_tiles.size(), expected.size()) << "frame " << frames;
-        for (std::size_t i = 0; i < expected.size(); ++i) {
-            EXPECT_EQ(from_tiles[i].centre, expected[i].centre) << "frame " << frames << " blob " << i;
-            EXPECT_EQ(from_tiles[i].colour_class, expected[i].colour_class);
-            EXPECT_EQ(from_tiles[i].area, expected[i].area);
-            EXPECT_EQ(from_tiles[i].radius, expected[i].radius);
-            EXPECT_EQ(from_tiles[i].confidence, expected[i].confidence);
+    for (const int fringe : {2, 5, 8}) {
+        SCOPED_TRACE("fringe " + std::to_string(fringe));
+        DetectorOptions options;
+        options.fringe_px = fringe;
+        MarkerDetector whole_detector(colours, options), tile_detector(whole_detector.shared_lut(), options);
+        const MarkerClassLut::ChromaBound& bound = whole_detector.lut().marker_chroma_bound();
+        auto whole = open_frame_source(video.string()), planar = open_frame_source(video.string());
+        cv::Mat bgr;
+        CameraFrame frame;
+        Yuv420Scratch scratch;
+        ImageTiles colour, around;
+        int frames = 0;
+        std::size_t blobs = 0, flagged = 0, converted = 0, tiles = 0;
+        while (whole->read(bgr)) {
+            ASSERT_TRUE(planar->read_frame(frame));
+            ASSERT_TRUE(frame.planar);
+            yuv420_colour_tiles(frame.planes(), bound.shift, bound.offset, colour, scratch);
+            colour.around(frame.width, frame.height, fringe + 2, CameraFrame::kConvertTile, around);
+            frame.convert(around, scratch);
+            std::vector<Blob> from_tiles;
+            tile_detector.detect(frame.bgr, colour, from_tiles);
+            const std::vector<Blob> expected = whole_detector.detect(bgr);
+            ASSERT_EQ(from_tiles.size(), expected.size()) << "frame " << frames;
+            for (std::size_t i = 0; i < expected.size(); ++i) {
+                EXPECT_EQ(from_tiles[i].centre, expected[i].centre) << "frame " << frames << " blob " << i;
+                EXPECT_EQ(from_tiles[i].colour_class, expected[i].colour_class);
+                EXPECT_EQ(from_tiles[i].area, expected[i].area);
+                EXPECT_EQ(from_tiles[i].radius, expected[i].radius);
+                EXPECT_EQ(from_tiles[i].confidence, expected[i].confidence);
+            }
+            // The rest of the frame, converted on demand, is the whole conversion.
+            EXPECT_EQ(cv::norm(frame.whole_bgr(scratch), bgr, cv::NORM_INF), 0.0) << "frame " << frames;
+            ++frames;
+            blobs += expected.size();
+            flagged += static_cast<std::size_t>(std::count(colour.flags.begin(), colour.flags.end(), 1)) * 4;
+            converted += static_cast<std::size_t>(std::count(around.flags.begin(), around.flags.end(), 1));
+            tiles += around.flags.size();
         }
-        // The rest of the frame, converted on demand, is the whole conversion.
-        EXPECT_EQ(cv::norm(frame.whole_bgr(scratch), bgr, cv::NORM_INF), 0.0) << "frame " << frames;
-        ++frames;
-        blobs += expected.size();
-        flagged += static_cast<std::size_t>(std::count(colour.flags.begin(), colour.flags.end(), 1));
-        converted += static_cast<std::size_t>(std::count(around.flags.begin(), around.flags.end(), 1));
-        tiles += colour.flags.size();
+        EXPECT_FALSE(planar->read_frame(frame));
+        EXPECT_EQ(frames, kFrames);
+        EXPECT_GT(blobs, static_cast<std::size_t>(kFrames * 5));
+        std::printf("  fringe %d: %zu blobs in %d frames, identical; %.0f%% of the frame scanned, %.0f%% converted\n", fringe,
+                    blobs, frames, 100.0 * flagged / tiles, 100.0 * converted / tiles);
     }
-    EXPECT_FALSE(planar->read_frame(frame));
-    EXPECT_EQ(frames, kFrames);
-    EXPECT_GT(blobs, static_cast<std::size_t>(kFrames * 5));
-    std::printf("  %zu blobs in %d frames, identical; %.0f%% of tiles scanned, %.0f%% converted\n", blobs, frames,
-                100.0 * flagged / tiles, 100.0 * converted / tiles);
 }

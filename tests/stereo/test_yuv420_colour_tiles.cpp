@@ -147,7 +147,7 @@ TEST(Yuv420ToBgrTiles, ConvertedTilesEqualTheWholeConversionAndNoOtherPixelChang
         for (const double share : {0.0, 0.1, 0.5, 1.0}) {
             SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + ", " + std::to_string(share) + " of tiles");
             const Frame f = scene(w, h, 0, 255, 127, 0, random);  // every byte random
-            tiles.reset(w, h);
+            tiles.reset(w, h, 0, w % 4 ? 8 : 16);
             std::bernoulli_distribution pick(share);
             for (auto& t : tiles.flags) t = pick(random);
             yuv420_to_bgr(f.planes(), whole, scratch);
@@ -156,9 +156,63 @@ TEST(Yuv420ToBgrTiles, ConvertedTilesEqualTheWholeConversionAndNoOtherPixelChang
             yuv420_to_bgr_tiles(f.planes(), tiles, tiled, scratch);
             for (int y = 0; y < h; ++y)
                 for (int x = 0; x < w; ++x) {
-                    const bool in = tiles.at(x / ImageTiles::kSize, y / ImageTiles::kSize);
-                    const cv::Vec3b expected = in ? whole.at<cv::Vec3b>(y, x) : cv::Vec3b(7, 77, 177);
-                    ASSERT_EQ(tiled.at<cv::Vec3b>(y, x), expected) << "pixel " << x << ", " << y << (in ? " converted" : " left");
+                    const bool in = tiles.at(x / tiles.size, y / tiles.size);
+                    const cv::Vec3b got = tiled.at<cv::Vec3b>(y, x), right = whole.at<cv::Vec3b>(y, x);
+                    if (in) {
+                        ASSERT_EQ(got, right) << "pixel " << x << ", " << y << " converted";
+                        continue;
+                    }
+                    if (got == cv::Vec3b(7, 77, 177)) continue;  // left as it was
+                    // Converted beside a flagged stretch (within 8 pixels of a flagged tile in its row): right.
+                    bool beside = false;
+                    for (int dx = -8; dx <= 8; ++dx)
+                        beside |= x + dx >= 0 && x + dx < w && tiles.at((x + dx) / tiles.size, y / tiles.size);
+                    ASSERT_TRUE(beside) << "pixel " << x << ", " << y << " changed far from a flagged tile";
+                    ASSERT_EQ(got, right) << "pixel " << x << ", " << y << " converted beside";
                 }
         }
+}
+
+TEST(ImageTiles, AroundFlagsEveryPixelWithinTheMarginOfAFlaggedTile) {
+    std::mt19937 random(21);
+    ImageTiles coarse, fine;
+    for (const auto& [w, h] : std::vector<std::pair<int, int>>{{16, 16}, {40, 24}, {100, 70}, {322, 182}})
+        for (const int margin : {0, 1, 4, 8, 10})
+            for (const int fine_size : {8, 16}) {
+                SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + " margin " + std::to_string(margin) + " in " +
+                             std::to_string(fine_size));
+                coarse.reset(w, h);
+                std::bernoulli_distribution pick(0.15);
+                for (auto& t : coarse.flags) t = pick(random);
+                coarse.around(w, h, margin, fine_size, fine);
+                ASSERT_TRUE(fine.fits(w, h));
+                long flagged_pixels = 0;
+                for (int y = 0; y < h; ++y)
+                    for (int x = 0; x < w; ++x) {
+                        bool near = false;  // within `margin` (chessboard) of a pixel of a flagged tile
+                        for (int r = 0; r < coarse.rows && !near; ++r)
+                            for (int c = 0; c < coarse.columns && !near; ++c)
+                                if (coarse.at(c, r)) {
+                                    const int dx = std::max({0, 16 * c - x, x - (16 * c + 15)});
+                                    const int dy = std::max({0, 16 * r - y, y - (16 * r + 15)});
+                                    near = std::max(dx, dy) <= margin;
+                                }
+                        const bool in = fine.at(x / fine_size, y / fine_size);
+                        if (near) ASSERT_TRUE(in) << "pixel " << x << ", " << y;
+                        flagged_pixels += in;
+                        // Nothing farther than the margin rounded up to a whole fine tile.
+                        if (!near && in) {
+                            bool close = false;
+                            for (int r = 0; r < coarse.rows && !close; ++r)
+                                for (int c = 0; c < coarse.columns && !close; ++c)
+                                    if (coarse.at(c, r)) {
+                                        const int dx = std::max({0, 16 * c - x, x - (16 * c + 15)});
+                                        const int dy = std::max({0, 16 * r - y, y - (16 * r + 15)});
+                                        close = std::max(dx, dy) <= margin + fine_size;
+                                    }
+                            ASSERT_TRUE(close) << "pixel " << x << ", " << y << " flagged far from any flagged tile";
+                        }
+                    }
+                (void)flagged_pixels;
+            }
 }

@@ -81,7 +81,7 @@ public:
     std::vector<Blob> detect(const cv::Mat& bgr);
     // The same blobs from an image that is known to hold marker colour only in the flagged tiles
     // of `where` (every pixel of the others fails the table's marker_chroma_bound()); it reads
-    // pixels only in those tiles and the tiles next to them, so the rest need not be valid
+    // pixels only in those tiles and within fringe_px + 2 of them, so the rest need not be valid
     // (stereo/yuv420_colour_tiles.hpp finds such tiles in video frames). `components` only.
     void detect(const cv::Mat& bgr, const ImageTiles& where, std::vector<Blob>& blobs);
 

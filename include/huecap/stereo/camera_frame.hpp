@@ -14,6 +14,7 @@
 namespace huecap {
 
 struct CameraFrame {
+    static constexpr int kConvertTile = 8;  // BGR is converted in tiles of this size
     cv::Mat bgr;         // BGR throughout, or, when planar, in the tiles `converted` flags
     bool planar = false;
     int width = 0, height = 0;       // planar: the frame's size (even)
@@ -25,7 +26,8 @@ struct CameraFrame {
     Yuv420Planes planes() const;
     // Planar, width x height (even), nothing converted yet; returns the planes to fill in.
     void make_planar(int frame_width, int frame_height);
-    // BGR in the flagged tiles as well (of a planar frame; BGR frames are whole already).
+    // BGR in the flagged tiles (of kConvertTile) as well (of a planar frame; BGR frames are
+    // whole already).
     void convert(const ImageTiles& tiles, Yuv420Scratch& scratch);
     // BGR everywhere.
     const cv::Mat& whole_bgr(Yuv420Scratch& scratch);

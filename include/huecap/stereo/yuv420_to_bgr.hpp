@@ -10,6 +10,7 @@
 // has it).
 #include <cstdint>
 #include <opencv2/core/mat.hpp>
+#include <utility>
 #include <vector>
 
 #include "huecap/image_tiles.hpp"
@@ -30,13 +31,16 @@ struct Yuv420Scratch {
     std::vector<std::uint8_t> planar;  // one row's blue, green and red before interleaving
     std::vector<std::uint8_t> darkest, farthest;  // yuv420_colour_tiles: per column of a tile row
     ImageTiles tiles, all_tiles;                  // CameraFrame: tiles still to convert, every tile
+    std::vector<std::pair<int, int>> spans;       // yuv420_to_bgr_tiles: one row of tiles' stretches
 };
 
 // Writes a width x height CV_8UC3 BGR image (reallocated only when its size or type differs).
 void yuv420_to_bgr(const Yuv420Planes& in, cv::Mat& bgr, Yuv420Scratch& scratch);
 
-// The same, but only the pixels of the flagged tiles (which must be of this frame's size); the
-// others keep what `bgr` held. A pixel converted here equals the one yuv420_to_bgr gives.
+// The same, but only the pixels of the flagged tiles (which must be of this frame's size, an
+// even number of pixels a side) and at most 8 pixels beside a stretch of them (the vector path
+// converts 16 at a time); the others keep what `bgr` held. A pixel converted here equals the
+// one yuv420_to_bgr gives.
 void yuv420_to_bgr_tiles(const Yuv420Planes& in, const ImageTiles& tiles, cv::Mat& bgr, Yuv420Scratch& scratch);
 
 }  // namespace huecap
