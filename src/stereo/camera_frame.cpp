@@ -5,15 +5,27 @@
 namespace huecap {
 
 Yuv420Planes CameraFrame::planes() const {
+    if (held) return borrowed;
     const std::size_t luma = static_cast<std::size_t>(width) * height;
     return {yuv.data(), yuv.data() + luma, yuv.data() + luma + luma / 4, width, width / 2, width, height};
 }
 
 void CameraFrame::make_planar(int frame_width, int frame_height) {
+    held.reset();
+    borrowed = {};
     planar = true;
     width = frame_width;
     height = frame_height;
     yuv.resize(static_cast<std::size_t>(width) * height * 3 / 2);
+    converted.reset(width, height, 0, kConvertTile);
+}
+
+void CameraFrame::borrow_planes(const Yuv420Planes& planes, std::shared_ptr<const void> owner) {
+    held = std::move(owner);
+    borrowed = planes;
+    planar = true;
+    width = planes.width;
+    height = planes.height;
     converted.reset(width, height, 0, kConvertTile);
 }
 

@@ -164,11 +164,15 @@ bool FfmpegDecoder::read_into(cv::Mat* bgr, CameraFrame* frame) {
         if (bgr) {
             yuv420_to_bgr(in, *bgr, scratch_);
         } else {
-            frame->make_planar(width_, height_);
-            std::uint8_t* out = frame->yuv.data();
-            av_image_copy_plane(out, width_, in.y, in.y_stride, width_, height_);
-            av_image_copy_plane(out + luma, width_ / 2, in.u, in.uv_stride, width_ / 2, height_ / 2);
-            av_image_copy_plane(out + luma + luma / 4, width_ / 2, in.v, in.uv_stride, width_ / 2, height_ / 2);
+            // The frame keeps the decoder's buffers (reference counted) until it is done with them.
+            AVFrame* kept = av_frame_alloc();
+            if (!kept) fail("out of memory", 0);
+            av_frame_move_ref(kept, frame_);
+            frame->borrow_planes(in, std::shared_ptr<const void>(kept, [](const void* f) {
+                AVFrame* owned = static_cast<AVFrame*>(const_cast<void*>(f));
+                av_frame_free(&owned);
+            }));
+            return true;
         }
     } else {
         // Any other 4:2:0 flavour (full range, another subsampling, more bits) is brought to

@@ -57,6 +57,24 @@ void farthest_of(const std::uint8_t* u, const std::uint8_t* v, int n, std::uint8
         far[i] = static_cast<std::uint8_t>(std::max({int(far[i]), std::abs(u[i] - 128), std::abs(v[i] - 128)}));
 }
 
+#if defined(__SSE2__)
+std::uint8_t smallest_byte(__m128i v) {
+    v = _mm_min_epu8(v, _mm_srli_si128(v, 8));
+    v = _mm_min_epu8(v, _mm_srli_si128(v, 4));
+    v = _mm_min_epu8(v, _mm_srli_si128(v, 2));
+    v = _mm_min_epu8(v, _mm_srli_si128(v, 1));
+    return static_cast<std::uint8_t>(_mm_cvtsi128_si32(v) & 0xFF);
+}
+
+std::uint8_t largest_byte(__m128i v) {
+    v = _mm_max_epu8(v, _mm_srli_si128(v, 8));
+    v = _mm_max_epu8(v, _mm_srli_si128(v, 4));
+    v = _mm_max_epu8(v, _mm_srli_si128(v, 2));
+    v = _mm_max_epu8(v, _mm_srli_si128(v, 1));
+    return static_cast<std::uint8_t>(_mm_cvtsi128_si32(v) & 0xFF);
+}
+#endif
+
 }  // namespace
 
 void yuv420_colour_tiles(const Yuv420Planes& in, int shift, int offset, ImageTiles& tiles, Yuv420Scratch& scratch) {
@@ -84,9 +102,23 @@ void yuv420_colour_tiles(const Yuv420Planes& in, int shift, int offset, ImageTil
                         half_w, farthest);
         for (int column = 0; column < tiles.columns; ++column) {
             const int x0 = column * kTile, x1 = std::min(in.width, x0 + kTile);
-            const std::uint8_t dark = *std::min_element(darkest + x0, darkest + x1);
             const int i0 = std::max(0, x0 / 2 - 1), i1 = std::min(half_w, x1 / 2 + 1);
-            const std::uint8_t far = *std::max_element(farthest + i0, farthest + i1);
+            std::uint8_t dark, far;
+#if defined(__SSE2__)
+            if (x1 - x0 == kTile && i0 + 16 <= half_w) {
+                // The tile's 16 luma columns are one vector; its 10 colour columns the first 10
+                // bytes of one (the rest cleared: 0 never raises a maximum).
+                dark = smallest_byte(_mm_loadu_si128(reinterpret_cast<const __m128i*>(darkest + x0)));
+                const __m128i first_ten = _mm_set_epi32(0, 0xFFFF, -1, -1);
+                const int count = i1 - i0;  // 9 at the left edge, else 10
+                const __m128i keep = count == 10 ? first_ten : _mm_srli_si128(first_ten, 1);
+                far = largest_byte(_mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(farthest + i0)), keep));
+            } else
+#endif
+            {
+                dark = *std::min_element(darkest + x0, darkest + x1);
+                far = *std::max_element(farthest + i0, farthest + i1);
+            }
             if (3613 * far + 1500 >= need[dark]) tiles.flags[static_cast<std::size_t>(row) * tiles.columns + column] = 1;
         }
     }
