@@ -3,8 +3,10 @@
 // `ffmpeg` decoding the same two files to nothing, and their ratio, at 640x480 and 1280x720.
 // The takes are filmed by `huecap synth` (the built-in walk, looped to 270 frames). Each figure
 // is the best of three runs, wall clock and processor time (user + system, children included):
-// on a shared machine the best run is the one least disturbed. Capture's peak memory is printed
-// for the take and for one twice as long (it must not grow with the take).
+// on a shared machine the best run is the one least disturbed, and the load average (from
+// /proc/loadavg, which counts the bench's own runs too) before and after each size says how
+// shared it was. Capture's peak memory is printed for the take and for one twice as long (it
+// must not grow with the take).
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -26,6 +28,16 @@ struct Cost {
 };
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// The 1-minute load average, or -1 where /proc/loadavg cannot be read.
+double load_average() {
+    double load = -1.0;
+    if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+        if (std::fscanf(f, "%lf", &load) != 1) load = -1.0;
+        std::fclose(f);
+    }
+    return load;
+}
 
 // Runs `cmd` through the shell (which execs it); its wall time, processor time and peak memory.
 Cost run_or_die(const std::string& cmd) {
@@ -90,11 +102,12 @@ int main(int argc, char** argv) {
     const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
     const fs::path dir = fs::temp_directory_path() / ("huecap_bench_capture_" + std::to_string(::getpid()));
     std::printf("huecap capture from MP4 vs ffmpeg decoding the same two files (270 stereo frames, best of %d)\n", runs);
-    std::printf("%-10s %14s %15s %6s %13s %14s %6s %12s %12s\n", "size", "ffmpeg wall s", "capture wall s", "ratio",
-                "ffmpeg cpu s", "capture cpu s", "ratio", "peak MB", "540 fr: MB");
+    std::printf("%-10s %14s %15s %6s %13s %14s %6s %12s %12s %11s\n", "size", "ffmpeg wall s", "capture wall s", "ratio",
+                "ffmpeg cpu s", "capture cpu s", "ratio", "peak MB", "540 fr: MB", "load");
     for (auto [w, h] : {std::pair{640, 480}, std::pair{1280, 720}}) {
         const fs::path take = make_take(dir, w, h);
         const std::string l = q(take / "left.mp4"), r = q(take / "right.mp4");
+        const double load_before = load_average();
         const Cost decode = best_of(runs, "ffmpeg -nostdin -loglevel error -i " + l + " -i " + r + " -map 0:v -map 1:v -f null -");
         const auto capture_command = [&](const std::string& left, const std::string& right) {
             return std::string(HUECAP_EXE) + " capture --left " + left + " --right " + right + " --rig " +
@@ -102,10 +115,12 @@ int main(int argc, char** argv) {
         };
         const Cost capture = best_of(runs, capture_command(l, r));
         const Cost longer = run_or_die(capture_command(q(take / "left_long.mp4"), q(take / "right_long.mp4")));
-        std::printf("%-10s %14.3f %15.3f %6.2f %13.3f %14.3f %6.2f %12.1f %12.1f\n",
+        char load[32];
+        std::snprintf(load, sizeof load, "%.1f-%.1f", load_before, load_average());
+        std::printf("%-10s %14.3f %15.3f %6.2f %13.3f %14.3f %6.2f %12.1f %12.1f %11s\n",
                     (std::to_string(w) + "x" + std::to_string(h)).c_str(), decode.wall, capture.wall,
                     capture.wall / decode.wall, decode.cpu, capture.cpu, capture.cpu / decode.cpu, capture.peak_kb / 1024.0,
-                    longer.peak_kb / 1024.0);
+                    longer.peak_kb / 1024.0, load);
         std::fflush(stdout);
     }
     std::error_code ec;
