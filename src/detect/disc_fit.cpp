@@ -14,31 +14,22 @@ constexpr double kPi = 3.14159265358979323846;
 
 void ray_outline(const std::vector<float>& coverage, int width, int height, const Eigen::Vector2d& origin,
                  const Eigen::Vector2d& centre, int rays, std::vector<OutlinePoint>& outline) {
-    // Coverage between pixel centres, bilinear; 0 outside the map. Samples are never below -1
-    // (the loop below stops there), so truncation after the correction is the floor.
-    const float* map = coverage.data();
+    // Coverage between pixel centres, bilinear; 0 outside the map. Samples stay within
+    // [-1, width] x [-1, height] (the loop below stops there), so the map is copied once into
+    // doubles with a border of zeros (one pixel before, two after) that every tap stays inside;
+    // truncation after the correction is then the floor.
+    const int padded_w = width + 3;
+    std::vector<double> padded(static_cast<std::size_t>(padded_w) * (height + 3), 0.0);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+            padded[static_cast<std::size_t>(y + 1) * padded_w + x + 1] = coverage[static_cast<std::size_t>(y * width + x)];
     const auto at = [&](double x, double y) {
         int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
         x0 -= x0 > x;
         y0 -= y0 > y;
         const double fx = x - x0, fy = y - y0;
-        double a, b, c, d;
-        if (x0 >= 0 && y0 >= 0 && x0 + 1 < width && y0 + 1 < height) {  // inside: no test per pixel
-            const float* p = map + static_cast<std::ptrdiff_t>(y0) * width + x0;
-            a = p[0];
-            b = p[1];
-            c = p[width];
-            d = p[width + 1];
-        } else {
-            const auto px = [&](int xi, int yi) {
-                return xi < 0 || yi < 0 || xi >= width || yi >= height ? 0.0 : static_cast<double>(map[static_cast<std::ptrdiff_t>(yi) * width + xi]);
-            };
-            a = px(x0, y0);
-            b = px(x0 + 1, y0);
-            c = px(x0, y0 + 1);
-            d = px(x0 + 1, y0 + 1);
-        }
-        return (1 - fy) * ((1 - fx) * a + fx * b) + fy * ((1 - fx) * c + fx * d);
+        const double* p = padded.data() + static_cast<std::ptrdiff_t>(y0 + 1) * padded_w + (x0 + 1);
+        return (1 - fy) * ((1 - fx) * p[0] + fx * p[1]) + fy * ((1 - fx) * p[padded_w] + fx * p[padded_w + 1]);
     };
     const Eigen::Vector2d start = centre - origin;
     const double reach = std::hypot(width, height);
