@@ -1,76 +1,27 @@
 #include "detecting_reader.hpp"
 
-#include <algorithm>
-#include <utility>
+#include "huecap/stereo/yuv420_colour_tiles.hpp"
 
 namespace huecap {
 
-DetectingReader::DetectingReader(FrameSource& source, const MarkerDetector& detector, int max_frames, int depth)
-    : source_(source), detector_(detector), max_frames_(max_frames), depth_(std::max(1, depth)) {
-    thread_ = std::thread([this] { run(); });
-}
+DetectingReader::DetectingReader(FrameSource& source, const MarkerDetector& detector, int depth)
+    : source_(source), detector_(detector),
+      // A frame goes back for reuse unless someone else still holds its image.
+      ahead_([this](DetectedFrame& frame) { return produce(frame); }, depth,
+             [](const DetectedFrame& frame) { return frame.frame.bgr.empty() || image_held_alone(frame.frame.bgr); }) {}
 
-DetectingReader::~DetectingReader() {
-    {
-        std::lock_guard<std::mutex> lock(mutex_);
-        stop_ = true;
+bool DetectingReader::produce(DetectedFrame& f) {
+    if (!source_.read_frame(f.frame)) return false;
+    if (f.frame.planar && detector_.options().centres == CentreMethod::components) {
+        // Measuring a blob reads BGR up to fringe + 2 pixels around it (its background ring).
+        const MarkerClassLut::ChromaBound& bound = detector_.lut().marker_chroma_bound();
+        yuv420_colour_tiles(f.frame.planes(), bound.shift, bound.offset, colour_, scratch_);
+        colour_.around(f.frame.width, f.frame.height, detector_.options().fringe_px + 2, CameraFrame::kConvertTile, around_);
+        f.frame.convert(around_, scratch_);
+        detector_.detect(f.frame.bgr, colour_, f.blobs);
+    } else {
+        detector_.detect(f.frame.whole_bgr(scratch_), f.blobs);
     }
-    changed_.notify_all();
-    thread_.join();  // it finishes the frame it is on, then sees stop_
-}
-
-void DetectingReader::run() {
-    for (int read = 0;; ++read) {
-        DetectedFrame frame;
-        {
-            std::unique_lock<std::mutex> lock(mutex_);
-            changed_.wait(lock, [&] { return stop_ || static_cast<int>(ready_.size()) < depth_; });
-            if (stop_) return;
-            if (!free_.empty()) {
-                frame = std::move(free_.back());
-                free_.pop_back();
-            }
-        }
-        bool got = false;
-        std::exception_ptr error;
-        try {
-            got = (max_frames_ <= 0 || read < max_frames_) && source_.read(frame.image);
-            if (got) {
-                frame.name = source_.last_frame_name();
-                detector_.detect(frame.image, frame.blobs);
-            }
-        } catch (...) {
-            got = false;
-            error = std::current_exception();
-        }
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            if (got) {
-                ready_.push_back(std::move(frame));
-            } else {
-                ended_ = true;
-                error_ = error;
-            }
-        }
-        changed_.notify_all();
-        if (!got) return;
-    }
-}
-
-bool DetectingReader::next(DetectedFrame& frame) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    changed_.wait(lock, [&] { return !ready_.empty() || ended_; });
-    if (ready_.empty()) {
-        if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
-        return false;
-    }
-    // The caller's previous frame goes back unless someone else still holds its image.
-    if (!frame.image.empty() && frame.image.u && frame.image.u->refcount == 1 && static_cast<int>(free_.size()) < depth_)
-        free_.push_back(std::move(frame));
-    frame = std::move(ready_.front());
-    ready_.pop_front();
-    lock.unlock();
-    changed_.notify_all();
     return true;
 }
 

@@ -14,14 +14,22 @@ constexpr double kPi = 3.14159265358979323846;
 
 void ray_outline(const std::vector<float>& coverage, int width, int height, const Eigen::Vector2d& origin,
                  const Eigen::Vector2d& centre, int rays, std::vector<OutlinePoint>& outline) {
-    // Coverage between pixel centres, bilinear; 0 outside the map.
+    // Coverage between pixel centres, bilinear; 0 outside the map. Samples stay within
+    // [-1, width] x [-1, height] (the loop below stops there), so the map is copied once into
+    // doubles with a border of zeros (one pixel before, two after) that every tap stays inside;
+    // truncation after the correction is then the floor.
+    const int padded_w = width + 3;
+    std::vector<double> padded(static_cast<std::size_t>(padded_w) * (height + 3), 0.0);
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x)
+            padded[static_cast<std::size_t>(y + 1) * padded_w + x + 1] = coverage[static_cast<std::size_t>(y * width + x)];
     const auto at = [&](double x, double y) {
-        const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+        int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+        x0 -= x0 > x;
+        y0 -= y0 > y;
         const double fx = x - x0, fy = y - y0;
-        const auto px = [&](int xi, int yi) {
-            return xi < 0 || yi < 0 || xi >= width || yi >= height ? 0.0 : static_cast<double>(coverage[static_cast<std::size_t>(yi * width + xi)]);
-        };
-        return (1 - fy) * ((1 - fx) * px(x0, y0) + fx * px(x0 + 1, y0)) + fy * ((1 - fx) * px(x0, y0 + 1) + fx * px(x0 + 1, y0 + 1));
+        const double* p = padded.data() + static_cast<std::ptrdiff_t>(y0 + 1) * padded_w + (x0 + 1);
+        return (1 - fy) * ((1 - fx) * p[0] + fx * p[1]) + fy * ((1 - fx) * p[padded_w] + fx * p[padded_w + 1]);
     };
     const Eigen::Vector2d start = centre - origin;
     const double reach = std::hypot(width, height);
@@ -116,17 +124,27 @@ DiscFit fit_visible_disc(const std::vector<OutlinePoint>& outline, const DiscFit
         const double len = d.norm(), r = len - k.radius;
         return r >= -inside && r <= options.outside_tolerance_px && len > 1e-9 && p.outward.dot(d) >= min_cos * len;
     };
+    // Which points are on the circle a round began with (asked once per round, not per step).
+    std::array<std::uint8_t, 128> on_stack{};
+    std::vector<std::uint8_t> on_heap;
+    std::uint8_t* on = on_stack.data();
+    if (outline.size() > on_stack.size()) {
+        on_heap.resize(outline.size());
+        on = on_heap.data();
+    }
     for (int round = 0; round < options.rounds; ++round) {
         const Circle from = circle;
         inside = std::max(options.inside_tolerance_px,
                           std::ldexp(options.first_inside_tolerance_px + options.first_inside_tolerance_of_radius * circle.radius, -round));
+        for (std::size_t k = 0; k < outline.size(); ++k) on[k] = on_circle(from, outline[k]);
         // Gauss-Newton on the geometric distance, over the points on the circle this round began with.
         for (int it = 0; it < 5; ++it) {
             Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
             Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
             int used = 0;
-            for (const OutlinePoint& p : outline) {
-                if (!on_circle(from, p)) continue;
+            for (std::size_t k = 0; k < outline.size(); ++k) {
+                if (!on[k]) continue;
+                const OutlinePoint& p = outline[k];
                 const Eigen::Vector2d d = p.at - circle.centre;
                 const double len = d.norm();
                 if (len < 1e-9) continue;
