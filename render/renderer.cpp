@@ -633,11 +633,12 @@ struct Renderer::Impl {
         return k;
     }
 
-    // Background and ground (blended over it), drawn without multisampling, read back once and
-    // kept while backdrop_key_of stays the same.
-    void draw_backdrop(const Scene& scene, const Camera& camera, int scale, const Eigen::Matrix4f& vp) {
+    // Background and ground (blended over it), drawn without multisampling, read back once
+    // (read_backdrop) and kept while backdrop_key_of stays the same. Returns whether it was
+    // drawn: then read_backdrop must follow.
+    bool draw_backdrop(const Scene& scene, const Camera& camera, int scale, const Eigen::Matrix4f& vp) {
         std::vector<double> key = backdrop_key_of(scene, camera, scale);
-        if (!backdrop.empty() && key == backdrop_key) return;
+        if (!backdrop.empty() && key == backdrop_key) return false;
         const int w = camera.width * scale, h = camera.height * scale;
         resolved.ensure(w, h, 1, true);
         glBindFramebuffer(GL_FRAMEBUFFER, resolved.fbo);
@@ -649,12 +650,16 @@ struct Renderer::Impl {
         glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
         draw_ground(scene, vp, true);
         glDisable(GL_BLEND);
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, resolved.fbo);
-        readback.create(h, w, CV_8UC4);
-        glPixelStorei(GL_PACK_ALIGNMENT, 4);
-        glReadPixels(0, 0, w, h, GL_BGRA, GL_UNSIGNED_BYTE, readback.data);
-        cv::cvtColor(readback, backdrop, cv::COLOR_BGRA2BGR);
         backdrop_key = std::move(key);
+        return true;
+    }
+
+    void read_backdrop() {
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, resolved.fbo);
+        readback.create(resolved.height, resolved.width, CV_8UC4);
+        glPixelStorei(GL_PACK_ALIGNMENT, 4);
+        glReadPixels(0, 0, resolved.width, resolved.height, GL_BGRA, GL_UNSIGNED_BYTE, readback.data);
+        cv::cvtColor(readback, backdrop, cv::COLOR_BGRA2BGR);
     }
 
     // The layered pass (RenderQuality::layered): the kept backdrop, and over it the shapes drawn
@@ -662,12 +667,14 @@ struct Renderer::Impl {
     // where it is in front of them, in the whole-frame pass's order (the same samples win ties).
     // The shapes are anti-aliased by drawing them at 2 x 2 the size, single-sampled, and
     // averaging: they are many small triangles, and llvmpipe's multisampled rasterizer costs
-    // about three times its single-sample one per triangle, at 2 samples as at 4.
+    // about three times its single-sample one per triangle, at 2 samples as at 4. A backdrop
+    // drawn anew is read back only after the shapes are sent: llvmpipe's threads rasterize it
+    // while this thread lays out and transforms the shapes.
     cv::Mat render_layered(const Scene& scene, const Camera& camera) {
         const int s = quality.supersample;
         const Eigen::Matrix4f vp = view_projection(camera);
-        draw_backdrop(scene, camera, s, vp);
-        cv::Mat out = backdrop.clone();
+        const bool backdrop_drawn = draw_backdrop(scene, camera, s, vp);
+        cv::Mat out;
         const cv::Rect r = detail::shape_screen_rect(scene, camera, s);
         if (!r.empty()) {
             const int k = quality.msaa_samples > 1 ? 2 : 1, ks = k * s;
@@ -695,6 +702,8 @@ struct Renderer::Impl {
                 draw_ground_quad(scene.ground);
             }
             glDisable(GL_SCISSOR_TEST);
+            if (backdrop_drawn) read_backdrop();
+            out = backdrop.clone();
             glBindFramebuffer(GL_READ_FRAMEBUFFER, layer_target.fbo);
             layer.create(rk.height, rk.width, CV_8UC4);
             glPixelStorei(GL_PACK_ALIGNMENT, 4);
@@ -702,6 +711,9 @@ struct Renderer::Impl {
             if (k > 1) cv::resize(layer, layer, r.size(), 0, 0, cv::INTER_AREA);  // 2 x 2 blocks averaged
             cv::Mat under = out(r);
             detail::lay_over(under, layer);
+        } else {
+            if (backdrop_drawn) read_backdrop();
+            out = backdrop.clone();
         }
         default_state();
         if (glGetError() != GL_NO_ERROR) throw Error("renderer: OpenGL error while drawing");
