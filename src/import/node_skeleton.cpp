@@ -29,6 +29,14 @@ bool is_end_node_name(const std::string& name) {
            ends_with_nocase(name, "end site");
 }
 
+// assimp's glTF importer gives a bone that weighs no vertex one weight of zero (it wants a
+// weight per bone): only a weight above zero counts.
+bool weighs_a_vertex(const aiBone& bone) {
+    for (unsigned k = 0; k < bone.mNumWeights; ++k)
+        if (bone.mWeights[k].mWeight > 0) return true;
+    return false;
+}
+
 bool is_fbx_null(const aiNode& node) {
     bool value = false;
     return node.mMetaData && node.mMetaData->Get("IsNull", value) && value;
@@ -108,18 +116,21 @@ NodeSkeleton build_node_skeleton(const AssimpScene& assimp) {
                 const aiNode* node = below_helpers(it->second);
                 if (!node) continue;
                 if (!bind.count(node)) bind[node] = mesh_world * to_eigen(bone->mOffsetMatrix).inverse();
-                if (bone->mNumWeights > 0) weighted.insert(node);
+                if (weighs_a_vertex(*bone)) weighted.insert(node);
             }
         }
     }
-    std::set<const aiNode*> marked;
+    std::set<const aiNode*> marked, animated;
     for (const auto& [node, b] : bind) marked.insert(node);
     for (unsigned a = 0; a < scene.mNumAnimations; ++a) {
         const aiAnimation* anim = scene.mAnimations[a];
         for (unsigned c = 0; c < anim->mNumChannels; ++c) {
             auto it = by_name.find(anim->mChannels[c]->mNodeName.C_Str());
             if (it == by_name.end()) continue;
-            if (const aiNode* node = below_helpers(it->second)) marked.insert(node);
+            if (const aiNode* node = below_helpers(it->second)) {
+                marked.insert(node);
+                animated.insert(node);
+            }
         }
     }
     if (marked.empty())
@@ -173,11 +184,12 @@ NodeSkeleton build_node_skeleton(const AssimpScene& assimp) {
     }
 
     // Containers above the root joint (the armature object, the scene root, mesh nodes) are part
-    // of the world, not joints.
+    // of the world, not joints. An animated scene root is a joint: assimp makes a glTF scene's
+    // only root node the scene root (a skin-less take whose root joint has one child).
     while (joints.count(top) && !bind.count(top)) {
         const auto kids = children_in_set(top);
-        const bool container = is_fbx_null(*top) || top == scene.mRootNode || top->mNumMeshes > 0 ||
-                               !bind.empty();
+        const bool container = is_fbx_null(*top) || (top == scene.mRootNode && !animated.count(top)) ||
+                               top->mNumMeshes > 0 || !bind.empty();
         if (kids.size() != 1 || !container) break;
         joints.erase(top);
         top = kids[0];

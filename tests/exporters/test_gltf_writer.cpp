@@ -512,5 +512,51 @@ TEST(GltfWriterExternal, CmuWalkIsValidAndMatchesForwardKinematics) {
     EXPECT_EQ(text_model.buffers.at(0).data, model.buffers.at(0).data);
 }
 
+// glTF written by huecap, read by `huecap convert` (assimp) to BVH, with and without the body
+// mesh: the same joints, parents and End Sites (a skin lists the End Sites too, and assimp gives
+// each bone that weighs nothing one weight of zero: they must stay End Sites, not become
+// joints; without a skin, a root joint with one child is the scene's only root node, and stays
+// a joint), on generated rigs with End Sites on leaves and mid-chain, the CMU walk (7 End Sites)
+// and the Bandai-Namco bow (5).
+TEST(GltfWriterExternal, RoundTripThroughConvertKeepsEndSites) {
+    std::vector<std::pair<std::string, Clip>> clips{{"mixed", make_mixed_clip(12)},
+                                                    {"chain", make_chain_clip(20, 6)},
+                                                    {"orders", test::make_rotation_order_clip(2, 8)}};
+    const auto data = test::shared_data_dir();
+    if (data && fs::exists(*data / "bvh/bandai_dataset-1_bow_normal_001.bvh")) {
+        BvhReadOptions cm;
+        cm.scale = 0.01;
+        clips.push_back({"bandai_bow", read_bvh(*data / "bvh/bandai_dataset-1_bow_normal_001.bvh", cm)});
+        BvhReadOptions cmu;
+        cmu.scale = *metres_per_unit("cmu");
+        clips.push_back({"cmu_131_01", test::first_frames(read_bvh(*data / "bvh/cmu_131_01.bvh", cmu), 30)});
+    } else {
+        std::printf("[ skipped  ] the Bandai-Namco and CMU takes: shared data not found (set HUECAP_DATA)\n");
+    }
+    const fs::path dir = test::scratch_dir("gltf_round_trip");
+    for (const auto& [name, clip] : clips)
+        for (bool mesh : {true, false})
+            for (const char* ext : {".glb", ".gltf"}) {
+                const std::string what = name + (mesh ? "_body" : "_none") + ext;
+                const fs::path gltf = dir / what, bvh = dir / (what + ".bvh");
+                write_gltf(clip, gltf, with_mesh(mesh, std::string(ext) == ".glb"));
+                const auto r = test::run_command(test::shell_quote(test::huecap_exe().string()) + " convert " +
+                                                 test::shell_quote(gltf.string()) + " " + test::shell_quote(bvh.string()));
+                ASSERT_EQ(r.exit_code, 0) << what << ": " << r.output;
+                const Clip back = read_bvh(bvh);
+                ASSERT_EQ(back.joint_count(), clip.joint_count()) << what;
+                EXPECT_EQ(end_site_count(back.skeleton), end_site_count(clip.skeleton)) << what;
+                for (int j = 0; j < clip.joint_count(); ++j) {
+                    const Joint &a = clip.skeleton.joints[j], &b = back.skeleton.joints[j];
+                    EXPECT_EQ(b.name, a.name) << what;
+                    EXPECT_EQ(b.parent, a.parent) << what << ": " << a.name;
+                    ASSERT_EQ(b.end_site.has_value(), a.end_site.has_value()) << what << ": " << a.name;
+                    if (a.end_site) {
+                        EXPECT_LT((*b.end_site - *a.end_site).norm(), 1e-6 * clip.skeleton.rest_height()) << what << ": " << a.name;
+                    }
+                }
+            }
+}
+
 }  // namespace
 }  // namespace huecap
