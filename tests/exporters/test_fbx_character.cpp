@@ -12,6 +12,7 @@
 #include <map>
 #include <set>
 
+#include "character_checks.hpp"
 #include "character_fixtures.hpp"
 #include "clip_fixtures.hpp"
 #include "fbx_inspect.hpp"
@@ -27,6 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using test::farthest_from;
+using test::same_weights;
 
 // The tube character of the glTF tests with every vertex of its first part stored twice (the
 // second half of its triangles use the copies), as a reader that splits vertices by face gives
@@ -172,13 +175,6 @@ std::vector<int> points_at(const FileMesh& mesh, const Eigen::Vector3d& p) {
     return out;
 }
 
-bool same_weights(const std::map<std::string, double>& a, const std::map<std::string, double>& b, double tolerance) {
-    if (a.size() != b.size()) return false;
-    for (const auto& [joint, w] : a)
-        if (!b.count(joint) || std::abs(b.at(joint) - w) > tolerance) return false;
-    return true;
-}
-
 TEST(FbxCharacter, RecordsHoldMeshesMaterialsSkinAndBindPose) {
     if (!test::have_fbx2json()) GTEST_SKIP() << "Blender's io_scene_fbx (Debian package 'blender') is absent: FBX record checks skipped";
     const fs::path dir = test::scratch_dir("fbx_character_records");
@@ -260,30 +256,11 @@ TEST(FbxCharacter, RecordsHoldMeshesMaterialsSkinAndBindPose) {
 TEST(FbxCharacter, BadMeshesAreRefusedWithoutLeavingAFile) {
     const Clip clip = test::make_mixed_clip(4);
     const fs::path dir = test::scratch_dir("fbx_character_bad");
-    const CharacterMesh good = test::make_tube_character(clip.skeleton);
-    auto expect_refused = [&](const CharacterMesh& mesh, const std::string& fragment) {
+    test::expect_broken_characters_refused(test::make_tube_character(clip.skeleton), dir, [&](const CharacterMesh& mesh) {
         FbxWriteOptions o;
         o.character = &mesh;
-        try {
-            write_fbx(clip, dir / "bad.fbx", o);
-            ADD_FAILURE() << "accepted a mesh that should fail with '" << fragment << "'";
-        } catch (const Error& e) {
-            EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-        }
-        EXPECT_TRUE(fs::is_empty(dir)) << "no file, no temporary file left behind";
-    };
-    CharacterMesh lacking = good;
-    lacking.joint_names[lacking.parts[0].influences[0][0].joint] = "NotInTheClip";
-    expect_refused(lacking, "lacks");
-    CharacterMesh nan = good;
-    nan.parts[1].positions[2].y() = std::nanf("");
-    expect_refused(nan, "vertex 2: position");
-    CharacterMesh uvs = good;
-    uvs.parts[0].uvs.assign(3, Eigen::Vector2f::Zero());
-    expect_refused(uvs, "3 UVs for");
-    CharacterMesh unweighted = good;
-    for (auto& in : unweighted.parts[0].influences[5]) in.weight = 0;
-    expect_refused(unweighted, "vertex 5: no joint");
+        write_fbx(clip, dir / "bad.fbx", o);
+    });
 }
 
 TEST(FbxCharacterExternal, AssimpReadsMeshesBonesAndWeights) {
@@ -293,33 +270,17 @@ TEST(FbxCharacterExternal, AssimpReadsMeshesBonesAndWeights) {
     FbxWriteOptions o;
     o.character = &mesh;
     write_fbx(clip, dir / "tube.fbx", o);
-    Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile((dir / "tube.fbx").string(), aiProcess_ValidateDataStructure);
-    ASSERT_NE(scene, nullptr) << importer.GetErrorString();
-    ASSERT_EQ(scene->mNumMeshes, 2u);
-    std::set<std::string> joints, bones, materials;
-    for (const Joint& j : clip.skeleton.joints) joints.insert(j.name);
-    for (unsigned i = 0; i < scene->mNumMeshes; ++i) {
-        const aiMesh& m = *scene->mMeshes[i];
-        SCOPED_TRACE(m.mName.C_Str());
-        // assimp makes a vertex of every polygon corner.
-        EXPECT_EQ(m.mNumVertices, mesh.parts[i].indices.size());
-        EXPECT_EQ(m.mNumFaces, mesh.parts[i].indices.size() / 3);
-        EXPECT_TRUE(m.HasNormals());
-        std::vector<double> sum(m.mNumVertices, 0.0);
-        for (unsigned b = 0; b < m.mNumBones; ++b) {
-            const aiBone& bone = *m.mBones[b];
-            bones.insert(bone.mName.C_Str());
-            EXPECT_TRUE(joints.count(bone.mName.C_Str())) << bone.mName.C_Str();
-            for (unsigned w = 0; w < bone.mNumWeights; ++w) sum.at(bone.mWeights[w].mVertexId) += bone.mWeights[w].mWeight;
-        }
-        for (unsigned v = 0; v < m.mNumVertices; ++v) EXPECT_NEAR(sum[v], 1.0, 1e-6) << "vertex " << v;
-        aiString name;
-        if (scene->mMaterials[m.mMaterialIndex]->Get(AI_MATKEY_NAME, name) == AI_SUCCESS) materials.insert(name.C_Str());
-    }
-    EXPECT_EQ(materials, (std::set<std::string>{"Shirt", "Skin"}));
-    EXPECT_GE(bones.size(), 8u);
-    EXPECT_EQ(scene->mNumAnimations, 1u);
+    const test::AssimpCharacter a = test::read_character_with_assimp(dir / "tube.fbx");
+    ASSERT_EQ(a.meshes, 2);
+    // assimp makes a vertex of every polygon corner.
+    for (int i = 0; i < 2; ++i) EXPECT_EQ(a.mesh_vertices[i], static_cast<int>(mesh.parts[i].indices.size())) << mesh.parts[i].name;
+    EXPECT_TRUE(a.every_mesh_has_normals);
+    EXPECT_EQ(a.unweighted_vertices, 0);
+    EXPECT_LT(a.worst_weight_sum_error, 1e-6);
+    EXPECT_EQ(a.materials, (std::set<std::string>{"Shirt", "Skin"}));
+    for (const auto& b : a.bone_names) EXPECT_GE(clip.skeleton.find(b), 0) << b;
+    EXPECT_GE(a.bone_names.size(), 8u);
+    EXPECT_EQ(a.animations, 1);
 }
 
 // `huecap solve --onto character.fbx -o take.fbx`: the solved take on the character, with its
@@ -395,16 +356,6 @@ BlenderMesh blender_mesh(const json& report) {
     }
     EXPECT_FALSE(out.rest.empty()) << "no mesh in " << report["input"];
     return out;
-}
-
-double farthest_from(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& others) {
-    double worst = 0;
-    for (const auto& p : points) {
-        double nearest = 1e9;
-        for (const auto& q : others) nearest = std::min(nearest, (p - q).norm());
-        worst = std::max(worst, nearest);
-    }
-    return worst;
 }
 
 // Linear blend skinning computed here: each vertex of Blender's mesh (its rest place and its

@@ -10,11 +10,13 @@
 #include <optional>
 #include <set>
 
+#include "character_checks.hpp"
 #include "character_fixtures.hpp"
 #include "clip_fixtures.hpp"
 #include "gltf_inspect.hpp"
 #include "huecap/error.hpp"
 #include "huecap/exporters/gltf_writer.hpp"
+#include "import/blender_rigs.hpp"
 #include "support/test_support.hpp"
 
 namespace huecap {
@@ -23,6 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::accessor_values;
 using test::expected_weights;
+using test::farthest_from;
 using test::make_tube_character;
 using test::parse_gltf_bytes;
 
@@ -171,13 +174,8 @@ TEST(GltfCharacter, WeightsAreTheFourStrongestRenormalised) {
             float sum = 0;  // in float32, as engines and the validator add them
             for (double w : raw) sum += static_cast<float>(w);
             EXPECT_NEAR(sum, 1.0f, 2e-7f) << f.mesh.parts[i].name << " vertex " << v;
-            const auto want = expected_weights(f.mesh, f.mesh.parts[i].influences[v]);
-            const auto& got = f.primitives[i].weights[v];
-            ASSERT_EQ(got.size(), want.size()) << f.mesh.parts[i].name << " vertex " << v;
-            for (const auto& [name, w] : want) {
-                ASSERT_TRUE(got.count(name)) << name;
-                EXPECT_NEAR(got.at(name), w, 1e-6) << f.mesh.parts[i].name << " vertex " << v << " " << name;
-            }
+            EXPECT_TRUE(test::same_weights(f.primitives[i].weights[v], expected_weights(f.mesh, f.mesh.parts[i].influences[v]), 1e-6))
+                << f.mesh.parts[i].name << " vertex " << v;
             std::map<std::string, int> distinct;
             for (const auto& in : f.mesh.parts[i].influences[v]) distinct[f.mesh.joint_names[in.joint]]++;
             five_influence_vertices += distinct.size() > 4 ? 1 : 0;
@@ -263,55 +261,11 @@ TEST(GltfCharacter, InverseBindMatricesComeFromTheCharactersBindPose) {
 TEST(GltfCharacter, BadMeshesAreRefusedWithoutLeavingAFile) {
     const Clip clip = test::make_mixed_clip(4);
     const fs::path dir = test::scratch_dir("gltf_character_bad");
-    auto expect_refused = [&](const CharacterMesh& mesh, const std::string& fragment) {
+    test::expect_broken_characters_refused(make_tube_character(clip.skeleton), dir, [&](const CharacterMesh& mesh) {
         GltfWriteOptions o;
         o.character = &mesh;
-        const fs::path out = dir / "bad.glb";
-        try {
-            write_gltf(clip, out, o);
-            ADD_FAILURE() << "accepted a mesh that should fail with '" << fragment << "'";
-        } catch (const Error& e) {
-            EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-        }
-        EXPECT_FALSE(fs::exists(out));
-        EXPECT_TRUE(fs::is_empty(dir)) << "no temporary file left behind";
-    };
-    const CharacterMesh good = make_tube_character(clip.skeleton);
-    {
-        CharacterMesh m = good;
-        m.joint_names[m.parts[0].influences[0][0].joint] = "NotInTheClip";
-        expect_refused(m, "lacks");
-    }
-    {
-        CharacterMesh m = good;
-        m.parts[1].influences[3][0].weight = -0.5f;
-        expect_refused(m, "vertex 3: weight");
-    }
-    {
-        CharacterMesh m = good;
-        for (auto& in : m.parts[0].influences[5]) in.weight = 0;
-        expect_refused(m, "vertex 5: no joint");
-    }
-    {
-        CharacterMesh m = good;
-        m.parts[0].indices[4] = static_cast<std::uint32_t>(m.parts[0].positions.size());
-        expect_refused(m, "index 4");
-    }
-    {
-        CharacterMesh m = good;
-        m.parts[0].indices.pop_back();
-        expect_refused(m, "whole number of triangles");
-    }
-    {
-        CharacterMesh m = good;
-        m.parts[1].influences.pop_back();
-        expect_refused(m, "influence lists");
-    }
-    {
-        CharacterMesh m = good;
-        m.parts[0].positions[2].x() = std::nanf("");
-        expect_refused(m, "vertex 2: position");
-    }
+        write_gltf(clip, dir / "bad.glb", o);
+    });
 }
 
 // --- the Khronos validator and assimp ----------------------------------------------------------
@@ -325,44 +279,6 @@ void expect_valid(const std::vector<fs::path>& files) {
         EXPECT_EQ(it->second.warnings, 0) << f << "\n" << test::joined(it->second.messages);
         EXPECT_EQ(it->second.infos, 0) << f << "\n" << test::joined(it->second.messages);
     }
-}
-
-struct AssimpMesh {
-    int meshes = 0, vertices = 0, bones = 0;
-    double worst_weight_sum_error = 0;
-    int unweighted_vertices = 0;
-    std::set<std::string> bone_names, materials;
-};
-
-AssimpMesh read_with_assimp(const fs::path& path) {
-    Assimp::Importer importer;
-    const aiScene* scene = importer.ReadFile(path.string(), aiProcess_ValidateDataStructure);
-    AssimpMesh out;
-    EXPECT_NE(scene, nullptr) << path << ": " << importer.GetErrorString();
-    if (!scene) return out;
-    out.meshes = static_cast<int>(scene->mNumMeshes);
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-        const aiMesh& mesh = *scene->mMeshes[m];
-        out.vertices += static_cast<int>(mesh.mNumVertices);
-        std::vector<double> sum(mesh.mNumVertices, 0.0);
-        for (unsigned b = 0; b < mesh.mNumBones; ++b) {
-            const aiBone& bone = *mesh.mBones[b];
-            // assimp gives a joint no vertex uses one weight of 0: such bones do not count.
-            for (unsigned w = 0; w < bone.mNumWeights; ++w) {
-                sum.at(bone.mWeights[w].mVertexId) += bone.mWeights[w].mWeight;
-                if (bone.mWeights[w].mWeight > 0) out.bone_names.insert(bone.mName.C_Str());
-            }
-        }
-        out.bones = std::max(out.bones, static_cast<int>(mesh.mNumBones));
-        for (double s : sum) {
-            out.unweighted_vertices += s == 0 ? 1 : 0;
-            out.worst_weight_sum_error = std::max(out.worst_weight_sum_error, std::abs(s - 1));
-        }
-        aiString name;
-        if (scene->mMaterials[mesh.mMaterialIndex]->Get(AI_MATKEY_NAME, name) == AI_SUCCESS)
-            out.materials.insert(name.C_Str());
-    }
-    return out;
 }
 
 TEST(GltfCharacterExternal, ValidatorAndAssimpAcceptTheCharacter) {
@@ -380,7 +296,7 @@ TEST(GltfCharacterExternal, ValidatorAndAssimpAcceptTheCharacter) {
     write_gltf(clip, dir / "one_mesh.glb", one);
     expect_valid({files[0], files[1], dir / "one_mesh.glb"});
     for (const auto& f : files) {
-        const AssimpMesh a = read_with_assimp(f);
+        const test::AssimpCharacter a = test::read_character_with_assimp(f);
         EXPECT_EQ(a.meshes, 2) << f;
         EXPECT_EQ(a.vertices, mesh.vertex_count()) << f;
         EXPECT_EQ(a.unweighted_vertices, 0) << f;
@@ -395,31 +311,6 @@ TEST(GltfCharacterExternal, ValidatorAndAssimpAcceptTheCharacter) {
 
 // --- through the CLI: the CMU walk onto the Blender-made A-pose character ----------------------
 
-// The A-pose character scripts/blender_make_rigs.py builds (Mixamo names, three materials), made
-// once per test run.
-std::optional<fs::path> blender_character(std::string& why) {
-    static std::string reason;
-    static const std::optional<fs::path> made = []() -> std::optional<fs::path> {
-        if (test::run_command("command -v blender >/dev/null").exit_code != 0) {
-            reason = "blender is not installed (scripts/setup.sh installs it): Blender-made character skipped";
-            return std::nullopt;
-        }
-        // One folder per test process: CTest may run two of these tests side by side.
-        const fs::path dir = test::scratch_dir(std::string("gltf_character_blender_") +
-                                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        const auto r = test::run_command("blender -b --factory-startup --python " +
-                                         test::shell_quote((test::scripts_dir() / "blender_make_rigs.py").string()) +
-                                         " -- make " + test::shell_quote(dir.string()) + " --what character");
-        if (r.exit_code != 0 || !fs::exists(dir / "character.fbx")) {
-            reason = "blender_make_rigs.py failed (exit " + std::to_string(r.exit_code) + "):\n" + r.output;
-            return std::nullopt;
-        }
-        return dir;
-    }();
-    why = reason;
-    return made;
-}
-
 // All vertices of Blender's own glTF export of the character, skinned at its rest.
 std::vector<Eigen::Vector3d> blender_rest_vertices(const fs::path& glb) {
     const auto model = test::parse_gltf_file(glb);
@@ -431,20 +322,10 @@ std::vector<Eigen::Vector3d> blender_rest_vertices(const fs::path& glb) {
     return out;
 }
 
-double farthest_from(const std::vector<Eigen::Vector3d>& points, const std::vector<Eigen::Vector3d>& others) {
-    double worst = 0;
-    for (const auto& p : points) {
-        double nearest = 1e9;
-        for (const auto& q : others) nearest = std::min(nearest, (p - q).norm());
-        worst = std::max(worst, nearest);
-    }
-    return worst;
-}
-
 TEST(GltfCharacterExternal, CmuWalkOntoTheBlenderCharacterCarriesItsMesh) {
     HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
     std::string why;
-    const auto rigs = blender_character(why);
+    const auto rigs = test::make_blender_rigs("character", why);
     if (!rigs) GTEST_SKIP() << why;
     const fs::path dir = test::scratch_dir("gltf_character_cli");
     const auto truth = blender_rest_vertices(*rigs / "character.glb");
@@ -458,7 +339,7 @@ TEST(GltfCharacterExternal, CmuWalkOntoTheBlenderCharacterCarriesItsMesh) {
         ASSERT_EQ(r.exit_code, 0) << r.output;
         expect_valid({out});
 
-        const AssimpMesh a = read_with_assimp(out);
+        const test::AssimpCharacter a = test::read_character_with_assimp(out);
         EXPECT_EQ(a.materials, (std::set<std::string>{"Skin", "Shirt", "Trousers"})) << rig;
         EXPECT_EQ(a.unweighted_vertices, 0) << rig;
         EXPECT_LT(a.worst_weight_sum_error, 1e-6) << rig;
@@ -494,7 +375,7 @@ TEST(GltfCharacterExternal, CmuWalkOntoTheBlenderCharacterCarriesItsMesh) {
 TEST(GltfCharacterExternal, SolveOntoTheBlenderCharacterCarriesItsMesh) {
     HUECAP_REQUIRE_DATA(c3d, "c3d/cmu_85_02.c3d");
     std::string why;
-    const auto rigs = blender_character(why);
+    const auto rigs = test::make_blender_rigs("character", why);
     if (!rigs) GTEST_SKIP() << why;
     const fs::path dir = test::scratch_dir("gltf_character_solve");
     const fs::path out = dir / "solved.glb", bvh = dir / "solved.bvh";
@@ -504,7 +385,7 @@ TEST(GltfCharacterExternal, SolveOntoTheBlenderCharacterCarriesItsMesh) {
                                      " --quiet --onto " + test::shell_quote((*rigs / "character.fbx").string()));
     ASSERT_EQ(r.exit_code, 0) << r.output;
     expect_valid({out});
-    const AssimpMesh a = read_with_assimp(out);
+    const test::AssimpCharacter a = test::read_character_with_assimp(out);
     EXPECT_EQ(a.materials, (std::set<std::string>{"Skin", "Shirt", "Trousers"}));
     EXPECT_EQ(a.unweighted_vertices, 0);
     EXPECT_LT(a.worst_weight_sum_error, 1e-6);
