@@ -1,7 +1,7 @@
 #pragma once
 // Godot 3 (Debian's godot3, headless under xvfb-run) as the game engine of the tests: one
 // project folder per test run collects every GLB and FBX to check, Godot imports them all in one
-// editor run, then scripts/godot_check.gd loads each imported scene and reports its animation
+// editor run (scripts/godot_import.sh, which ends the editor once they are imported), then scripts/godot_check.gd loads each imported scene and reports its animation
 // (length, tracks, key spacing), meshes and joint positions at the asked times.
 #include <gtest/gtest.h>
 
@@ -44,13 +44,16 @@ public:
         std::filesystem::copy_file(scripts_dir() / "godot_check.gd", dir_ / "godot_check.gd",
                                    std::filesystem::copy_options::overwrite_existing);
         const std::string project = shell_quote(dir_.string());
-        // The editor's --quit can hang after importing on some machines: the timeout ends it,
-        // and what counts is that every file was imported.
-        const auto imported = run_command("timeout 300 xvfb-run -a godot3 --no-window --path " + project + " -e --quit");
+        // The editor's --quit can hang after importing (under load): the script ends it once
+        // every file is imported.
+        std::string files;
+        for (const auto& r : requests_) files += " " + shell_quote(r["file"].get<std::string>());
+        const auto imported = run_command(shell_quote((scripts_dir() / "godot_import.sh").string()) + " " + project + files);
         log = imported.output.size() > 4000 ? imported.output.substr(imported.output.size() - 4000) : imported.output;
         started = std::filesystem::exists(dir_ / ".import");
         std::map<std::string, nlohmann::json> out;
         if (!started) return out;
+        EXPECT_EQ(imported.exit_code, 0) << "Godot did not import every file:\n" << log;
         const auto checked = run_command("timeout 300 xvfb-run -a godot3 --no-window --path " + project + " -s godot_check.gd");
         EXPECT_EQ(checked.exit_code, 0) << checked.output;
         if (!std::filesystem::exists(dir_ / "results.json")) {
