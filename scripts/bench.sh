@@ -13,3 +13,5 @@ for b in "$top"/build/bench/huecap_bench_*; do
 done
 echo "=== startup"
 "$top/bench/startup.sh"
+echo "=== render_video"
+"$top/bench/render_video.sh"
