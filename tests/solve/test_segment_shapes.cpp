@@ -33,37 +33,22 @@ double distance(const Clip& clip, int frame, const char* a, const char* b) {
     return (p[clip.skeleton.find(a)] - p[clip.skeleton.find(b)]).norm();
 }
 
-double joint_rms_mm(const Clip& truth, const Clip& solved) {
-    double sq = 0;
-    long n = 0;
-    for (int f = 0; f < truth.frame_count(); ++f) {
-        const auto p = world_positions(truth, f), q = world_positions(solved, f);
-        for (std::size_t j = 0; j < p.size(); ++j) sq += (p[j] - q[j]).squaredNorm(), ++n;
-    }
-    return 1000 * std::sqrt(sq / n);
-}
-
 }  // namespace
 
 TEST(SegmentShapes, SubjectProportionsFoundFromNoisyMarkers) {
     const SkeletonTemplate t = find_skeleton_template("paper15");
     for (unsigned seed : {1u, 2u, 3u, 4u}) {
         const SkeletonTemplate subject = distorted_subject(t, seed);
-        const Clip truth = test::synthetic_clip(subject, 240, 60.0, seed);
-        MarkerSequence markers = test::joints_as_markers(truth);
-        std::mt19937 rng(50 + seed);
-        std::normal_distribution<float> noise(0.0f, 0.005f);
-        for (auto& p : markers.positions) p += Eigen::Vector3f(noise(rng), noise(rng), noise(rng));
-        const MarkerSet set = marker_set_from_joint_names(t.skeleton, markers.names);
+        const test::ClosedLoopTake take = test::noisy_closed_loop(subject, t.skeleton, 240, 60.0, seed, 0.005, 50 + seed);
+        const Clip& truth = take.truth;
         auto solve = [&](bool shapes) {
-            SolveOptions o;
+            SolveOptions o = test::random_motion_options();
             o.fit_segment_shapes = shapes;
-            o.contacts.mode = ContactOptions::Mode::off;  // random joint motion: no gait to plant
-            return solve_markers(markers, set, t, o).clip;
+            return solve_markers(take.markers, take.set, t, o).clip;
         };
         const Clip fitted = solve(true), lengths_only = solve(false);
         const double hips = distance(truth, 0, "l_hip", "r_hip"), shoulders = distance(truth, 0, "l_shoulder", "r_shoulder");
-        const double rms_fitted = joint_rms_mm(truth, fitted), rms_lengths = joint_rms_mm(truth, lengths_only);
+        const double rms_fitted = test::joint_rms_mm(truth, fitted), rms_lengths = test::joint_rms_mm(truth, lengths_only);
         std::printf("seed %u: hips %.3f m apart, solved %.3f (lengths only %.3f); shoulders %.3f, solved %.3f (%.3f); "
                     "joint RMS %.1f mm fitted, %.1f lengths only\n",
                     seed, hips, distance(fitted, 0, "l_hip", "r_hip"), distance(lengths_only, 0, "l_hip", "r_hip"),
@@ -80,14 +65,9 @@ TEST(SegmentShapes, SubjectProportionsFoundFromNoisyMarkers) {
 TEST(SegmentShapes, TemplateSubjectKeepsItsShape) {
     // Markers from the template itself: the fitted shapes are the template's, within the noise.
     const SkeletonTemplate t = find_skeleton_template("paper15");
-    const Clip truth = test::synthetic_clip(t, 240, 60.0, 9);
-    MarkerSequence markers = test::joints_as_markers(truth);
-    std::mt19937 rng(9);
-    std::normal_distribution<float> noise(0.0f, 0.005f);
-    for (auto& p : markers.positions) p += Eigen::Vector3f(noise(rng), noise(rng), noise(rng));
-    const MarkerSet set = marker_set_from_joint_names(t.skeleton, markers.names);
-    const JointTargets targets = compute_joint_targets(bind_marker_set(set, t.skeleton, markers.names), markers,
-                                                       t.skeleton.joint_count());
+    const test::ClosedLoopTake take = test::noisy_closed_loop(t, t.skeleton, 240, 60.0, 9, 0.005, 9);
+    const JointTargets targets = compute_joint_targets(bind_marker_set(take.set, t.skeleton, take.markers.names),
+                                                       take.markers, t.skeleton.joint_count());
     Skeleton fitted = t.skeleton;
     EXPECT_EQ(fit_segment_shapes(fitted, targets), 2);  // the pelvis and the chest
     for (int j = 0; j < fitted.joint_count(); ++j)

@@ -33,25 +33,14 @@ StereoUncertainty rig_at_four_metres(const Clip& clip) {
     return u;
 }
 
-MarkerSequence with_stereo_noise(const Clip& truth, const StereoUncertainty& u, unsigned seed) {
-    MarkerSequence m = test::joints_as_markers(truth);
+// Every sample moved by a draw from its own covariance.
+void add_stereo_noise(MarkerSequence& m, const StereoUncertainty& u, unsigned seed) {
     std::mt19937 rng(seed);
     std::normal_distribution<double> g(0.0, 1.0);
     for (auto& p : m.positions) {
         const Eigen::LLT<Eigen::Matrix3d> llt(u.covariance(p.cast<double>()));
         p += (llt.matrixL() * Eigen::Vector3d(g(rng), g(rng), g(rng))).cast<float>();
     }
-    return m;
-}
-
-double joint_rms_mm(const Clip& truth, const Clip& solved) {
-    double sq = 0;
-    long n = 0;
-    for (int f = 0; f < truth.frame_count(); ++f) {
-        const auto p = world_positions(truth, f), q = world_positions(solved, f);
-        for (std::size_t j = 0; j < p.size(); ++j) sq += (p[j] - q[j]).squaredNorm(), ++n;
-    }
-    return 1000 * std::sqrt(sq / n);
 }
 
 }  // namespace
@@ -59,17 +48,16 @@ double joint_rms_mm(const Clip& truth, const Clip& solved) {
 TEST(StereoWeighting, CovarianceAndTemporalPriorEachMatter) {
     const SkeletonTemplate t = find_skeleton_template("paper15");
     for (unsigned seed : {1u, 2u, 3u}) {
-        const Clip truth = test::synthetic_clip(t, 240, 60.0, seed);
+        test::ClosedLoopTake take = test::noisy_closed_loop(t, t.skeleton, 240, 60.0, seed, 0.0, 0);
+        const Clip& truth = take.truth;
         const StereoUncertainty rig = rig_at_four_metres(truth);
-        const MarkerSequence markers = with_stereo_noise(truth, rig, 100 + seed);
-        const MarkerSet set = marker_set_from_joint_names(t.skeleton, markers.names);
+        add_stereo_noise(take.markers, rig, 100 + seed);
         auto solve = [&](bool weighted, bool temporal) {
-            SolveOptions o;
+            SolveOptions o = test::random_motion_options();
             o.calibrate = false;  // the template's own lengths: the comparison is about the weights
             o.temporal.enabled = temporal;
-            o.contacts.mode = ContactOptions::Mode::off;  // random joint motion: no gait to plant
             if (weighted) o.stereo = rig;
-            return joint_rms_mm(truth, solve_markers(markers, set, t, o).clip);
+            return test::joint_rms_mm(truth, solve_markers(take.markers, take.set, t, o).clip);
         };
         const double both = solve(true, true), no_weights = solve(false, true), no_prior = solve(true, false),
                      neither = solve(false, false);

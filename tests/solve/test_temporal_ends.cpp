@@ -33,21 +33,16 @@ TEST(TemporalEnds, VanishedTargetsAreHeldNotExtrapolated) {
     const SkeletonTemplate t = find_skeleton_template("paper15");
     const int elbow = t.skeleton.find("l_elbow"), knee = t.skeleton.find("r_knee");
     for (unsigned seed : {1u, 2u, 3u}) {
-        const Clip truth = test::synthetic_clip(t, 180, 60.0, seed);
-        MarkerSequence markers = test::joints_as_markers(truth);
-        std::mt19937 rng(seed);
-        std::normal_distribution<float> noise(0.0f, 0.005f);
-        for (auto& p : markers.positions) p += Eigen::Vector3f(noise(rng), noise(rng), noise(rng));
+        test::ClosedLoopTake take = test::noisy_closed_loop(t, t.skeleton, 180, 60.0, seed, 0.005, seed);
+        MarkerSequence& markers = take.markers;
         const int gone = 150;  // the wrist and the foot vanish for the last 30 frames
         for (int f = gone; f < markers.frame_count(); ++f)
             for (const char* name : {"l_wrist", "r_ankle", "r_toe"})
                 markers.at(f, markers.find(name)) = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
-        const MarkerSet set = marker_set_from_joint_names(t.skeleton, markers.names);
         auto solve = [&](double floor) {
-            SolveOptions o;
-            o.contacts.mode = ContactOptions::Mode::off;
+            SolveOptions o = test::random_motion_options();
             o.temporal.information_floor = floor;
-            return solve_markers(markers, set, t, o).clip;
+            return solve_markers(markers, take.set, t, o).clip;
         };
         const Clip held = solve(TemporalOptions{}.information_floor), free = solve(0.0);
         const double held_elbow = drift_deg(held, elbow, t.hinges[elbow]->axis, gone - 1);
