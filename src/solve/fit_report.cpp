@@ -25,6 +25,7 @@ std::string fit_report_json(const FitReport& r) {
     j["lowpass_hz"] = r.lowpass_hz;
     j["temporal_solve"] = r.temporal;
     j["target_noise_mm"] = r.noise_mm;
+    j["hidden_limb_samples"] = r.hidden_limb_samples;
     j["max_gap_frames"] = r.max_gap_frames;
     j["solve_seconds"] = r.solve_seconds;
     ordered_json per = ordered_json::array();
@@ -91,6 +92,10 @@ std::string fit_report_summary(const FitReport& r) {
     for (const auto& g : r.gaps) {
         if (g.filled || listed++ >= 8) continue;
         std::snprintf(buf, sizeof buf, "%s %s %d-%d", listed == 1 ? ":" : ",", g.joint.c_str(), g.first_frame, g.last_frame);
+        s += buf;
+    }
+    if (r.hidden_limb_samples > 0) {
+        std::snprintf(buf, sizeof buf, "\n  hidden knees and elbows: %d targets placed from the limb's bend", r.hidden_limb_samples);
         s += buf;
     }
     s += "\n  bone lengths (m):";

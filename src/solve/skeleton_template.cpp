@@ -15,6 +15,11 @@
 namespace huecap {
 
 namespace fs = std::filesystem;
+
+double hinge_angle(const Eigen::Quaterniond& q, const Eigen::Vector3d& axis) {
+    const Eigen::Quaterniond u = q.w() < 0 ? Eigen::Quaterniond(-q.coeffs()) : q;
+    return 2.0 * std::atan2(u.vec().dot(axis), u.w());
+}
 using namespace json_fields;
 
 const char* role_name(Role role) {

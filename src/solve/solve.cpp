@@ -121,12 +121,17 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
                        &smoothed);
     else
         smoothed = targets;
+    const int hidden_hinge_samples = options.temporal.enabled && noise_m > 0
+                                         ? place_hidden_hinges(smoothed, clip, out.skeleton.hinges, options.hidden_hinges)
+                                         : 0;
     const ContactOptions::Mode contacts = options.contacts.mode;
     if (contacts == ContactOptions::Mode::on || (contacts == ContactOptions::Mode::automatic && input.source_format == "capture")) {
         out.contacts = detect_foot_contacts(clip, out.skeleton, options.contacts);
         // On the smoothed targets and without smoothing the joints again: smoothing each joint on
         // its own would undo the exact balance of leg angles that holds a planted ankle still.
         plant_feet(smoothed, out.contacts, clip, out.skeleton, options.contacts);
+        solve_frames(smoothed, out.skeleton.hinges, options.ik, options.threads, clip, {}, nullptr, true);
+    } else if (hidden_hinge_samples > 0) {
         solve_frames(smoothed, out.skeleton.hinges, options.ik, options.threads, clip, {}, nullptr, true);
     }
 
@@ -140,6 +145,7 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
     r.max_gap_frames = max_gap;
     r.temporal = options.temporal.enabled && noise_m > 0;
     r.noise_mm = 1000 * noise_m;
+    r.hidden_limb_samples = hidden_hinge_samples;
     std::vector<double> sum(r.joints, 0.0), peak(r.joints, 0.0);
     std::vector<int> seen(r.joints, 0);
     double total = 0, total_sq = 0;

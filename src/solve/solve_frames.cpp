@@ -30,10 +30,7 @@ void solve_chunk(const JointTargets& targets, const std::vector<std::optional<Hi
             pose.root_position = clip.translation(f, 0);
             for (int j = 0; j < n; ++j) {
                 pose.rotations[j] = clip.rotation(f, j);
-                if (hinges[j]) {
-                    const Eigen::Quaterniond& q = pose.rotations[j];
-                    pose.hinge_angles[j] = 2.0 * std::atan2((q.w() < 0 ? -1.0 : 1.0) * q.vec().dot(hinges[j]->axis), std::abs(q.w()));
-                }
+                if (hinges[j]) pose.hinge_angles[j] = hinge_angle(pose.rotations[j], hinges[j]->axis);
             }
         }
         const FrameFit fit = solver.solve(&targets.positions[row], pose,

@@ -107,11 +107,6 @@ private:
     std::vector<Eigen::Vector3d> b_, y_;
 };
 
-double hinge_angle(const Eigen::Quaterniond& q, const Eigen::Vector3d& axis) {
-    const Eigen::Quaterniond u = q.w() < 0 ? Eigen::Quaterniond(-q.coeffs()) : q;
-    return 2.0 * std::atan2(u.vec().dot(axis), u.w());
-}
-
 }  // namespace
 
 double estimate_target_noise(const JointTargets& t) {

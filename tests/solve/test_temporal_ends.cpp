@@ -39,12 +39,17 @@ TEST(TemporalEnds, VanishedTargetsAreHeldNotExtrapolated) {
         for (int f = gone; f < markers.frame_count(); ++f)
             for (const char* name : {"l_wrist", "r_ankle", "r_toe"})
                 markers.at(f, markers.find(name)) = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
-        auto solve = [&](double floor) {
+        // The floor alone (hidden_hinges off: it would hold the vanished limbs' bends itself).
+        auto solve = [&](double floor, bool hidden_hinges) {
             SolveOptions o = test::random_motion_options();
             o.temporal.information_floor = floor;
+            o.hidden_hinges.enabled = hidden_hinges;
             return solve_markers(markers, take.set, t, o).clip;
         };
-        const Clip held = solve(TemporalOptions{}.information_floor), free = solve(0.0);
+        const Clip held = solve(TemporalOptions{}.information_floor, false), free = solve(0.0, false);
+        const Clip defaults = solve(TemporalOptions{}.information_floor, true);
+        EXPECT_LT(drift_deg(defaults, elbow, t.hinges[elbow]->axis, gone - 1), 6.0);
+        EXPECT_LT(drift_deg(defaults, knee, t.hinges[knee]->axis, gone - 1), 6.0);
         const double held_elbow = drift_deg(held, elbow, t.hinges[elbow]->axis, gone - 1);
         const double held_knee = drift_deg(held, knee, t.hinges[knee]->axis, gone - 1);
         const double free_elbow = drift_deg(free, elbow, t.hinges[elbow]->axis, gone - 1);

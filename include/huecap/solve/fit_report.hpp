@@ -52,6 +52,9 @@ struct FitReport {
     bool temporal = false;              // the temporal solve smoothed the per-frame poses
     double noise_mm = 0.0;              // the targets' reference noise it weighed them by
     int max_gap_frames = 0;
+    // Targets of a hidden knee or elbow (or of the ankle or wrist below it) placed from the
+    // limb's bend: continuity and the limb's triangle (solve/hidden_hinges.hpp).
+    int hidden_limb_samples = 0;
     double solve_seconds = 0.0;
     std::vector<JointJitter> jitter;    // per joint, RMS acceleration
     std::vector<FootSlide> feet;        // per foot with contacts on: stance frames and slide

@@ -4,6 +4,7 @@
 // their axis and range, and the anatomical role of joints for bend angles. Shipped templates are
 // skeletons/<name>.skeleton.json (format in skeletons/README.md); any BVH file works too.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -20,6 +21,10 @@ struct Hinge {
     double min_degrees = -180.0;
     double max_degrees = 180.0;
 };
+
+// The signed angle of a hinge's local rotation `q` about its `axis` (radians; q and -q alike).
+double hinge_angle(const Eigen::Quaterniond& q, const Eigen::Vector3d& axis);
+
 
 // Anatomical roles the bend angles use. A template maps each to one of its joints (or none).
 enum class Role {

@@ -9,6 +9,7 @@
 #include "huecap/solve/fit_report.hpp"
 #include "huecap/solve/foot_contacts.hpp"
 #include "huecap/solve/gap_filling.hpp"
+#include "huecap/solve/hidden_hinges.hpp"
 #include "huecap/solve/ik_solver.hpp"
 #include "huecap/solve/joint_targets.hpp"
 #include "huecap/solve/marker_set.hpp"
@@ -31,6 +32,7 @@ struct SolveOptions {
     // less sure along its depth than across it). Empty: isotropic weights, the noise estimated.
     std::optional<StereoUncertainty> stereo;
     ContactOptions contacts;        // stance detection and planted feet (automatic: for captures)
+    HiddenHingeOptions hidden_hinges;  // with the temporal solve: a hidden knee or elbow bent from what is known
     std::function<void(int done, int total)> progress;  // called now and then from the caller's thread
 };
 
