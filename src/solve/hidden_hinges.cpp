@@ -68,8 +68,9 @@ int place_hidden_hinges(JointTargets& t, const Clip& clip, const std::vector<std
         const double lo = h.min_degrees * M_PI / 180, hi = h.max_degrees * M_PI / 180;
         std::vector<double> phi(F);
         for (int f = 0; f < F; ++f) phi[f] = hinge_angle(clip.rotation(f, j), h.axis);
-        // The bend is known where all three targets are measured.
-        auto known = [&](int f) { return measured(f, p) && measured(f, j) && measured(f, c); };
+        // The bend is known where the hinge and its child are measured and the parent has a
+        // target (a hip bridged across a gap rides on the pelvis and stays good).
+        auto known = [&](int f) { return t.has(f, p) && measured(f, j) && measured(f, c); };
         auto bend_at = [&](double d) {  // the segments' angle at span d (0 = straight)
             return std::acos(std::clamp((d * d - L1 * L1 - L2 * L2) / (2 * L1 * L2), -1.0, 1.0));
         };
@@ -112,9 +113,9 @@ int place_hidden_hinges(JointTargets& t, const Clip& clip, const std::vector<std
                     tau = std::abs(i - edge) / clip.rate;
                 }
                 double bend = guess;
-                // The triangle, where hip and ankle are measured and only the knee is hidden.
+                // The triangle, where the ankle is measured and the knee hidden.
                 const Eigen::Vector3d hip = t.at(i, p);
-                if (measured(i, p) && measured(i, c)) {
+                if (measured(i, c)) {
                     const double d = (t.at(i, c) - hip).norm() - bias, sd = distance_sd;
                     const bool possible = d < L1 + L2 + 3 * sd && d > std::abs(L1 - L2) - 3 * sd;
                     if (possible) {

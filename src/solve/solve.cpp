@@ -22,6 +22,19 @@ static JointTargets targets_for(const MarkerSequence& markers, const MarkerSet& 
     return t;
 }
 
+// One warning per marker that took unlabelled tracks back: how many, over which frames.
+static void report_adopted_tracks(const std::vector<AdoptedTrack>& adopted, int first_frame, FitReport& report) {
+    for (std::size_t i = 0; i < adopted.size();) {
+        std::size_t e = i;
+        int samples = 0;
+        while (e < adopted.size() && adopted[e].marker == adopted[i].marker) samples += adopted[e].last - adopted[e].first + 1, ++e;
+        report.warnings.push_back(adopted[i].marker + ": " + std::to_string(e - i) + " unlabelled track runs (" +
+                                  std::to_string(samples) + " samples, frames " + std::to_string(first_frame + adopted[i].first) + "-" +
+                                  std::to_string(first_frame + adopted[e - 1].last) + ") taken back: missing there, they keep its distances to the body");
+        i = e;
+    }
+}
+
 SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, const SkeletonTemplate& skeleton,
                           const SolveOptions& options, const MarkerSequence* static_trial) {
     // A rig moved by a joint below a still root is solved from that joint (solve/reroot.hpp).
@@ -30,9 +43,10 @@ SolveResult solve_markers(const MarkerSequence& input, const MarkerSet& set, con
     const auto started = std::chrono::steady_clock::now();
     if (input.frame_count() == 0) throw Error("the take has no frames");
     MarkerSequence markers = input;
+    SolveResult out;
+    report_adopted_tracks(adopt_unlabelled_tracks(markers, options.unlabelled), markers.first_frame, out.report);
     if (options.lowpass_hz > 0) lowpass_markers(markers, options.lowpass_hz);
 
-    SolveResult out;
     MarkerBinding binding;
     std::map<std::string, Eigen::Vector3d> clusters;
     if (static_trial) {

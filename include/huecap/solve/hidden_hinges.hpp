@@ -4,13 +4,14 @@
 // interpolated across the gap, which keep neither the bone lengths nor a plausible bend.
 //
 // For every hinge joint (knee) with a targeted parent (hip) and child (ankle), in the frames
-// where one of the three is missing or only bridged across a gap, the bend is the fusion of:
-//  - continuity: the solved bend of the frames either side of the run where all three are
+// where the knee or the ankle is missing or only bridged across a gap (the hip may be bridged:
+// it rides on the pelvis), the bend is the fusion of:
+//  - continuity: the solved bend of the frames either side of the run where knee and ankle are
 //    seen, Hermite-interpolated (held at the take's ends), sure near those frames and less so
 //    inside the run (sigma = bend_drift times the Brownian-bridge time to them);
-//  - the triangle, where hip and ankle are measured and only the knee is hidden: the hip-ankle
+//  - the triangle, where the ankle is measured and only the knee is hidden: the hip-ankle
 //    distance against the thigh and shank lengths, its bias and noise learned over the frames
-//    where all three are seen; sure when the limb is well bent and hardly at all near straight
+//    where the bend is seen; sure when the limb is well bent and hardly at all near straight
 //    (a 3 mm error in that distance is 10 degrees at a 6 degree bend).
 // The hidden targets are then placed where that bend puts them, in the plane normal to the
 // hinge's axis (from the solved pose), at the learned bone lengths: the knee from the hip

@@ -16,6 +16,7 @@
 #include "huecap/solve/skeleton_template.hpp"
 #include "huecap/solve/target_uncertainty.hpp"
 #include "huecap/solve/temporal_solve.hpp"
+#include "huecap/solve/unlabelled_tracks.hpp"
 
 namespace huecap {
 
@@ -32,6 +33,7 @@ struct SolveOptions {
     // less sure along its depth than across it). Empty: isotropic weights, the noise estimated.
     std::optional<StereoUncertainty> stereo;
     ContactOptions contacts;        // stance detection and planted feet (automatic: for captures)
+    UnlabelledTrackOptions unlabelled;  // unlabelled tracks taken back into a labelled marker's gaps
     HiddenHingeOptions hidden_hinges;  // with the temporal solve: a hidden knee or elbow bent from what is known
     std::function<void(int done, int total)> progress;  // called now and then from the caller's thread
 };
