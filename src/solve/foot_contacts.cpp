@@ -100,6 +100,7 @@ void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved
     const auto p = all_positions(solved);
     std::vector<Eigen::Isometry3d> world;
     if (targets.bridged.size() != targets.positions.size()) targets.bridged.assign(targets.positions.size(), 0);
+    const bool shaped = targets.shapes.size() == targets.positions.size();
     for (int k = 0; k < feet; ++k) {
         const int a = c.ankle[k], toe = c.toe[k];
         // The ankle: held at its stance run's mean place, never below its floor level.
@@ -112,10 +113,17 @@ void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved
             Eigen::Vector3d mean = Eigen::Vector3d::Zero();
             while (e < c.frames && c.in_stance(e, k)) mean += p[e][a], ++e;
             mean /= e - f;
+            // The held place is the mean of the run: as sure as all its frames together.
+            Eigen::Matrix3d held_shape = Eigen::Matrix3d::Zero();
+            if (shaped)
+                for (int i = f; i < e; ++i) held_shape += targets.shapes[static_cast<std::size_t>(i) * targets.joints + a];
             for (int i = f; i < e; ++i) {
                 Eigen::Vector3d& target = targets.at(i, a);
                 const double y = target.allFinite() ? target.y() : p[i][a].y();
                 target = Eigen::Vector3d(mean.x(), std::max(y, c.floor_m[k]), mean.z());
+                const std::size_t at = static_cast<std::size_t>(i) * targets.joints + a;
+                targets.bridged[at] = 0;
+                if (shaped) targets.shapes[at] = held_shape;
             }
             f = e;
         }
@@ -133,11 +141,20 @@ void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved
         std::vector<double> heading(c.frames, 0.0);
         for (int f = 0; f < c.frames; ++f) {
             world_transforms(solved, f, world);
-            const Eigen::Matrix3d R_shin = shin >= 0 ? Eigen::Matrix3d(world[shin].linear()) : Eigen::Matrix3d(Eigen::Matrix3d::Identity());
-            const Eigen::Vector3d forward = R_shin * Eigen::Vector3d::UnitZ();
-            heading[f] = std::atan2(forward.x(), forward.z());
+            // The foot's frame: up along the shin (knee over ankle, which the targets fix), facing
+            // the pelvis's way. Not the shin's own rotation: with the knee nearly straight its
+            // twist about the leg is hardly fixed and may spin the foot around from frame to frame.
+            const Eigen::Vector3d up =
+                shin >= 0 ? Eigen::Vector3d((p[f][shin] - p[f][a]).normalized()) : Eigen::Vector3d(Eigen::Vector3d::UnitY());
+            const Eigen::Vector3d facing = world[0].linear() * Eigen::Vector3d::UnitZ();
+            Eigen::Vector3d forward = facing - facing.dot(up) * up;
+            if (forward.norm() < 1e-6) forward = Eigen::Vector3d::UnitZ() - up.z() * up;
+            forward.normalize();
+            Eigen::Matrix3d R_foot;
+            R_foot.col(0) = up.cross(forward), R_foot.col(1) = up, R_foot.col(2) = forward;
+            heading[f] = std::atan2(facing.x(), facing.z());
             const Eigen::Vector3d ankle = targets.has(f, a) ? targets.at(f, a) : p[f][a];
-            toe_track[f] = ankle + R_shin * rest;  // swing: fixed to the shin
+            toe_track[f] = ankle + R_foot * rest;  // swing: square to the shin
         }
         // Stance: flat and still, the foot turned to the run's mean heading from the held ankle.
         for (int f = 0; f < c.frames;) {

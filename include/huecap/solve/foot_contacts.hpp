@@ -6,10 +6,12 @@
 // that foot); runs shorter than min_frames are dropped, and each run kept grows over the
 // neighbouring frames where the ankle is low and within plant_radius of the run's place. Planting then changes the joint targets
 // for a second solve: during each stance run the ankle's target is held at the run's mean
-// horizontal place and never below its floor level; a foot whose toe has no marker gets a toe
-// target from the foot's plane: flat and still in stance (turned to the run's mean heading of
-// the shin), fixed to the shin in swing, never below toe_clearance over the floor, so the foot
-// neither flaps nor sinks.
+// horizontal place and never below its floor level, as sure as all the run's samples together
+// (their shapes summed); a foot whose toe has no marker gets a toe target from the foot's
+// plane: flat and still in stance (turned to the run's mean heading of the pelvis), square to
+// the shin and facing the pelvis's way in swing (the shin's own twist is hardly fixed when the
+// knee is nearly straight), never below toe_clearance over the floor, so the foot neither
+// flaps nor sinks.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -27,7 +29,7 @@ struct ContactOptions {
     double max_speed = 0.25;      // m/s, horizontal, of the solved ankle
     double max_height = 0.04;     // m above the foot's floor level
     int min_frames = 3;
-    double plant_radius = 0.02;   // m: a run also takes the frames next to it whose low ankle is this near its place
+    double plant_radius = 0.04;   // m: a run also takes the frames next to it whose low ankle is this near its place
     double toe_weight = 0.5;      // weight of a toe target made from the foot's plane
     // The floor (world Y; a huecap capture's rig pose stands on Y = 0) and how far a toe joint
     // without a marker stays above it (the toe's centre is about that far above the sole).

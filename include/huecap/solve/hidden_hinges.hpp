@@ -27,7 +27,7 @@ namespace huecap {
 
 struct HiddenHingeOptions {
     bool enabled = true;
-    double bend_drift_deg = 150.0;       // deg per second of the Brownian-bridge time into a run
+    double bend_drift_deg = 300.0;       // deg per second of the Brownian-bridge time into a run (a walking knee turns at up to about 350 deg/s)
     double distance_noise_floor_m = 0.004;  // the least noise of the hip-ankle distance
 };
 
