@@ -18,8 +18,18 @@ void ray_outline(const std::vector<float>& coverage, int width, int height, cons
     // [-1, width] x [-1, height] (the loop below stops there), so the map is copied once into
     // doubles with a border of zeros (one pixel before, two after) that every tap stays inside;
     // truncation after the correction is then the floor.
+    // The copy lives on the stack for windows up to 61 x 61 pixels (markers up to about 26
+    // pixels across the radius), so a detection allocates nothing for it.
     const int padded_w = width + 3;
-    std::vector<double> padded(static_cast<std::size_t>(padded_w) * (height + 3), 0.0);
+    const std::size_t padded_size = static_cast<std::size_t>(padded_w) * (height + 3);
+    std::array<double, 4096> on_stack;
+    std::vector<double> on_heap;
+    double* padded = on_stack.data();
+    if (padded_size > on_stack.size()) {
+        on_heap.resize(padded_size);
+        padded = on_heap.data();
+    }
+    std::fill_n(padded, padded_size, 0.0);
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x)
             padded[static_cast<std::size_t>(y + 1) * padded_w + x + 1] = coverage[static_cast<std::size_t>(y * width + x)];
@@ -28,7 +38,7 @@ void ray_outline(const std::vector<float>& coverage, int width, int height, cons
         x0 -= x0 > x;
         y0 -= y0 > y;
         const double fx = x - x0, fy = y - y0;
-        const double* p = padded.data() + static_cast<std::ptrdiff_t>(y0 + 1) * padded_w + (x0 + 1);
+        const double* p = padded + static_cast<std::ptrdiff_t>(y0 + 1) * padded_w + (x0 + 1);
         return (1 - fy) * ((1 - fx) * p[0] + fx * p[1]) + fy * ((1 - fx) * p[padded_w] + fx * p[padded_w + 1]);
     };
     const Eigen::Vector2d start = centre - origin;
