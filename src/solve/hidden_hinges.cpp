@@ -23,13 +23,6 @@ double median(std::vector<double> v) {
 
 constexpr double kGridStep = 0.25 * M_PI / 180;  // the posterior's grid over a hinge's range
 
-// One limb: parent (hip), hinge (knee), child (ankle), all targeted.
-struct Limb {
-    int parent = -1, hinge = -1, child = -1;
-    double upper = 0, lower = 0;  // bone lengths
-    double rest_angle = 0;        // the segments' angle about the axis at hinge angle 0
-};
-
 }  // namespace
 
 int place_hidden_hinges(JointTargets& t, const Clip& clip, const std::vector<std::optional<Hinge>>& hinges,
@@ -51,29 +44,24 @@ int place_hidden_hinges(JointTargets& t, const Clip& clip, const std::vector<std
     };
     int placed = 0;
     for (int j = 1; j < n && j < static_cast<int>(hinges.size()); ++j) {
-        Limb limb;
-        limb.hinge = j;
-        limb.parent = sk.joints[j].parent;
-        if (!hinges[j] || !t.targeted(j) || limb.parent < 0 || !t.targeted(limb.parent)) continue;
-        for (int k = j + 1; k < n && limb.child < 0; ++k)
-            if (sk.joints[k].parent == j && t.targeted(k)) limb.child = k;
-        if (limb.child < 0) continue;
-        const int p = limb.parent, c = limb.child;
+        // The limb: parent (hip), hinge (knee), child (ankle), all targeted.
+        const int p = sk.joints[j].parent;
+        if (!hinges[j] || !t.targeted(j) || p < 0 || !t.targeted(p)) continue;
+        int c = -1;
+        for (int k = j + 1; k < n && c < 0; ++k)
+            if (sk.joints[k].parent == j && t.targeted(k)) c = k;
+        if (c < 0) continue;
         const Hinge& h = *hinges[j];
-        limb.upper = sk.joints[j].offset.norm(), limb.lower = sk.joints[c].offset.norm();
-        const double L1 = limb.upper, L2 = limb.lower;
+        const double L1 = sk.joints[j].offset.norm(), L2 = sk.joints[c].offset.norm();  // bone lengths
         if (!(L1 > 0) || !(L2 > 0)) continue;
-        limb.rest_angle = angle_about(sk.joints[j].offset, sk.joints[c].offset, h.axis);
-        const double gamma = limb.rest_angle;
+        // The segments' angle about the axis at hinge angle 0.
+        const double gamma = angle_about(sk.joints[j].offset, sk.joints[c].offset, h.axis);
         const double lo = h.min_degrees * M_PI / 180, hi = h.max_degrees * M_PI / 180;
         std::vector<double> phi(F);
         for (int f = 0; f < F; ++f) phi[f] = hinge_angle(clip.rotation(f, j), h.axis);
         // The bend is known where the hinge and its child are measured and the parent has a
         // target (a hip bridged across a gap rides on the pelvis and stays good).
         auto known = [&](int f) { return t.has(f, p) && measured(f, j) && measured(f, c); };
-        auto bend_at = [&](double d) {  // the segments' angle at span d (0 = straight)
-            return std::acos(std::clamp((d * d - L1 * L1 - L2 * L2) / (2 * L1 * L2), -1.0, 1.0));
-        };
         auto span_at = [&](double psi) { return std::sqrt(L1 * L1 + L2 * L2 + 2 * L1 * L2 * std::cos(psi)); };
         // How the hip-ankle distance misses the one the solved bend gives where all three are
         // seen: its bias (the bone lengths against the markers) and its noise, robustly.
