@@ -25,6 +25,20 @@ double TakeVisibility::share_seen_by_both(double fraction) const {
     return left.empty() ? 0.0 : static_cast<double>(seen) / static_cast<double>(left.size());
 }
 
+bool unlabelled_at(const MarkerSequence& captured, const MarkerSequence& truth, int frame, int marker) {
+    if (frame >= captured.frame_count()) return false;
+    for (int u = 0; u < captured.marker_count(); ++u) {
+        const std::string& name = captured.names[static_cast<std::size_t>(u)];
+        if (name.empty() || name[0] != '*' || captured.is_missing(frame, u)) continue;
+        const double e = (captured.at(frame, u) - truth.at(frame, marker)).norm();
+        bool nearest = e < 0.10;
+        for (int o = 0; o < truth.marker_count() && nearest; ++o)
+            nearest = o == marker || truth.is_missing(frame, o) || (captured.at(frame, u) - truth.at(frame, o)).norm() >= e;
+        if (nearest) return true;
+    }
+    return false;
+}
+
 VisibleCount count_visible(const MarkerSequence& captured, const MarkerSequence& truth, const TakeVisibility& seen,
                            double fraction) {
     if (seen.markers != truth.marker_count() && seen.markers != 0)
@@ -37,7 +51,10 @@ VisibleCount count_visible(const MarkerSequence& captured, const MarkerSequence&
         for (int f = 0; f < frames; ++f) {
             if (!seen.seen_by_both(f, m, fraction)) continue;
             ++v.visible;
-            if (c >= 0 && f < captured.frame_count() && !captured.is_missing(f, c)) ++v.found;
+            if (c >= 0 && f < captured.frame_count() && !captured.is_missing(f, c))
+                ++v.found;
+            else if (unlabelled_at(captured, truth, f, m))
+                ++v.unlabelled;
         }
     }
     return v;

@@ -103,7 +103,7 @@ TakeFigures capture_and_judge(const fs::path& take, const FootageTruth& truth) {
     f.labelled = acc.samples;
     f.mislabelled = acc.mislabelled;
     f.visible = seen.visible;
-    f.found = seen.found;
+    f.found = seen.found + seen.unlabelled;  // labelled, or kept as an unlabelled point
     f.rms_mm = acc.rms_mm;
     f.step_mm = 1000.0 * depth_resolution(rig, truth.mean_depth_m);
     return f;

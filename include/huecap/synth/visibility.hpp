@@ -25,8 +25,15 @@ struct TakeVisibility {
 struct VisibleCount {
     long visible = 0;  // truth samples both cameras saw at least the asked fraction of
     long found = 0;    // of those, captured under their own name
+    long unlabelled = 0;  // of the others, left as an unlabelled point (*N) at the marker (unlabelled_at)
     double found_fraction() const { return visible > 0 ? double(found) / visible : 0.0; }
+    // Found as the label bound reads: labelled, or kept as an unlabelled point.
+    double kept_fraction() const { return visible > 0 ? double(found + unlabelled) / visible : 0.0; }
 };
+
+// Whether an unlabelled point (*N) of `captured` lies at truth marker `marker` in `frame`: within
+// 10 cm of it and nearer it than any other truth marker.
+bool unlabelled_at(const MarkerSequence& captured, const MarkerSequence& truth, int frame, int marker);
 
 // Frames matched by index, markers by name; truth markers the capture does not name count as
 // not found.
