@@ -195,13 +195,20 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
         // or half hidden in one view does not.
         const double area_agreement =
             a.area > 0 && b.area > 0 ? std::min(a.area, b.area) / std::max(a.area, b.area) : 1.0;
+        // Both views see one ball at one depth, so the same radius; a partly hidden marker whose
+        // disc was recovered wrongly in one view (too little of its outline showed) does not.
+        const bool radii_disagree = options_.max_radius_mismatch > 0 && a.radius > 0 && b.radius > 0 &&
+                                    std::abs(a.radius - b.radius) > options_.max_radius_mismatch * std::max(a.radius, b.radius);
         // Views that see as much of the ball as each other see the same part of it (the cameras
         // are a baseline apart, metres away): their visible centroids carry the same bias, which
         // cancels in the disparity, where a disc recovered from a soft, blurred outline in one
-        // view only would not. Measured the same way, their radii agree, so the radius test
-        // below is for the views that do not see the same part.
-        const bool same_part = area_agreement >= options_.same_part_min_area_ratio &&
-                               (a.centroid_offset != Eigen::Vector2d::Zero() || b.centroid_offset != Eigen::Vector2d::Zero());
+        // view only would not. That holds for a ball nearly whole in both views (its rim lost to
+        // shading or blur) and rescues a link whose discs disagree; a ball half hidden by a limb
+        // near it is seen with parallax, and two sharp disc fits are closer there.
+        const bool same_part =
+            area_agreement >= options_.same_part_min_area_ratio &&
+            (a.centroid_offset != Eigen::Vector2d::Zero() || b.centroid_offset != Eigen::Vector2d::Zero()) &&
+            (radii_disagree || std::min(a.visible_fraction, b.visible_fraction) >= options_.same_part_min_visible_fraction);
         if (same_part) {
             const StereoPoint by_centroids = triangulate(rig_, a.centre + a.centroid_offset, b.centre + b.centroid_offset);
             if (std::abs(by_centroids.row_mismatch_px) <= options_.link.row_tolerance_px && by_centroids.rig.z() > 0)
@@ -216,10 +223,7 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
                 continue;
             }
         }
-        // Both views see one ball at one depth, so the same radius; a partly hidden marker whose
-        // disc was recovered wrongly in one view (too little of its outline showed) does not.
-        if (!same_part && options_.max_radius_mismatch > 0 && a.radius > 0 && b.radius > 0 &&
-            std::abs(a.radius - b.radius) > options_.max_radius_mismatch * std::max(a.radius, b.radius)) {
+        if (!same_part && radii_disagree) {
             ++stats_.rejected_size;
             continue;
         }

@@ -154,16 +154,12 @@ void judge(const CellSpec& s, const CellResult& r) {
 // frames per second and on CMU 131_01's large arm movements at 3, paper15 on CMU 131_01 at 10.
 // The limb suit on CMU 131_01 at 3 fps falls short of the mislabelled bound: single-frame
 // swaps on one arm (shoulder, elbow and wrist of one colour) where the body fits two orders about
-// equally at a frame interval of a third of a second. Triangulating links whose views see the
-// same part of a ball from the visible centroids (capture_session.cpp), which the Cycles footage
-// needs, moves this cell from 0.79% to 2.12% wrong and from 0.18 to 0.27 of the step; its cell
-// holds 2.5% and 0.3 until the labeller tells the chain's order apart at this rate.
+// equally at a frame interval of a third of a second (0.53% measured); its cell holds 1%.
 TEST(LabelMatrix, SmallTakes) {
     HUECAP_REQUIRE_DATA(bvh, "bvh/cmu_131_01.bvh");
     const std::filesystem::path data = bvh.parent_path().parent_path();
     CellSpec limbs_cmu{"limbs16", "cmu_131_01.bvh", 3, 8};
-    limbs_cmu.max_wrong_pct = 2.5;
-    limbs_cmu.max_rms_ratio = 0.3;
+    limbs_cmu.max_wrong_pct = 1.0;
     const std::vector<CellSpec> cells = {
         {"limbs16", "walk", 30, 1.0},
         limbs_cmu,

@@ -25,13 +25,17 @@ struct CaptureOptions {
     double min_size_ratio = 0.7;
     // A link is dropped when its blobs' radii (of the whole disc, see Blob) differ by more than
     // this fraction of the larger: one view's partial disc was recovered wrongly. 0 turns it off.
-    // Links whose views see about as much of the ball as each other's are not radius-tested.
+    // Links triangulated from the visible centroids (below) are not radius-tested.
     double max_radius_mismatch = 0.07;
     // A link whose blobs' visible areas agree within this ratio (smaller over larger) is taken
     // as both views seeing the same part of the ball: it is triangulated from the two visible
     // centroids (Blob::centroid_offset), not from a disc one view recovered alone. Above 1 turns
-    // it off.
+    // it off. It applies to links whose discs disagree (max_radius_mismatch) and to balls at
+    // least this share visible in both views; for balls more hidden, by a limb near them and so
+    // with parallax between the views, the two discs are closer (huecap demo's walk: knee 2.36
+    // -> 1.85 deg; the Cycles walk: 0.20 -> 0.33 of the eq. 11 step).
     double same_part_min_area_ratio = 0.9;
+    double same_part_min_visible_fraction = 0.95;
     // The two halves of a blob the detector split (Blob::split) are put back into one blob when
     // together they cover at most this times one marker's area (the frame's typical size) at
     // their depth: one marker smeared by motion blur, not two merged (whose union covers 1.28
