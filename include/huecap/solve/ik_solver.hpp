@@ -56,7 +56,7 @@ struct IkOptions {
     double step_tolerance = 1e-7;      // stop when no increment exceeds this (radians, metres)
     double initial_damping = 1e-4;     // lambda relative to each block's trace
     double cost_tolerance = 1e-14;     // stop when the cost (m^2) falls below this
-    double relative_decrease = 1e-4;   // stop when an iteration lowers the cost by less than this part
+    double relative_decrease = 1e-3;   // stop when an iteration lowers the cost by less than this part
     // A target bridged across a marker gap is a guess: it only steers what the measured targets
     // leave free (with hip and ankle seen and the bone lengths fixed, the knee's bend is set;
     // an interpolated knee only says which way it points).
