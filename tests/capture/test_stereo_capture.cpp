@@ -79,7 +79,9 @@ void expect_same_sequence(const MarkerSequence& a, const MarkerSequence& b) {
     for (int f = 0; f < a.frame_count(); ++f)
         for (int m = 0; m < a.marker_count(); ++m) {
             ASSERT_EQ(a.is_missing(f, m), b.is_missing(f, m)) << "frame " << f << " marker " << m;
-            if (!a.is_missing(f, m)) EXPECT_EQ(a.at(f, m), b.at(f, m)) << "frame " << f << " marker " << m;
+            if (!a.is_missing(f, m)) {
+                EXPECT_EQ(a.at(f, m), b.at(f, m)) << "frame " << f << " marker " << m;
+            }
         }
 }
 

@@ -18,7 +18,9 @@ TEST(DepthStep, IsTheDepthChangeBetweenDisparities) {
         const double z = K / D;
         const double expected = z - K / (D + s);
         EXPECT_NEAR(depth_step_m(K, z, s), expected, 1e-12 * z) << "K " << K << " D " << D << " s " << s;
-        if (s == 1.0) EXPECT_EQ(depth_step_m(K, z), depth_step_m(K, z, 1.0));
+        if (s == 1.0) {
+            EXPECT_EQ(depth_step_m(K, z), depth_step_m(K, z, 1.0));
+        }
     }
     // The paper's rig, K = 256 px m: one pixel is 275 mm of depth at 30 px (Table 5).
     EXPECT_EQ(std::lround(1000 * depth_step_m(256.0, 256.0 / 30)), 275);

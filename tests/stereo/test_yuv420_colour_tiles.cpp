@@ -198,7 +198,9 @@ TEST(ImageTiles, AroundFlagsEveryPixelWithinTheMarginOfAFlaggedTile) {
                                     near = std::max(dx, dy) <= margin;
                                 }
                         const bool in = fine.at(x / fine_size, y / fine_size);
-                        if (near) ASSERT_TRUE(in) << "pixel " << x << ", " << y;
+                        if (near) {
+                            ASSERT_TRUE(in) << "pixel " << x << ", " << y;
+                        }
                         flagged_pixels += in;
                         // Nothing farther than the margin rounded up to a whole fine tile.
                         if (!near && in) {
