@@ -76,11 +76,7 @@ void ray_outline(const std::vector<float>& coverage, int width, int height, cons
 
 namespace {
 
-struct Circle {
-    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-    double radius = 0.0;
-    bool holds(const Eigen::Vector2d& p) const { return (p - centre).norm() <= radius * (1 + 1e-9) + 1e-9; }
-};
+bool holds(const Circle& c, const Eigen::Vector2d& p) { return (p - c.centre).norm() <= c.radius * (1 + 1e-9) + 1e-9; }
 
 Circle diametral(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return {0.5 * (a + b), 0.5 * (a - b).norm()}; }
 
@@ -109,19 +105,55 @@ Circle smallest_enclosing(const std::vector<OutlinePoint>& outline) {
     const auto p = [&](std::size_t i) -> const Eigen::Vector2d& { return outline[(i * stride) % n].at; };
     Circle c{p(0), 0.0};
     for (std::size_t i = 1; i < n; ++i) {
-        if (c.holds(p(i))) continue;
+        if (holds(c, p(i))) continue;
         c = {p(i), 0.0};
         for (std::size_t j = 0; j < i; ++j) {
-            if (c.holds(p(j))) continue;
+            if (holds(c, p(j))) continue;
             c = diametral(p(i), p(j));
             for (std::size_t k = 0; k < j; ++k)
-                if (!c.holds(p(k))) c = through(p(i), p(j), p(k));
+                if (!holds(c, p(k))) c = through(p(i), p(j), p(k));
         }
     }
     return c;
 }
 
 }  // namespace
+
+bool refine_circle(const std::vector<OutlinePoint>& outline, const std::uint8_t* use, int max_steps, double stop_step,
+                   Circle& circle) {
+    for (int it = 0; it < max_steps; ++it) {
+        Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
+        Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
+        int used = 0;
+        for (std::size_t k = 0; k < outline.size(); ++k) {
+            if (use && !use[k]) continue;
+            const Eigen::Vector2d d = outline[k].at - circle.centre;
+            const double len = d.norm();
+            if (len < 1e-9) continue;
+            const Eigen::Vector3d j(-d.x() / len, -d.y() / len, -1.0);
+            jtj += j * j.transpose();
+            jtr += j * (len - circle.radius);
+            ++used;
+        }
+        if (used < 3) return false;
+        const Eigen::Vector3d step = jtj.ldlt().solve(-jtr);
+        if (!step.allFinite()) return false;
+        circle.centre += step.head<2>();
+        circle.radius += step.z();
+        if (step.norm() < stop_step) break;
+    }
+    return true;
+}
+
+double covered_arc_deg(const std::array<bool, 72>& bins) {
+    int longest_gap = 0;
+    for (std::size_t start = 0; start < bins.size(); ++start) {
+        int gap = 0;
+        while (gap < 72 && !bins[(start + static_cast<std::size_t>(gap)) % 72]) ++gap;
+        longest_gap = std::max(longest_gap, gap);
+    }
+    return 5.0 * (72 - longest_gap);
+}
 
 DiscFit fit_visible_disc(const std::vector<OutlinePoint>& outline, const DiscFitOptions& options) {
     DiscFit fit;
@@ -148,28 +180,7 @@ DiscFit fit_visible_disc(const std::vector<OutlinePoint>& outline, const DiscFit
                           std::ldexp(options.first_inside_tolerance_px + options.first_inside_tolerance_of_radius * circle.radius, -round));
         for (std::size_t k = 0; k < outline.size(); ++k) on[k] = on_circle(from, outline[k]);
         // Gauss-Newton on the geometric distance, over the points on the circle this round began with.
-        for (int it = 0; it < 5; ++it) {
-            Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
-            Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
-            int used = 0;
-            for (std::size_t k = 0; k < outline.size(); ++k) {
-                if (!on[k]) continue;
-                const OutlinePoint& p = outline[k];
-                const Eigen::Vector2d d = p.at - circle.centre;
-                const double len = d.norm();
-                if (len < 1e-9) continue;
-                const Eigen::Vector3d j(-d.x() / len, -d.y() / len, -1.0);
-                jtj += j * j.transpose();
-                jtr += j * (len - circle.radius);
-                ++used;
-            }
-            if (used < 3) return fit;
-            const Eigen::Vector3d step = jtj.ldlt().solve(-jtr);
-            if (!step.allFinite()) return fit;
-            circle.centre += step.head<2>();
-            circle.radius += step.z();
-            if (step.norm() < 1e-4) break;
-        }
+        if (!refine_circle(outline, on, 5, 1e-4, circle)) return fit;
         if (!(circle.radius > 0)) return fit;
         if ((circle.centre - from.centre).norm() < 1e-3 && std::abs(circle.radius - from.radius) < 1e-3 &&
             inside <= options.inside_tolerance_px)
@@ -191,16 +202,10 @@ DiscFit fit_visible_disc(const std::vector<OutlinePoint>& outline, const DiscFit
         bins[static_cast<std::size_t>(std::min(71.0, angle / (2 * kPi) * 72))] = true;
     }
     if (fit.inliers == 0) return fit;
-    int longest_gap = 0;
-    for (std::size_t start = 0; start < bins.size(); ++start) {
-        int gap = 0;
-        while (gap < 72 && !bins[(start + static_cast<std::size_t>(gap)) % 72]) ++gap;
-        longest_gap = std::max(longest_gap, gap);
-    }
     fit.centre = circle.centre;
     fit.radius = circle.radius;
     fit.rms_px = std::sqrt(sum_sq / fit.inliers);
-    fit.arc_deg = 5.0 * (72 - longest_gap);
+    fit.arc_deg = covered_arc_deg(bins);
     fit.ok = fit.inliers >= 8 && fit.arc_deg >= 150.0 && fit.rms_px < 0.5;
     return fit;
 }

@@ -11,11 +11,6 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kSplitOutlineRays = 96;  // a merged blob is long: more rays than one disc needs
 
-struct Circle {
-    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-    double radius = 0.0;
-};
-
 // Signed distance of p to the edge of a disc (negative inside).
 double edge_distance(const Eigen::Vector2d& p, const Circle& c) { return (p - c.centre).norm() - c.radius; }
 
@@ -32,22 +27,7 @@ double single_circle_rms(const std::vector<OutlinePoint>& outline) {
     const Eigen::Vector3d s = a.ldlt().solve(b);  // x^2 + y^2 = s0 x + s1 y + s2
     Circle c{Eigen::Vector2d(0.5 * s.x(), 0.5 * s.y()), 0.0};
     c.radius = std::sqrt(std::max(0.0, s.z() + c.centre.squaredNorm()));
-    for (int it = 0; it < 5; ++it) {
-        Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
-        Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
-        for (const OutlinePoint& p : outline) {
-            const Eigen::Vector2d d = p.at - c.centre;
-            const double len = d.norm();
-            if (len < 1e-9) continue;
-            const Eigen::Vector3d j(-d.x() / len, -d.y() / len, -1.0);
-            jtj += j * j.transpose();
-            jtr += j * (len - c.radius);
-        }
-        const Eigen::Vector3d step = jtj.ldlt().solve(-jtr);
-        if (!step.allFinite()) break;
-        c.centre += step.head<2>();
-        c.radius += step.z();
-    }
+    refine_circle(outline, nullptr, 5, 0.0, c);  // a degenerate outline keeps the algebraic circle
     double sum = 0.0;
     for (const OutlinePoint& p : outline) sum += edge_distance(p.at, c) * edge_distance(p.at, c);
     return std::sqrt(sum / static_cast<double>(outline.size()));
@@ -135,15 +115,7 @@ MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen:
         const Eigen::Vector2d d = p.at - c[k].centre;
         bins[k][static_cast<std::size_t>(std::min(71.0, (std::atan2(d.y(), d.x()) + kPi) / (2 * kPi) * 72))] = true;
     }
-    for (std::size_t k = 0; k < 2; ++k) {
-        int longest_gap = 0;
-        for (std::size_t start = 0; start < 72; ++start) {
-            int gap = 0;
-            while (gap < 72 && !bins[k][(start + static_cast<std::size_t>(gap)) % 72]) ++gap;
-            longest_gap = std::max(longest_gap, gap);
-        }
-        out.arc_deg[k] = 5.0 * (72 - longest_gap);
-    }
+    for (std::size_t k = 0; k < 2; ++k) out.arc_deg[k] = covered_arc_deg(bins[k]);
     out.rms_px = std::sqrt(sum / static_cast<double>(outline.size()));
     out.single_rms_px = single_circle_rms(outline);
     const double overlap = disc_overlap_area(c[0].centre, c[0].radius, c[1].centre, c[1].radius);

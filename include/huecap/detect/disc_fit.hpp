@@ -9,6 +9,8 @@
 // are not inside it and face away from its centre, starting from the smallest circle that holds
 // them all, which is the disc's own circle whenever the visible arc spans half the circle or more.
 #include <Eigen/Core>
+#include <array>
+#include <cstdint>
 #include <vector>
 
 namespace huecap {
@@ -24,6 +26,23 @@ struct OutlinePoint {
 // `rays` points to `outline`.
 void ray_outline(const std::vector<float>& coverage, int width, int height, const Eigen::Vector2d& origin,
                  const Eigen::Vector2d& centre, int rays, std::vector<OutlinePoint>& outline);
+
+// A circle in the image, pixels.
+struct Circle {
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    double radius = 0.0;
+};
+
+// Up to `max_steps` Gauss-Newton steps on the geometric distance of the outline's points to
+// `circle` (only the points whose `use[k]` is set; all when `use` is null), stopping once a
+// step is shorter than `stop_step`. False, with `circle` as the last good step left it, when
+// fewer than 3 points count or a step is not finite.
+bool refine_circle(const std::vector<OutlinePoint>& outline, const std::uint8_t* use, int max_steps, double stop_step,
+                   Circle& circle);
+
+// The arc (degrees) that 72 bins of 5 degrees round a centre cover: 360 minus the longest cyclic
+// run of empty bins.
+double covered_arc_deg(const std::array<bool, 72>& bins);
 
 struct DiscFitOptions {
     // An outline point further inside the circle than this is the occluder's edge, not the
