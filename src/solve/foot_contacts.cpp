@@ -94,6 +94,25 @@ FootContacts detect_foot_contacts(const Clip& clip, const SkeletonTemplate& t, c
     return c;
 }
 
+namespace {
+
+// Calls run(begin, end) for each run [begin, end) of frames in which `foot` stands, in order.
+template <class Run>
+void for_each_stance_run(const FootContacts& c, int foot, Run&& run) {
+    for (int f = 0; f < c.frames;) {
+        if (!c.in_stance(f, foot)) {
+            ++f;
+            continue;
+        }
+        int e = f;
+        while (e < c.frames && c.in_stance(e, foot)) ++e;
+        run(f, e);
+        f = e;
+    }
+}
+
+}  // namespace
+
 void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved, const SkeletonTemplate& t,
                 const ContactOptions& o) {
     const int feet = static_cast<int>(c.feet.size());
@@ -104,14 +123,9 @@ void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved
     for (int k = 0; k < feet; ++k) {
         const int a = c.ankle[k], toe = c.toe[k];
         // The ankle: held at its stance run's mean place, never below its floor level.
-        for (int f = 0; f < c.frames;) {
-            if (!c.in_stance(f, k)) {
-                ++f;
-                continue;
-            }
-            int e = f;
+        for_each_stance_run(c, k, [&](int f, int e) {
             Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-            while (e < c.frames && c.in_stance(e, k)) mean += p[e][a], ++e;
+            for (int i = f; i < e; ++i) mean += p[i][a];
             mean /= e - f;
             // The held place is the mean of the run: as sure as all its frames together.
             Eigen::Matrix3d held_shape = Eigen::Matrix3d::Zero();
@@ -125,8 +139,7 @@ void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved
                 targets.bridged[at] = 0;
                 if (shaped) targets.shapes[at] = held_shape;
             }
-            f = e;
-        }
+        });
         for (int f = 0; f < c.frames; ++f) {
             Eigen::Vector3d& target = targets.at(f, a);
             if (target.allFinite()) target.y() = std::max(target.y(), c.floor_m[k]);
@@ -157,21 +170,15 @@ void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved
             toe_track[f] = ankle + R_foot * rest;  // swing: square to the shin
         }
         // Stance: flat and still, the foot turned to the run's mean heading from the held ankle.
-        for (int f = 0; f < c.frames;) {
-            if (!c.in_stance(f, k)) {
-                ++f;
-                continue;
-            }
-            int e = f;
+        for_each_stance_run(c, k, [&](int f, int e) {
             Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-            for (; e < c.frames && c.in_stance(e, k); ++e) sum += Eigen::Vector2d(std::cos(heading[e]), std::sin(heading[e]));
+            for (int i = f; i < e; ++i) sum += Eigen::Vector2d(std::cos(heading[i]), std::sin(heading[i]));
             const double yaw = std::atan2(sum.y(), sum.x());
             for (int i = f; i < e; ++i) {
                 const Eigen::Vector3d ankle = targets.has(i, a) ? targets.at(i, a) : p[i][a];
                 toe_track[i] = ankle + Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) * rest;
             }
-            f = e;
-        }
+        });
         for (auto& toe_target : toe_track) toe_target.y() = std::max(toe_target.y(), o.floor_y + o.toe_clearance);
         // Swing frames next to a stance run blended over about 0.1 s, so the toe eases between
         // following the shin and lying flat instead of snapping at heel strike and toe-off; the
