@@ -159,11 +159,14 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
     double typical_size = typical_marker_size(left_blobs, right_blobs, links_);
     // Split blobs that were one marker are put back together, a merged pair that only one view
     // split is cut in the other view too; after either the frame is linked again.
-    const bool fix_splits = options_.max_rejoined_area_ratio > 0 && typical_size > 0 && (any_split(left_blobs) || any_split(right_blobs));
+    const bool rejoin = options_.max_rejoined_area_ratio > 0, cut_like_other = options_.min_other_view_area_share > 0;
+    const bool fix_splits = (rejoin || cut_like_other) && typical_size > 0 && (any_split(left_blobs) || any_split(right_blobs));
     std::vector<Blob> left_fixed, right_fixed;
     if (fix_splits) {
         left_fixed = left_blobs;
         right_fixed = right_blobs;
+    }
+    if (fix_splits && rejoin) {
         const int rejoined =
             rejoin_single_marker_splits(left_fixed, linked_depths(left_blobs.size(), links_, true), typical_size,
                                         options_.max_rejoined_area_ratio) +
@@ -175,7 +178,7 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
             typical_size = typical_marker_size(left_fixed, right_fixed, links_);
         }
     }
-    if (fix_splits && options_.min_other_view_area_share > 0) {
+    if (fix_splits && cut_like_other) {
         const int cut = split_like_other_view(right_fixed, left_fixed, links_, true, options_.min_other_view_area_share) +
                         split_like_other_view(left_fixed, right_fixed, links_, false, options_.min_other_view_area_share);
         stats_.split_from_other_view += cut;
