@@ -36,6 +36,16 @@ BodyCheck::BodyCheck(TrackerModel model, BodyCheckOptions options) : model_(std:
         grandparent_[m] = parent.parent;
         rest_length_[m] = (model_.markers[m].rest_position - parent.rest_position).norm();
     }
+    children_.resize(n);
+    std::vector<int> depth(n, 0);
+    for (std::size_t m = 0; m < n; ++m) {
+        order_.push_back(static_cast<int>(m));
+        if (model_.markers[m].parent >= 0) children_[static_cast<std::size_t>(model_.markers[m].parent)].push_back(static_cast<int>(m));
+        for (int p = model_.markers[m].parent; p >= 0; p = model_.markers[static_cast<std::size_t>(p)].parent) ++depth[m];
+    }
+    // Leaves first.
+    std::stable_sort(order_.begin(), order_.end(),
+                     [&](int a, int b) { return depth[static_cast<std::size_t>(a)] > depth[static_cast<std::size_t>(b)]; });
     // The trunk: midline markers and the markers hanging off them (shoulders, hips), where the
     // rest pose placed on the body puts them within a few centimetres in any pose.
     on_trunk_.assign(n, 0);
@@ -94,42 +104,79 @@ double BodyCheck::gap_parent_cost(std::size_t m, const FramePoint& a, const std:
 }
 
 double BodyCheck::unary_cost(std::size_t m, int point, const std::vector<FramePoint>& points,
-                             const std::vector<int>& tracker, const std::vector<int>& reference,
-                             const std::vector<char>& steady, const std::vector<Eigen::Vector3d>& placed) const {
+                             const std::vector<int>& tracker, const std::vector<char>& steady,
+                             const std::vector<Eigen::Vector3d>& placed) const {
     if (point < 0) {
         if (tracker[m] < 0) return options_.lost_gap_cost;
         return m < steady.size() && steady[m] ? options_.steady_gap_cost : options_.gap_cost;
     }
     double c = point == tracker[m] ? 0.0 : options_.change_cost;
-    const auto placed_at = [&](int k) { return k >= 0 && reference[static_cast<std::size_t>(k)] >= 0; };
-    const Eigen::Vector3d x = at(points, point);
     // A trunk marker moves with the body: far from where the body puts it, it is another marker.
     if (on_trunk_[m] && m < placed.size() && placed[m].allFinite()) {
-        const double r = std::max(0.0, (x - placed[m]).norm() - options_.placed_tolerance_m) / options_.bone_tolerance_m;
+        const double r = std::max(0.0, (at(points, point) - placed[m]).norm() - options_.placed_tolerance_m) / options_.bone_tolerance_m;
         c += std::min(r * r, options_.max_bone_cost);
     }
-    const int a = midline_anchor_[m];
-    if (side_[m] != 0 && placed_at(a) && side_[m] * (x - at(points, reference[static_cast<std::size_t>(a)])).dot(lateral_) < -kWrongSide_m)
-        c += options_.side_cost;
-    const int p = model_.markers[m].parent, g = grandparent_[m];
-    if (placed_at(p) && placed_at(g)) {
-        const Eigen::Vector3d xg = at(points, reference[static_cast<std::size_t>(g)]);
-        if ((xg - x).norm() < (xg - at(points, reference[static_cast<std::size_t>(p)])).norm() - options_.bone_tolerance_m)
-            c += options_.order_cost;
+    return c;
+}
+
+bool BodyCheck::stand_in(std::size_t k, int point, const std::vector<FramePoint>& points,
+                         const std::vector<Eigen::Vector3d>& placed, Eigen::Vector3d& x) const {
+    if (point >= 0) {
+        x = at(points, point);
+        return true;
+    }
+    if (!on_trunk_[k] || k >= placed.size() || !placed[k].allFinite()) return false;
+    x = placed[k];
+    return true;
+}
+
+double BodyCheck::side_cost(std::size_t m, const Eigen::Vector3d& x, const Eigen::Vector3d& anchor) const {
+    return side_[m] * (x - anchor).dot(lateral_) < -kWrongSide_m ? options_.side_cost : 0.0;
+}
+
+double BodyCheck::edge_cost(std::size_t m, int point, int parent_point, const std::vector<FramePoint>& points,
+                            const std::vector<Eigen::Vector3d>& placed, double scale) const {
+    if (point < 0) return 0.0;
+    const auto p = static_cast<std::size_t>(model_.markers[m].parent);
+    double c = parent_point >= 0 ? bone_cost(m, points[static_cast<std::size_t>(point)], points[static_cast<std::size_t>(parent_point)], scale)
+                                 : gap_parent_cost(m, points[static_cast<std::size_t>(point)], placed, scale);
+    Eigen::Vector3d xp;
+    if (side_[m] != 0 && midline_anchor_[m] == static_cast<int>(p) && stand_in(p, parent_point, points, placed, xp))
+        c += side_cost(m, at(points, point), xp);
+    return c;
+}
+
+double BodyCheck::chain_cost(std::size_t m, int point, int parent_point, int grandparent_point,
+                             const std::vector<FramePoint>& points, const std::vector<Eigen::Vector3d>& placed) const {
+    const int g = grandparent_[m];
+    if (point < 0 || g < 0) return 0.0;
+    const auto p = static_cast<std::size_t>(model_.markers[m].parent);
+    Eigen::Vector3d xg, xp;
+    if (!stand_in(static_cast<std::size_t>(g), grandparent_point, points, placed, xg)) return 0.0;
+    const Eigen::Vector3d x = at(points, point);
+    double c = 0.0;
+    if (side_[m] != 0 && midline_anchor_[m] == g) c += side_cost(m, x, xg);
+    // The end of a chain is farther from its start than the middle is (the wrist from the
+    // shoulder than the elbow, the head from the chest than the neck), whatever the actor's
+    // proportions: the one thing that tells three markers of one colour along a limb apart
+    // when their bones are about as long.
+    if (stand_in(p, parent_point, points, placed, xp)) {
+        const double r = std::max(0.0, (xp - xg).norm() - (x - xg).norm()) / options_.order_tolerance_m;
+        c += options_.order_cost * std::min(r * r, options_.max_bone_cost);
     }
     return c;
 }
 
 double BodyCheck::cost(const std::vector<FramePoint>& points, const std::vector<int>& labels,
                        const std::vector<int>& tracker, double scale, const std::vector<Eigen::Vector3d>& placed) const {
+    const auto label_of = [&](int k) { return k >= 0 ? labels[static_cast<std::size_t>(k)] : -1; };
     double c = 0.0;
     for (std::size_t m = 0; m < model_.markers.size(); ++m) {
-        c += unary_cost(m, labels[m], points, tracker, labels, {}, placed);
+        c += unary_cost(m, labels[m], points, tracker, {}, placed);
         const int p = model_.markers[m].parent;
-        if (p >= 0 && labels[m] >= 0)
-            c += labels[static_cast<std::size_t>(p)] >= 0
-                     ? bone_cost(m, points[static_cast<std::size_t>(labels[m])], points[static_cast<std::size_t>(labels[static_cast<std::size_t>(p)])], scale)
-                     : gap_parent_cost(m, points[static_cast<std::size_t>(labels[m])], placed, scale);
+        if (p < 0) continue;
+        c += edge_cost(m, labels[m], label_of(p), points, placed, scale) +
+             chain_cost(m, labels[m], label_of(p), label_of(grandparent_[m]), points, placed);
     }
     return c;
 }
@@ -153,111 +200,106 @@ std::vector<int> BodyCheck::check(const std::vector<FramePoint>& points, const s
         for (std::size_t p = 0; p < points.size(); ++p)
             if (points[p].colour_class == model_.markers[m].colour_class) candidates[m].push_back(static_cast<int>(p));
     }
-    std::vector<int> depth(n, 0), order(n);
-    for (std::size_t m = 0; m < n; ++m) {
-        order[m] = static_cast<int>(m);
-        for (int p = model_.markers[m].parent; p >= 0; p = model_.markers[static_cast<std::size_t>(p)].parent) ++depth[m];
-    }
-    // Leaves first.
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return depth[static_cast<std::size_t>(a)] > depth[static_cast<std::size_t>(b)]; });
+    const auto parent_count = [&](std::size_t m) {
+        const int p = model_.markers[m].parent;
+        return p >= 0 ? candidates[static_cast<std::size_t>(p)].size() : std::size_t{1};
+    };
+    const auto candidate_of = [&](int k, std::size_t i) { return k >= 0 ? candidates[static_cast<std::size_t>(k)][i] : -1; };
 
-    // The skeleton is a tree, so the labels that minimise the bone costs (edges) plus the
-    // per-marker costs (agreeing with the tracker, side, chain order) are found exactly by
-    // dynamic programming from the leaves up. Two markers of one colour may then take one
-    // point: each way of giving it to one of them (the others barred from it) is solved again,
-    // and the best assignment without a shared point wins.
-    std::vector<std::vector<double>> subtree(n);  // [m][k]: best cost of m's subtree, m on candidate k
-    std::vector<std::vector<int>> choice(n);      // [m][kp]: m's candidate when its parent is on kp
-    const auto solve = [&](const std::vector<std::vector<char>>& forbidden, const std::vector<int>& reference,
-                           std::vector<int>& labels) {
-        for (std::size_t m = 0; m < n; ++m) {
-            subtree[m].resize(candidates[m].size());
-            for (std::size_t k = 0; k < candidates[m].size(); ++k)
-                subtree[m][k] = forbidden[m][k] ? kInf : unary_cost(m, candidates[m][k], points, tracker, reference, steady, placed);
-        }
-        for (int mi : order) {
+    // The skeleton is a tree, and every cost joins a marker to at most its parent and
+    // grandparent (bones, side of the midline, order along the chain), so the labels of least
+    // cost are found exactly by dynamic programming from the leaves up over the pair (marker's
+    // point, parent's point). Two markers of one colour that are neither parent nor grandparent
+    // of each other may then take one point: each way of giving it to one of them (the others
+    // barred from it) is solved again, and the best assignment without a shared point wins.
+    std::vector<std::vector<double>> subtree(n);  // [m][k * |K_parent| + kp]: m on k, its parent on kp
+    std::vector<std::vector<int>> choice(n);      // [c][k * |K_grandparent| + kg]: c's candidate, its parent on k
+    const auto solve = [&](const std::vector<std::vector<char>>& forbidden, std::vector<int>& labels) {
+        for (int mi : order_) {
             const auto m = static_cast<std::size_t>(mi);
             const int p = model_.markers[m].parent;
-            if (p < 0) continue;
-            const auto pi = static_cast<std::size_t>(p);
-            choice[m].assign(candidates[pi].size(), 0);
-            for (std::size_t kp = 0; kp < candidates[pi].size(); ++kp) {
-                const int b = candidates[pi][kp];
-                double best = kInf;
-                for (std::size_t k = 0; k < candidates[m].size(); ++k) {
-                    const int a = candidates[m][k];
+            const std::size_t km_count = candidates[m].size(), kp_count = parent_count(m);
+            subtree[m].assign(km_count * kp_count, kInf);
+            for (const int c : children_[m]) choice[static_cast<std::size_t>(c)].assign(km_count * kp_count, 0);
+            for (std::size_t k = 0; k < km_count; ++k) {
+                if (forbidden[m][k]) continue;
+                const int a = candidates[m][k];
+                const double own = unary_cost(m, a, points, tracker, steady, placed);
+                for (std::size_t kp = 0; kp < kp_count; ++kp) {
+                    const int b = candidate_of(p, kp);
                     if (a >= 0 && a == b) continue;  // a parent and child of one colour on one point
-                    double c = subtree[m][k];
-                    if (a >= 0 && b >= 0)
-                        c += bone_cost(m, points[static_cast<std::size_t>(a)], points[static_cast<std::size_t>(b)], scale);
-                    else if (a >= 0)
-                        c += gap_parent_cost(m, points[static_cast<std::size_t>(a)], placed, scale);
-                    if (c < best) {
-                        best = c;
-                        choice[m][kp] = static_cast<int>(k);
+                    double total = own + (p >= 0 ? edge_cost(m, a, b, points, placed, scale) : 0.0);
+                    for (const int ci : children_[m]) {
+                        const auto c = static_cast<std::size_t>(ci);
+                        double best = kInf;
+                        int best_kc = 0;
+                        for (std::size_t kc = 0; kc < candidates[c].size(); ++kc) {
+                            const int x = candidates[c][kc];
+                            if (x >= 0 && (x == a || x == b)) continue;
+                            const double v = subtree[c][kc * km_count + k] + chain_cost(c, x, a, b, points, placed);
+                            if (v < best) {
+                                best = v;
+                                best_kc = static_cast<int>(kc);
+                            }
+                        }
+                        total += best;
+                        choice[c][k * kp_count + kp] = best_kc;
                     }
+                    subtree[m][k * kp_count + kp] = total;
                 }
-                subtree[pi][kp] += best;
             }
         }
-        // Roots take their best candidate; each child the one its parent's choice implies.
+        // Roots take their best candidate; each child the one its parent's and grandparent's imply.
         double total = 0.0;
-        std::vector<int> pick(n, 0);
+        std::vector<std::size_t> pick(n, 0);
         labels.assign(n, -1);
-        for (auto it = order.rbegin(); it != order.rend(); ++it) {
+        for (auto it = order_.rbegin(); it != order_.rend(); ++it) {
             const auto m = static_cast<std::size_t>(*it);
             const int p = model_.markers[m].parent;
             if (p < 0) {
-                pick[m] = static_cast<int>(std::min_element(subtree[m].begin(), subtree[m].end()) - subtree[m].begin());
-                total += subtree[m][static_cast<std::size_t>(pick[m])];
+                pick[m] = static_cast<std::size_t>(std::min_element(subtree[m].begin(), subtree[m].end()) - subtree[m].begin());
+                total += subtree[m][pick[m]];
             } else {
-                pick[m] = choice[m][static_cast<std::size_t>(pick[static_cast<std::size_t>(p)])];
+                const auto pi = static_cast<std::size_t>(p);
+                const int g = model_.markers[pi].parent;
+                const std::size_t kg = g >= 0 ? pick[static_cast<std::size_t>(g)] : 0;
+                pick[m] = static_cast<std::size_t>(choice[m][pick[pi] * parent_count(pi) + kg]);
             }
-            labels[m] = candidates[m][static_cast<std::size_t>(pick[m])];
+            labels[m] = candidates[m][pick[m]];
         }
         return total;
     };
     // Depth-first over the ways of settling shared points, at most max_conflict_solves solves.
-    const auto best_without_sharing = [&](const std::vector<int>& reference, double& best_cost) {
-        std::vector<int> best_labels = tracker;
-        best_cost = kInf;
-        int solves = 0;
-        std::vector<std::vector<char>> forbidden(n);
-        for (std::size_t m = 0; m < n; ++m) forbidden[m].assign(candidates[m].size(), 0);
-        const auto search = [&](auto&& self, std::vector<std::vector<char>>& barred) -> void {
-            if (solves++ >= options_.max_conflict_solves) return;
-            std::vector<int> labels;
-            const double c = solve(barred, reference, labels);
-            if (!(c < best_cost)) return;  // barring more only costs more
-            std::map<int, std::vector<std::size_t>> takers;
-            for (std::size_t m = 0; m < n; ++m)
-                if (labels[m] >= 0) takers[labels[m]].push_back(m);
-            for (const auto& [point, ms] : takers) {
-                if (ms.size() < 2) continue;
-                for (std::size_t keep : ms) {
-                    std::vector<std::vector<char>> next = barred;
-                    for (std::size_t m : ms)
-                        if (m != keep)
-                            for (std::size_t k = 0; k < candidates[m].size(); ++k)
-                                if (candidates[m][k] == point) next[m][k] = 1;
-                    self(self, next);
-                }
-                return;
+    std::vector<int> best_labels = tracker;
+    double best_cost = kInf;
+    int solves = 0;
+    std::vector<std::vector<char>> forbidden(n);
+    for (std::size_t m = 0; m < n; ++m) forbidden[m].assign(candidates[m].size(), 0);
+    const auto search = [&](auto&& self, std::vector<std::vector<char>>& barred) -> void {
+        if (solves++ >= options_.max_conflict_solves) return;
+        std::vector<int> labels;
+        const double c = solve(barred, labels);
+        if (!(c < best_cost)) return;  // barring more only costs more
+        std::map<int, std::vector<std::size_t>> takers;
+        for (std::size_t m = 0; m < n; ++m)
+            if (labels[m] >= 0) takers[labels[m]].push_back(m);
+        for (const auto& [point, ms] : takers) {
+            if (ms.size() < 2) continue;
+            for (std::size_t keep : ms) {
+                std::vector<std::vector<char>> next = barred;
+                for (std::size_t m : ms)
+                    if (m != keep)
+                        for (std::size_t k = 0; k < candidates[m].size(); ++k)
+                            if (candidates[m][k] == point) next[m][k] = 1;
+                self(self, next);
             }
-            best_cost = c;
-            best_labels = labels;
-        };
-        search(search, forbidden);
-        return best_labels;
+            return;
+        }
+        best_cost = c;
+        best_labels = labels;
     };
-    // Side and chain order are judged against the labels' own midline markers and parents:
-    // first the tracker's, then once more the first answer's.
-    double cost_a = kInf, cost_b = kInf;
-    const std::vector<int> first = best_without_sharing(tracker, cost_a);
-    if (first == tracker || !(cost_a < kInf)) return cost_a < kInf ? first : tracker;
-    const std::vector<int> second = best_without_sharing(first, cost_b);
-    return cost_b < kInf ? second : first;
+    search(search, forbidden);
+    return best_labels;
 }
 
 void BodyCheck::learn(const std::vector<FramePoint>& points, const std::vector<int>& labels, double scale) {

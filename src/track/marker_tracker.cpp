@@ -136,24 +136,57 @@ double MarkerTracker::reacquire_gate() const {
     return options_.reacquire_gate_m + 0.5 * options_.accel_m_s2 * dt * dt;
 }
 
-void MarkerTracker::check_body(TrackedFrame& frame, const std::vector<FramePoint>& points,
-                               const std::vector<char>& steady, const std::vector<char>& merged) {
+std::vector<Eigen::Vector3d> MarkerTracker::place_trunk(const TrackedFrame& frame) const {
     // The trunk placed on the trunk's labels alone: swinging arms would pull a fit of the rest
     // pose (arms down) off the shoulders.
     const std::size_t n = model_.markers.size();
-    // The midline alone says nothing of the yaw: it needs two of the markers off it (shoulders,
-    // hips), and a fit that agrees with its labels.
-    std::vector<Eigen::Vector3d> trunk(n, Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
-    int sided = 0;
+    const Eigen::Vector3d none = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    std::vector<Eigen::Vector3d> trunk(n, none);
+    std::vector<std::size_t> labelled;
     for (std::size_t m = 0; m < n; ++m)
         if (body_check_.on_trunk(m) && frame.point_of_marker[m] >= 0) {
             trunk[m] = frame.positions[m].cast<double>();
-            sided += std::abs(model_.markers[m].rest_position.x()) >= 0.05;
+            labelled.push_back(m);
         }
-    const TemplateFit fit = fit_template(model_, trunk, options_.alignment);
+    const double tolerance = body_check_.options().placed_tolerance_m;
+    // The midline alone says nothing of the yaw: fitting it needs two of the markers off it.
+    const auto fit_trunk = [&](const std::vector<Eigen::Vector3d>& labels, TemplateFit& fit) {
+        int count = 0, sided = 0;
+        for (std::size_t m = 0; m < n; ++m)
+            if (labels[m].allFinite()) {
+                ++count;
+                sided += std::abs(model_.markers[m].rest_position.x()) >= 0.05;
+            }
+        if (count >= 4 && sided >= 2) fit = fit_template(model_, labels, options_.alignment);
+        else if (count >= 2) fit = fit_template_translation(model_, labels, body_check_.facing_yaw(), scale_);
+        else return false;
+        return fit.rms_m <= tolerance;
+    };
+    TemplateFit fit;
+    bool agreed = fit_trunk(trunk, fit);
+    // One wrong trunk label (a hidden shoulder on its elbow's point) spoils the fit of the
+    // others: the best fit without one of them stands, and that label pays for its distance.
+    bool left_one_out = false;
+
+    for (std::size_t i = 0; !agreed && i < labelled.size(); ++i) {
+        std::vector<Eigen::Vector3d> without = trunk;
+        without[labelled[i]] = none;
+        TemplateFit other;
+        if (fit_trunk(without, other) && (!left_one_out || other.rms_m < fit.rms_m)) {
+            fit = other;
+            left_one_out = true;
+        }
+    }
+    agreed = agreed || left_one_out;
     std::vector<Eigen::Vector3d> placed;
-    if (fit.labelled >= 4 && sided >= 2 && fit.rms_m <= body_check_.options().placed_tolerance_m)
+    if (agreed)
         for (const TrackerMarker& m : model_.markers) placed.push_back(fit.place(m.rest_position));
+    return placed;
+}
+
+void MarkerTracker::check_body(TrackedFrame& frame, const std::vector<FramePoint>& points,
+                               const std::vector<char>& steady, const std::vector<char>& merged) {
+    const std::vector<Eigen::Vector3d> placed = place_trunk(frame);
     std::vector<int> checked = body_check_.check(points, frame.point_of_marker, scale_, steady, placed);
     for (int& p : checked)
         if (p >= 0 && merged[static_cast<std::size_t>(p)]) p = -1;

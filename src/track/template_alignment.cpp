@@ -130,21 +130,49 @@ TemplateFit align_template(const TrackerModel& model, const std::vector<FramePoi
     return best;
 }
 
-TemplateFit fit_template(const TrackerModel& model, const std::vector<Eigen::Vector3d>& labelled,
-                         const AlignmentOptions& o) {
-    TemplateFit fit;
-    fit.point_of_marker.assign(model.markers.size(), -1);
-    std::vector<Eigen::Vector3d> rest, seen;
+namespace {
+
+void labelled_pairs(const TrackerModel& model, const std::vector<Eigen::Vector3d>& labelled,
+                    std::vector<Eigen::Vector3d>& rest, std::vector<Eigen::Vector3d>& seen) {
     for (std::size_t m = 0; m < model.markers.size() && m < labelled.size(); ++m)
         if (labelled[m].allFinite()) {
             rest.push_back(model.markers[m].rest_position);
             seen.push_back(labelled[m]);
         }
-    fit_pairs(rest, seen, o, fit);
+}
+
+void finish_fit(const std::vector<Eigen::Vector3d>& rest, const std::vector<Eigen::Vector3d>& seen, TemplateFit& fit) {
     fit.labelled = static_cast<int>(rest.size());
     double sse = 0;
     for (std::size_t i = 0; i < rest.size(); ++i) sse += (fit.place(rest[i]) - seen[i]).squaredNorm();
     fit.rms_m = rest.empty() ? 0.0 : std::sqrt(sse / static_cast<double>(rest.size()));
+}
+
+}  // namespace
+
+TemplateFit fit_template(const TrackerModel& model, const std::vector<Eigen::Vector3d>& labelled,
+                         const AlignmentOptions& o) {
+    TemplateFit fit;
+    fit.point_of_marker.assign(model.markers.size(), -1);
+    std::vector<Eigen::Vector3d> rest, seen;
+    labelled_pairs(model, labelled, rest, seen);
+    fit_pairs(rest, seen, o, fit);
+    finish_fit(rest, seen, fit);
+    return fit;
+}
+
+TemplateFit fit_template_translation(const TrackerModel& model, const std::vector<Eigen::Vector3d>& labelled,
+                                     double yaw_rad, double scale) {
+    TemplateFit fit;
+    fit.point_of_marker.assign(model.markers.size(), -1);
+    fit.yaw_rad = yaw_rad;
+    fit.scale = scale;
+    std::vector<Eigen::Vector3d> rest, seen;
+    labelled_pairs(model, labelled, rest, seen);
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < rest.size(); ++i) offset += seen[i] - scale * yaw_matrix(yaw_rad) * rest[i];
+    if (!rest.empty()) fit.translation = offset / static_cast<double>(rest.size());
+    finish_fit(rest, seen, fit);
     return fit;
 }
 

@@ -28,10 +28,14 @@ struct BodyCheckOptions {
     double bone_tolerance_m = 0.04;
     double depth_sigma_px = 0.25;
     double prior_fraction = 0.10;
-    int learn_min_frames = 10;
+    int learn_min_frames = 5;
     // Costs, in units of (bone error / tolerance)^2, capped at max_bone_cost per bone.
     double max_bone_cost = 9.0;
-    double order_cost = 0.5;      // a chain's end nearer its start than its middle
+    // A chain's end nearer its start than its middle by d costs order_cost (d / order_tolerance_m)^2
+    // (capped at max_bone_cost): an elbow bent past about 115 degrees brings the wrist nearer the
+    // shoulder than the elbow, by a few centimetres; a swapped elbow and wrist by a bone's length.
+    double order_cost = 1.0;
+    double order_tolerance_m = 0.08;
     double side_cost = 2.0;       // a sided marker on the wrong side of the midline
     // A marker given another point than the tracker's: how much better the body must fit for
     // the check to overrule the tracker (a swap of two markers costs twice this).
@@ -81,6 +85,8 @@ public:
     // The facing when there is no history yet: the rest pose turned by yaw_rad about +Y (as the
     // start alignment found it).
     void set_facing(double yaw_rad);
+    // The body's facing as a yaw about +Y (set_facing's convention), from the last learn().
+    double facing_yaw() const { return std::atan2(-lateral_.z(), lateral_.x()); }
 
     // The cost of labels under the body model (what check minimises; for tests and reports).
     double cost(const std::vector<FramePoint>& points, const std::vector<int>& point_of_marker,
@@ -105,16 +111,28 @@ private:
     // parent's placement when the parent is on the trunk and placed.
     double gap_parent_cost(std::size_t m, const FramePoint& a, const std::vector<Eigen::Vector3d>& placed,
                            double scale) const;
-    // Marker m on `point` (-1: none): agreement with the tracker, side and chain order, judged
-    // against the `reference` labels of its midline marker, parent and grandparent, and a trunk
-    // marker's distance to its placement.
+    // Marker m on `point` (-1: none): agreement with the tracker and a trunk marker's distance
+    // to its placement.
     double unary_cost(std::size_t m, int point, const std::vector<FramePoint>& points, const std::vector<int>& tracker,
-                      const std::vector<int>& reference, const std::vector<char>& steady,
-                      const std::vector<Eigen::Vector3d>& placed) const;
+                      const std::vector<char>& steady, const std::vector<Eigen::Vector3d>& placed) const;
+    // Where marker k is for the side and order terms: its point, else a trunk marker's placement.
+    bool stand_in(std::size_t k, int point, const std::vector<FramePoint>& points,
+                  const std::vector<Eigen::Vector3d>& placed, Eigen::Vector3d& x) const;
+    double side_cost(std::size_t m, const Eigen::Vector3d& x, const Eigen::Vector3d& anchor) const;
+    // Marker m on `point` with its parent on `parent_point` (-1: gaps): its bone, and its side
+    // when its midline marker is its parent.
+    double edge_cost(std::size_t m, int point, int parent_point, const std::vector<FramePoint>& points,
+                     const std::vector<Eigen::Vector3d>& placed, double scale) const;
+    // With its grandparent too: the order along the chain, and its side when its midline marker
+    // is its grandparent.
+    double chain_cost(std::size_t m, int point, int parent_point, int grandparent_point,
+                      const std::vector<FramePoint>& points, const std::vector<Eigen::Vector3d>& placed) const;
 
     TrackerModel model_;
     BodyCheckOptions options_;
     std::vector<int> grandparent_;     // per marker, or -1
+    std::vector<std::vector<int>> children_;  // per marker
+    std::vector<int> order_;           // markers, leaves first
     std::vector<char> on_trunk_;       // per marker: on the midline or hanging off it
     std::vector<int> side_;            // per marker: +1 left, -1 right, 0 not sided
     std::vector<int> midline_anchor_;  // per sided marker: the midline marker it hangs from

@@ -117,6 +117,12 @@ private:
     // `steady`: per marker, labelled in stage 1 and seen in the last frame too. The trunk's
     // placement comes from the rest pose fitted to the trunk's labels.
     // `merged`: per point, refused as two merged markers (never given to one).
+    // Where the rest pose placed on the frame's trunk labels (midline markers, shoulders, hips)
+    // puts every marker, or empty when they do not agree on a placement (rms above the body
+    // check's placed_tolerance_m, with one label left out if that makes them agree). With four
+    // trunk labels, two of them off the midline, the placement's yaw and scale are fitted; with
+    // fewer, the body's facing and size from earlier frames are kept and two labels will do.
+    std::vector<Eigen::Vector3d> place_trunk(const TrackedFrame& frame) const;
     void check_body(TrackedFrame& frame, const std::vector<FramePoint>& points, const std::vector<char>& steady,
                     const std::vector<char>& merged);
     // Drops the labels of markers found again (`found_again`) that break a rigid pair's

@@ -40,4 +40,9 @@ TemplateFit align_template(const TrackerModel& model, const std::vector<FramePoi
 TemplateFit fit_template(const TrackerModel& model, const std::vector<Eigen::Vector3d>& labelled,
                          const AlignmentOptions& options = {});
 
+// The same with the yaw and scale known (the body's facing and size from earlier frames): only
+// the translation is fitted, so one labelled marker is enough.
+TemplateFit fit_template_translation(const TrackerModel& model, const std::vector<Eigen::Vector3d>& labelled,
+                                     double yaw_rad, double scale);
+
 }  // namespace huecap
