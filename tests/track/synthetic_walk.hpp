@@ -48,6 +48,9 @@ struct WalkSettings {
     ArmMotion arms;
     double arm_hz = 0.0;  // arm swing frequency; 0: with the step
     double start_s = 0.0; // time into the motion of the first frame (a take starting mid-motion)
+    // Moves the neck and head markers up (+) or down from the tracker's rest pose: an actor
+    // built, or a suit worn, unlike the rest pose.
+    double neck_shift_m = 0.0, head_shift_m = 0.0;
 };
 
 // Local body frame: x the actor's left, y up, z forward; metres.
@@ -114,6 +117,8 @@ inline std::vector<std::vector<Eigen::Vector3d>> synthetic_walk(int frames, cons
             const std::vector<Eigen::Vector3d> swung = walk_pose_local(arm_phase, cross, s.arms);
             for (std::size_t m : {5, 6, 8, 9}) pose[m] = swung[m];
         }
+        pose[2].y() += s.neck_shift_m;
+        pose[3].y() += s.head_shift_m;
         for (const Eigen::Vector3d& local : pose) frame.push_back(root + R * (s.scale * local));
         out.push_back(frame);
     }

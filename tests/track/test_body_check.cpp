@@ -140,8 +140,40 @@ TEST(BodyCheck, AHiddenShoulderPlacedByTheBodyTellsElbowFromWrist) {
     std::printf("%d frames: the swap repaired in %d with the shoulder placed, in %d without\n", frames, repaired,
                 repaired_without);
     ASSERT_GE(frames, 10);
-    // (26 frames: 23 with, 13 without; the misses with have the wrist 20-22 cm further out, where
-    // the placement's own tolerance still covers both orders.)
+    // (26 frames: 26 with, 13 without.)
     EXPECT_GE(repaired, 0.85 * frames);
     EXPECT_LE(repaired_without, 0.5 * frames);
+}
+
+// An actor whose neck and head markers sit unlike the rest pose's (chest to neck 12 cm and neck
+// to head 13 cm, where the rest pose has 21 and 17): on the limb-colour suit both are yellow, and
+// the rest pose's bones fit the swapped pair about as well (chest to head 25 cm is as near 21 as
+// 12 is). The head is the end of the chain from the chest, farther from it than the neck: judged
+// in the body check's own solve (not against the tracker's labels, which hold the swap), the
+// order puts a swap the tracker made right.
+TEST(BodyCheck, ANeckAsFarFromTheChestAsTheHeadFromTheNeckIsToldByTheChainOrder) {
+    WalkSettings s = motions(10.0)[1].settings;  // fast arms
+    s.neck_shift_m = -0.09;                      // chest 1.22 m, neck 1.34, head 1.46 (+5 cm forward)
+    s.head_shift_m = -0.14;
+    const std::vector<int> colours = limb_colours();
+    const std::vector<std::vector<Eigen::Vector3d>> truth = synthetic_walk(60, s);
+    const BodyCheck check(walk_tracker_model(colours));
+    const int neck = index_of("neck"), head = index_of("head");
+    std::mt19937 rng(11);
+    std::normal_distribution<double> noise(0, 0.01);
+    int repaired = 0;
+    for (const std::vector<Eigen::Vector3d>& frame : truth) {
+        std::vector<FramePoint> points;
+        std::vector<int> correct;
+        for (std::size_t m = 0; m < frame.size(); ++m) {
+            correct.push_back(static_cast<int>(points.size()));
+            points.push_back({frame[m] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)), colours[m], 0.05, 0.9});
+        }
+        std::vector<int> swapped = correct;
+        std::swap(swapped[static_cast<std::size_t>(neck)], swapped[static_cast<std::size_t>(head)]);
+        repaired += check.check(points, swapped, 1.0) == correct;
+    }
+    std::printf("neck and head swapped by the tracker: repaired in %d of %zu frames\n", repaired, truth.size());
+    // (51 of 60 frames; with the order judged against the tracker's labels, 0.)
+    EXPECT_GE(repaired, 0.8 * static_cast<double>(truth.size()));
 }
