@@ -246,3 +246,37 @@ TEST(MarkerTracker, StartsSideOnWithHalfTheBodyHidden) {
             EXPECT_LE(judged.hidden_labelled, 0.04 * judged.hidden) << cell;
         }
 }
+
+// Side-on with the near shoulder hidden behind the raised arm and the far side of the body
+// hidden (a turn seen from the side): on the limb-colour suit the shoulder, elbow and wrist are
+// one colour, and the hidden shoulder must not take its elbow's point (chest to elbow is about
+// as long as the learnt chest to shoulder once that swap has been learnt). The trunk placed on
+// the other trunk labels, without the one that spoils their fit, shows where it cannot be.
+TEST(MarkerTracker, AHiddenShoulderDoesNotTakeItsElbowsPoint) {
+    const std::vector<const char*> hidden = {"r_shoulder", "l_shoulder", "l_elbow", "l_wrist", "l_hip", "l_knee", "l_ankle"};
+    const int shoulder = index_of("r_shoulder");
+    unsigned seed = 70;
+    for (double rate : {30.0, 10.0, 3.0})
+        for (double heading : {M_PI / 2, 2.1}) {
+            WalkSettings s;
+            s.rate = rate;
+            s.heading_rad = heading;
+            s.start_s = 0.37;
+            const int frames = static_cast<int>(std::lround(6 * rate));
+            std::vector<std::tuple<const char*, int, int>> occlusions;
+            for (const char* name : hidden) occlusions.emplace_back(name, 0, frames);
+            const Scenario sc = make_scenario(s, frames, occlusions, ++seed, limb_colours());
+            TrackerOptions options;
+            options.rate = rate;
+            const MarkerSequence seq = track_take(walk_tracker_model(limb_colours()), sc.points, options);
+            int on_a_point = 0;
+            for (int f = 0; f < seq.frame_count(); ++f) on_a_point += !seq.is_missing(f, shoulder);
+            const Score judged = score(sc, seq, false);
+            const std::string cell = std::to_string(int(rate)) + " fps, heading " + std::to_string(heading);
+            std::printf("%s: hidden r_shoulder on a point in %d of %d frames; %d of %d labelled wrong, %d of %d seen labelled\n",
+                        cell.c_str(), on_a_point, frames, judged.wrong, judged.labelled, judged.labelled, judged.visible);
+            EXPECT_LE(on_a_point, 0.03 * frames) << cell;
+            EXPECT_LE(judged.wrong, 0.005 * judged.labelled) << cell;
+            EXPECT_GE(judged.labelled, 0.96 * judged.visible) << cell;
+        }
+}
