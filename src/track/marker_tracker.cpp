@@ -165,17 +165,20 @@ std::vector<Eigen::Vector3d> MarkerTracker::place_trunk(const TrackedFrame& fram
     TemplateFit fit;
     bool agreed = fit_trunk(trunk, fit);
     // One wrong trunk label (a hidden shoulder on its elbow's point) spoils the fit of the
-    // others: the best fit without one of them stands, and that label pays for its distance.
+    // others: the best fit without one of them stands when that label is a bone's length from
+    // where the others put it (placed_outlier_m), and the label then pays for its distance. A
+    // body leaning or built off the rest pose moves its trunk markers less than that.
     bool left_one_out = false;
-
     for (std::size_t i = 0; !agreed && i < labelled.size(); ++i) {
+        const std::size_t m = labelled[i];
         std::vector<Eigen::Vector3d> without = trunk;
-        without[labelled[i]] = none;
+        without[m] = none;
         TemplateFit other;
-        if (fit_trunk(without, other) && (!left_one_out || other.rms_m < fit.rms_m)) {
-            fit = other;
-            left_one_out = true;
-        }
+        if (!fit_trunk(without, other) ||
+            (other.place(model_.markers[m].rest_position) - trunk[m]).norm() < body_check_.options().placed_outlier_m)
+            continue;
+        if (!left_one_out || other.rms_m < fit.rms_m) fit = other;
+        left_one_out = true;
     }
     agreed = agreed || left_one_out;
     std::vector<Eigen::Vector3d> placed;

@@ -57,6 +57,9 @@ struct BodyCheckOptions {
     // parent's placement, its bone's tolerance widened by this much: the one thing that tells an
     // elbow from its wrist of one colour then.
     double placed_tolerance_m = 0.08;
+    // A trunk label that spoils the placement is left out of it only when it is at least this
+    // far from where the others put it (about a bone: a hidden shoulder on its elbow's point).
+    double placed_outlier_m = 0.20;
     // Solves tried while settling markers of one colour that the tree alone put on one point.
     int max_conflict_solves = 64;
 };
