@@ -53,9 +53,9 @@ Cell run(const WalkSettings& s, const std::vector<int>& colours, bool body_check
 
 }  // namespace
 
-// Three colours (left side, right side, midline: skeletons/README.md's minimum) hold at 30 and
-// 10 frames per second; at 3 the bones alone cannot always tell an arm's three markers from
-// the same side's leg, so that rate is only printed.
+// Three colours (left side, right side, midline: skeletons/README.md's minimum) hold at every
+// rate too: the order along each chain, judged in the check's own solve, tells an arm's three
+// markers from the same side's leg where the bones alone did not at 3 frames per second.
 TEST(BodyCheck, LabelsHoldOnEverySchemeRateAndMotion) {
     struct Scheme {
         const char* name;
@@ -65,7 +65,7 @@ TEST(BodyCheck, LabelsHoldOnEverySchemeRateAndMotion) {
     const std::vector<int> sides3 = {yellow, yellow, yellow, yellow, red,   red,   red,   green,
                                      green,  green,  red,    red,    red,   green, green, green};
     const std::vector<Scheme> schemes = {
-        {"paper15", paper15_colours(), 3.0}, {"limbs16", limb_colours(), 3.0}, {"sides3", sides3, 10.0}};
+        {"paper15", paper15_colours(), 3.0}, {"limbs16", limb_colours(), 3.0}, {"sides3", sides3, 3.0}};
     std::printf("%-8s %5s %-10s %8s %8s %10s\n", "scheme", "fps", "motion", "wrong%", "found%", "swap>=fr");
     unsigned seed = 1;
     for (const Scheme& scheme : schemes)
