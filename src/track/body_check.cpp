@@ -161,7 +161,10 @@ double BodyCheck::chain_cost(std::size_t m, int point, int parent_point, int gra
     // proportions: the one thing that tells three markers of one colour along a limb apart
     // when their bones are about as long.
     if (stand_in(p, parent_point, points, placed, xp)) {
-        const double r = std::max(0.0, (xp - xg).norm() - (x - xg).norm()) / options_.order_tolerance_m;
+        // A limb bends at its middle joint (an elbow, a knee); the trunk's chains barely bend.
+        const double middle = (xp - xg).norm();
+        const double bend = std::abs(model_.markers[p].rest_position.x()) >= kMidline_m ? options_.order_fraction * middle : 0.0;
+        const double r = std::max(0.0, middle - (x - xg).norm()) / (options_.order_tolerance_m + bend);
         c += options_.order_cost * std::min(r * r, options_.max_bone_cost);
     }
     return c;

@@ -174,6 +174,6 @@ TEST(BodyCheck, ANeckAsFarFromTheChestAsTheHeadFromTheNeckIsToldByTheChainOrder)
         repaired += check.check(points, swapped, 1.0) == correct;
     }
     std::printf("neck and head swapped by the tracker: repaired in %d of %zu frames\n", repaired, truth.size());
-    // (51 of 60 frames; with the order judged against the tracker's labels, 0.)
+    // (58 of 60 frames; with the order judged against the tracker's labels, 0.)
     EXPECT_GE(repaired, 0.8 * static_cast<double>(truth.size()));
 }

@@ -31,11 +31,14 @@ struct BodyCheckOptions {
     int learn_min_frames = 5;
     // Costs, in units of (bone error / tolerance)^2, capped at max_bone_cost per bone.
     double max_bone_cost = 9.0;
-    // A chain's end nearer its start than its middle by d costs order_cost (d / order_tolerance_m)^2
-    // (capped at max_bone_cost): an elbow bent past about 115 degrees brings the wrist nearer the
-    // shoulder than the elbow, by a few centimetres; a swapped elbow and wrist by a bone's length.
+    // A chain's end nearer its start than its middle by d costs order_cost (d / t)^2 (capped at
+    // max_bone_cost), t = order_tolerance_m plus order_fraction of the middle's distance from the
+    // start: a swapped elbow and wrist put the end nearer by a bone's length, while a knee bent
+    // past about 115 degrees (a crouch) brings the ankle nearer the hip than the knee by a few
+    // centimetres, and a poor point of a partly hidden knee moves it by as much.
     double order_cost = 1.0;
-    double order_tolerance_m = 0.08;
+    double order_tolerance_m = 0.05;
+    double order_fraction = 0.2;
     double side_cost = 2.0;       // a sided marker on the wrong side of the midline
     // A marker given another point than the tracker's: how much better the body must fit for
     // the check to overrule the tracker (a swap of two markers costs twice this).
