@@ -1,5 +1,6 @@
 #include "huecap/track/marker_tracker.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -136,6 +137,18 @@ double MarkerTracker::reacquire_gate() const {
     return options_.reacquire_gate_m + 0.5 * options_.accel_m_s2 * dt * dt;
 }
 
+namespace {
+
+// The rest pose placed on the trunk: world = A rest + t (A a scaled rotation).
+struct TrunkPlacement {
+    Eigen::Matrix3d A = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d t = Eigen::Vector3d::Zero();
+    double rms_m = 0.0;
+    Eigen::Vector3d place(const Eigen::Vector3d& rest) const { return A * rest + t; }
+};
+
+}  // namespace
+
 std::vector<Eigen::Vector3d> MarkerTracker::place_trunk(const TrackedFrame& frame) const {
     // The trunk placed on the trunk's labels alone: swinging arms would pull a fit of the rest
     // pose (arms down) off the shoulders.
@@ -150,19 +163,41 @@ std::vector<Eigen::Vector3d> MarkerTracker::place_trunk(const TrackedFrame& fram
         }
     const double tolerance = body_check_.options().placed_tolerance_m;
     // The midline alone says nothing of the yaw: fitting it needs two of the markers off it.
-    const auto fit_trunk = [&](const std::vector<Eigen::Vector3d>& labels, TemplateFit& fit) {
+    // An upright trunk first; a bow or a lean pitches it about its own left-right axis, so when
+    // the upright fit does not agree, the pitch (-30 to 90 degrees, forwards positive) that fits
+    // best is tried with the same yaw and size.
+    const auto fit_trunk = [&](const std::vector<Eigen::Vector3d>& labels, TrunkPlacement& fit) {
         int count = 0, sided = 0;
         for (std::size_t m = 0; m < n; ++m)
             if (labels[m].allFinite()) {
                 ++count;
                 sided += std::abs(model_.markers[m].rest_position.x()) >= 0.05;
             }
-        if (count >= 4 && sided >= 2) fit = fit_template(model_, labels, options_.alignment);
-        else if (count >= 2) fit = fit_template_translation(model_, labels, body_check_.facing_yaw(), scale_);
+        TemplateFit upright;
+        if (count >= 4 && sided >= 2) upright = fit_template(model_, labels, options_.alignment);
+        else if (count >= 2) upright = fit_template_translation(model_, labels, body_check_.facing_yaw(), scale_);
         else return false;
+        const auto fitted = [&](const Eigen::Matrix3d& A) {
+            TrunkPlacement f;
+            f.A = A;
+            for (std::size_t m = 0; m < n; ++m)
+                if (labels[m].allFinite()) f.t += (labels[m] - A * model_.markers[m].rest_position) / count;
+            double sse = 0.0;
+            for (std::size_t m = 0; m < n; ++m)
+                if (labels[m].allFinite()) sse += (f.place(model_.markers[m].rest_position) - labels[m]).squaredNorm();
+            f.rms_m = std::sqrt(sse / count);
+            return f;
+        };
+        const Eigen::Matrix3d yaw = upright.scale * Eigen::AngleAxisd(upright.yaw_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
+        fit = fitted(yaw);
+        if (fit.rms_m > tolerance && count >= 3)
+            for (int deg = -30; deg <= 90; deg += 5) {
+                const TrunkPlacement bent = fitted(yaw * Eigen::AngleAxisd(deg * M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix());
+                if (bent.rms_m < fit.rms_m) fit = bent;
+            }
         return fit.rms_m <= tolerance;
     };
-    TemplateFit fit;
+    TrunkPlacement fit;
     bool agreed = fit_trunk(trunk, fit);
     // One wrong trunk label (a hidden shoulder on its elbow's point) spoils the fit of the
     // others: the best fit without one of them stands when that label is a bone's length from
@@ -173,7 +208,7 @@ std::vector<Eigen::Vector3d> MarkerTracker::place_trunk(const TrackedFrame& fram
         const std::size_t m = labelled[i];
         std::vector<Eigen::Vector3d> without = trunk;
         without[m] = none;
-        TemplateFit other;
+        TrunkPlacement other;
         if (!fit_trunk(without, other) ||
             (other.place(model_.markers[m].rest_position) - trunk[m]).norm() < body_check_.options().placed_outlier_m)
             continue;

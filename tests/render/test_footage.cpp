@@ -143,14 +143,15 @@ void judge(const TakeSpec& spec) {
 //   with discs that agree are triangulated from the discs (CaptureOptions::
 //   same_part_min_visible_fraction, which the OSMesa walk needs); from their visible centroids
 //   this take gives 0 wrong and 0.20 of the step;
-// - cmu131_limbs16_10fps: elbow/wrist and knee/ankle of one colour swap for several frames at
-//   10 fps (2.2% wrong, the tracker's), 95.5% found, RMS 0.30 of the step;
+// - cmu131_limbs16_10fps: 5 of 491 wrong (1.02%; one-frame elbow/wrist and knee/ankle swaps of
+//   one colour at 10 fps, 2.2% before the trunk was placed pitched when it does not fit
+//   upright), 95.9% found, RMS 0.26 of the step;
 // - cmu131_paper15_side (H.264 at CRF 10): side-on, the first frames label few markers and points
 //   stay unlabelled: 93.7% found, 2 of 410 wrong (0.49%), RMS 0.20 of the step.
 // Found counts a marker labelled or kept as an unlabelled point at it (synth::count_visible).
 TEST(FootageTakes, CapturedWithinTheIssuesBounds) {
     print_header();
-    for (const TakeSpec& spec : {TakeSpec{"walk_paper15", 0.8, 98.0, 0.40}, TakeSpec{"cmu131_limbs16_10fps", 3.0, 94.0, 0.35},
+    for (const TakeSpec& spec : {TakeSpec{"walk_paper15", 0.8, 98.0, 0.40}, TakeSpec{"cmu131_limbs16_10fps", 1.5, 94.0, 0.30},
                                  TakeSpec{"cmu131_paper15_side", 1.0, 92.0}})
         judge(spec);
 }

@@ -121,7 +121,8 @@ private:
     // puts every marker, or empty when they do not agree on a placement (rms above the body
     // check's placed_tolerance_m, with one label left out if that makes them agree). With four
     // trunk labels, two of them off the midline, the placement's yaw and scale are fitted; with
-    // fewer, the body's facing and size from earlier frames are kept and two labels will do.
+    // fewer, the body's facing and size from earlier frames are kept and two labels will do. A
+    // trunk that does not fit upright is tried pitched (a bow, a lean).
     std::vector<Eigen::Vector3d> place_trunk(const TrackedFrame& frame) const;
     void check_body(TrackedFrame& frame, const std::vector<FramePoint>& points, const std::vector<char>& steady,
                     const std::vector<char>& merged);
