@@ -14,6 +14,7 @@
 #include "huecap/render/frame_output.hpp"
 #include "huecap/solve/marker_set.hpp"
 #include "huecap/solve/skeleton_template.hpp"
+#include "huecap/synth/visibility.hpp"
 #include "sensor_noise.hpp"
 
 namespace huecap::synth {
@@ -228,6 +229,12 @@ SynthFrame SynthRenderer::render(int i, std::vector<MarkerVisibility>* left_visi
     SynthFrame out;
     out.left = renderer_.render(scene, x.left, left_visibility);
     out.right = renderer_.render(scene, x.right, right_visibility);
+    // A ball partly out of the frame is not wholly seen, though every pixel the image holds of
+    // it shows (the renderer counts within the image only).
+    for (auto [v, camera] : {std::pair{left_visibility, &x.left}, std::pair{right_visibility, &x.right}})
+        if (v)
+            for (std::size_t k = 0; k < v->size() && k < centres.size(); ++k)
+                count_outside_image_as_hidden((*v)[k], ball_share_in_image(*camera, centres[k], options_.marker_radius));
     cv::RNG rng(options_.seed * 7919u + static_cast<unsigned>(i));
     for (cv::Mat* image : {&out.left, &out.right}) {
         if (options_.blur_sigma_px > 0) cv::GaussianBlur(*image, *image, cv::Size(), options_.blur_sigma_px);

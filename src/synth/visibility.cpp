@@ -25,6 +25,33 @@ double TakeVisibility::share_seen_by_both(double fraction) const {
     return left.empty() ? 0.0 : static_cast<double>(seen) / static_cast<double>(left.size());
 }
 
+double ball_share_in_image(const render::Camera& camera, const Eigen::Vector3d& centre, double radius) {
+    const double z = camera.depth(centre);
+    if (!(z > 0)) return 0.0;
+    const Eigen::Vector2d c = camera.project(centre);
+    const double r = camera.fx * radius / z;
+    // Pixel (0, 0)'s centre is at (0, 0): the image spans -0.5 .. width - 0.5.
+    const double x0 = -0.5, y0 = -0.5, x1 = camera.width - 0.5, y1 = camera.height - 0.5;
+    if (c.x() - r >= x0 && c.x() + r <= x1 && c.y() - r >= y0 && c.y() + r <= y1) return 1.0;
+    constexpr int n = 64;  // a grid over the disc's square
+    long in_disc = 0, in_image = 0;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+            const double dx = (2.0 * (i + 0.5) / n - 1.0) * r, dy = (2.0 * (j + 0.5) / n - 1.0) * r;
+            if (dx * dx + dy * dy > r * r) continue;
+            ++in_disc;
+            const double x = c.x() + dx, y = c.y() + dy;
+            in_image += x >= x0 && x < x1 && y >= y0 && y < y1;
+        }
+    return in_disc > 0 ? static_cast<double>(in_image) / static_cast<double>(in_disc) : 0.0;
+}
+
+void count_outside_image_as_hidden(render::MarkerVisibility& v, double share_in_image) {
+    if (share_in_image >= 1.0) return;
+    v.total_pixels = share_in_image > 0 ? v.total_pixels / share_in_image : 0.0;
+    if (share_in_image <= 0) v.visible_pixels = 0.0;
+}
+
 bool unlabelled_at(const MarkerSequence& captured, const MarkerSequence& truth, int frame, int marker) {
     if (frame >= captured.frame_count()) return false;
     for (int u = 0; u < captured.marker_count(); ++u) {

@@ -191,7 +191,9 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
     const std::vector<Blob>& right = fix_splits ? right_fixed : right_blobs;
     std::vector<FramePoint> points;
     points.reserve(links_.size());
-    for (StereoLink& l : links_) {
+    fates_.assign(links_.size(), LinkFate::kept);
+    for (std::size_t li = 0; li < links_.size(); ++li) {
+        StereoLink& l = links_[li];
         const Blob& a = left[static_cast<std::size_t>(l.left)];
         const Blob& b = right[static_cast<std::size_t>(l.right)];
         // The two views of one marker have about the same area; a blob merged with another
@@ -222,11 +224,13 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
             const double big = std::max(size_of(a, z), size_of(b, z)) / typical_size;
             const double small = std::min(size_of(a, z), size_of(b, z)) / typical_size;
             if ((options_.max_size_ratio > 0 && big > options_.max_size_ratio) || small < options_.min_size_ratio) {
+                fates_[li] = options_.max_size_ratio > 0 && big > options_.max_size_ratio ? LinkFate::too_large : LinkFate::too_small;
                 ++stats_.rejected_size;
                 continue;
             }
         }
         if (!same_part && radii_disagree) {
+            fates_[li] = LinkFate::radii_disagree;
             ++stats_.rejected_size;
             continue;
         }

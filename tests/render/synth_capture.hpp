@@ -2,6 +2,7 @@
 // The chain on a synthetic take, in memory (no video codec in between): each frame drawn,
 // detected in both views, linked, triangulated and tracked with the marker set's tracker model,
 // with how much of each truth marker each camera saw; then solved and judged against the truth.
+#include <functional>
 #include <vector>
 
 #include "huecap/capture/stereo_capture.hpp"
@@ -18,8 +19,10 @@ struct SynthCapture {
     synth::TakeVisibility seen;  // how much of each truth marker each camera saw
 };
 
+// `on_frame` (optional) sees the frame's index, the capture and the visibility so far after each frame.
 inline SynthCapture capture_synth_take(const synth::SynthPlan& plan, const synth::SynthOptions& options,
-                                       const MarkerSet& set) {
+                                       const MarkerSet& set,
+                                       const std::function<void(int, const StereoCapture&, const synth::TakeVisibility&)>& on_frame = {}) {
     synth::SynthRenderer renderer(plan, options);
     StereoCaptureOptions capture_options;
     capture_options.session.tracker.rate = plan.truth.rate;
@@ -30,6 +33,7 @@ inline SynthCapture capture_synth_take(const synth::SynthPlan& plan, const synth
         const synth::SynthFrame frame = renderer.render(i, &lv, &rv);
         capture.add_frame(frame.left, frame.right);
         out.seen.add_frame(lv, rv);
+        if (on_frame) on_frame(i, capture, out.seen);
     }
     out.captured = capture.result().markers;
     return out;

@@ -10,11 +10,13 @@
 #include <cstdlib>
 #include <string>
 
+#include "huecap/capture/marker_set_tracker_model.hpp"
 #include "huecap/io/builtin_motions.hpp"
 #include "huecap/io/read.hpp"
 #include "huecap/stereo/triangulate.hpp"
 #include "huecap/synth/accuracy.hpp"
 #include "huecap/synth/synth.hpp"
+#include "marker_loss.hpp"
 #include "support/test_support.hpp"
 #include "synth_capture.hpp"
 
@@ -63,7 +65,9 @@ int longest_wrong_run(const MarkerSequence& captured, const MarkerSequence& trut
 // labelled samples nearer another marker (with the first frame of each wrong run), and of the
 // seen ones left unlabelled, those with an unlabelled point within 10 cm and the frames of those
 // without (lost before the tracker: merged or rejected blobs).
-void print_detail(const MarkerSequence& captured, const MarkerSequence& truth, const synth::TakeVisibility& seen) {
+void print_detail(const MarkerSequence& captured, const MarkerSequence& truth, const synth::TakeVisibility& seen,
+                  const test::MarkerLoss& loss) {
+    std::array<long, static_cast<std::size_t>(test::LossStage::count)> cell_lost{};
     for (int m = 0; m < truth.marker_count(); ++m) {
         const int c = captured.find(truth.names[static_cast<std::size_t>(m)]);
         int visible = 0, found = 0, labelled = 0, wrong = 0, unlabelled_near = 0;
@@ -77,7 +81,10 @@ void print_detail(const MarkerSequence& captured, const MarkerSequence& truth, c
             if (seen_both && !has) {
                 const bool near = synth::unlabelled_at(captured, truth, f, m);
                 unlabelled_near += near;
-                if (!near) lost += " " + std::to_string(f);
+                if (!near) {
+                    lost += " " + std::to_string(f) + ":" + std::to_string(static_cast<int>(loss.at(f, m))) + loss.note(f, m);
+                    ++cell_lost[static_cast<std::size_t>(loss.at(f, m))];
+                }
             }
             labelled += has;
             bool w = false;
@@ -93,6 +100,11 @@ void print_detail(const MarkerSequence& captured, const MarkerSequence& truth, c
         std::printf("  %-11s visible %4d found %4d labelled %4d wrong %4d%s | unlabelled %d, lost%s\n", truth.names[static_cast<std::size_t>(m)].c_str(),
                     visible, found, labelled, wrong, runs.c_str(), unlabelled_near, lost.c_str());
     }
+    // The lost samples (frame:stage above) by the stage that lost them.
+    std::printf("  lost by stage:");
+    for (std::size_t s = 0; s < cell_lost.size(); ++s)
+        if (cell_lost[s] > 0) std::printf(" %d %s %ld;", static_cast<int>(s), test::loss_stage_name(static_cast<test::LossStage>(s)), cell_lost[s]);
+    std::printf("\n");
 }
 
 CellResult run_cell(const CellSpec& spec, const Clip& motion) {
@@ -103,10 +115,16 @@ CellResult run_cell(const CellSpec& spec, const Clip& motion) {
     options.approach_deg = spec.approach_deg;
     options.noise_sigma = 1.5;
     const synth::SynthPlan plan = synth::plan_synth(motion, options);
-    const test::SynthCapture capture = test::capture_synth_take(plan, options, find_marker_set(spec.scheme));
+    const bool detail = std::getenv("HUECAP_LABEL_DETAIL") != nullptr;
+    const MarkerSet set = find_marker_set(spec.scheme);
+    test::MarkerLoss loss(plan.truth, plan.rig, tracker_model_from_marker_set(set, default_marker_colours()));
+    const test::SynthCapture capture = test::capture_synth_take(
+        plan, options, set, [&](int f, const StereoCapture& c, const synth::TakeVisibility& seen) {
+            if (detail) loss.add_frame(f, c, seen);
+        });
     const synth::MarkerAccuracy acc = synth::compare_markers(capture.captured, plan.truth);
     const double step_mm = 1000 * depth_resolution(plan.rig, synth::mean_marker_depth_m(plan));
-    if (std::getenv("HUECAP_LABEL_DETAIL")) print_detail(capture.captured, plan.truth, capture.seen);
+    if (detail) print_detail(capture.captured, plan.truth, capture.seen, loss);
     CellResult r;
     r.labelled = acc.samples;
     r.mislabelled = acc.mislabelled;

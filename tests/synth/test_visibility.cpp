@@ -2,6 +2,8 @@
 // markers the capture lacks counted as not found, at the asked fraction seen by both cameras.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "huecap/error.hpp"
@@ -71,3 +73,35 @@ TEST(TakeVisibility, RefusesFramesOfAnotherMarkerCount) {
 }
 
 }  // namespace
+
+// A ball partly out of the frame is not wholly seen: the share of its disc inside the image,
+// on a family of positions across each border, against the disc's geometry.
+TEST(BallShareInImage, CountsThePartOutsideTheFrameAsNotSeen) {
+    render::Camera camera;  // 640 x 480, fx 500, looking down +z
+    const double radius = 0.045, z = 6.0, r_px = camera.fx * radius / z;
+    EXPECT_DOUBLE_EQ(synth::ball_share_in_image(camera, {0, 0, z}, radius), 1.0);
+    EXPECT_EQ(synth::ball_share_in_image(camera, {0, 0, -z}, radius), 0.0);  // behind the camera
+    for (double offset_of_radius : {-1.5, -0.8, -0.4, 0.0, 0.3, 0.7, 1.2}) {
+        // The disc's centre offset_of_radius radii beyond the right border (x = width - 0.5).
+        const double u = camera.width - 0.5 + offset_of_radius * r_px;
+        const double x = (u - camera.cx) * z / camera.fx;
+        const double share = synth::ball_share_in_image(camera, {x, 0, z}, radius);
+        // The share of a unit disc beyond the line x = d from its centre, a circular segment,
+        // is what stays inside when the centre lies d radii beyond the border.
+        const double d = std::clamp(offset_of_radius, -1.0, 1.0);
+        const double inside = (std::acos(d) - d * std::sqrt(1 - d * d)) / M_PI;
+        EXPECT_NEAR(share, inside, 0.01) << "offset " << offset_of_radius;
+        // And over the top border, the same.
+        const double v = -0.5 - offset_of_radius * r_px;
+        EXPECT_NEAR(synth::ball_share_in_image(camera, {0, (v - camera.cy) * z / camera.fy, z}, radius), inside, 0.01);
+    }
+    render::MarkerVisibility half{40.0, 40.0};  // every pixel the image holds shows
+    synth::count_outside_image_as_hidden(half, 0.5);
+    EXPECT_DOUBLE_EQ(half.fraction(), 0.5);
+    render::MarkerVisibility whole{30.0, 40.0};
+    synth::count_outside_image_as_hidden(whole, 1.0);
+    EXPECT_DOUBLE_EQ(whole.fraction(), 0.75);
+    render::MarkerVisibility gone{0.0, 0.0};
+    synth::count_outside_image_as_hidden(gone, 0.0);
+    EXPECT_EQ(gone.fraction(), 0.0);
+}

@@ -77,6 +77,7 @@ public:
     const std::vector<Blob>& left_blobs() const { return left_blobs_; }
     const std::vector<Blob>& right_blobs() const { return right_blobs_; }
     const std::vector<StereoLink>& last_links() const { return session_.last_links(); }
+    const std::vector<LinkFate>& last_fates() const { return session_.last_fates(); }
     const TrackedFrame& last_frame() const { return session_.last_frame(); }
     // Markers labelled in the last frame, and whether every non-optional one was.
     int last_frame_found() const;

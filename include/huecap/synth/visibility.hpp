@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "huecap/marker_sequence.hpp"
+#include "huecap/render/camera.hpp"
 #include "huecap/render/renderer.hpp"
 
 namespace huecap::synth {
@@ -21,6 +22,17 @@ struct TakeVisibility {
     // Of all samples, the share both cameras saw at least `fraction` of.
     double share_seen_by_both(double fraction) const;
 };
+
+// The share of a ball's image (the disc of radius fx * radius / depth round its projected
+// centre) that falls inside the camera's image: 0 behind the camera. The renderer counts only
+// the pixels inside the image, so a ball half out of the frame would count as wholly seen; the
+// synthetic take scales its visibility by this (SynthRenderer::render).
+double ball_share_in_image(const render::Camera& camera, const Eigen::Vector3d& centre, double radius);
+
+// `v` of a ball `share_in_image` of whose disc lies inside the image: its whole silhouette
+// (total_pixels) taken as what the image holds over that share, so fraction() counts the part
+// outside the image as not seen.
+void count_outside_image_as_hidden(render::MarkerVisibility& v, double share_in_image);
 
 struct VisibleCount {
     long visible = 0;  // truth samples both cameras saw at least the asked fraction of

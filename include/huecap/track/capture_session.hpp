@@ -68,6 +68,9 @@ struct CaptureStats {
     double markers_per_frame() const { return frames > 0 ? static_cast<double>(labelled) / frames : 0.0; }
 };
 
+// What became of one link of a frame: handed to the tracker, or dropped and by which test.
+enum class LinkFate { kept, too_large, too_small, radii_disagree };
+
 class CaptureSession {
 public:
     // Throws Error when the model is invalid.
@@ -79,6 +82,9 @@ public:
     const TrackedFrame& add_frame(const std::vector<Blob>& left, const std::vector<Blob>& right);
 
     const std::vector<StereoLink>& last_links() const { return links_; }
+    // Per link of last_links(), in its order: kept (a point handed to the tracker; the kept
+    // links in order are the tracker's points) or dropped by the size or radius test.
+    const std::vector<LinkFate>& last_fates() const { return fates_; }
     const TrackedFrame& last_frame() const { return frame_; }
     const CaptureStats& stats() const { return stats_; }
     const TrackerModel& model() const { return tracker_.model(); }
@@ -98,6 +104,7 @@ private:
     MarkerSequence sequence_;
     CaptureStats stats_;
     std::vector<StereoLink> links_;
+    std::vector<LinkFate> fates_;
     TrackedFrame frame_;
     std::vector<int> missing_run_;  // per marker: frames missing since last seen
     UnlabelledPoints unlabelled_;
