@@ -189,7 +189,7 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
     }
     const std::vector<Blob>& left = fix_splits ? left_fixed : left_blobs;
     const std::vector<Blob>& right = fix_splits ? right_fixed : right_blobs;
-    std::vector<FramePoint> points;
+    std::vector<FramePoint> points, dropped;
     points.reserve(links_.size());
     fates_.assign(links_.size(), LinkFate::kept);
     for (std::size_t li = 0; li < links_.size(); ++li) {
@@ -223,17 +223,10 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
             const double z = l.point.rig.z();
             const double big = std::max(size_of(a, z), size_of(b, z)) / typical_size;
             const double small = std::min(size_of(a, z), size_of(b, z)) / typical_size;
-            if ((options_.max_size_ratio > 0 && big > options_.max_size_ratio) || small < options_.min_size_ratio) {
+            if ((options_.max_size_ratio > 0 && big > options_.max_size_ratio) || small < options_.min_size_ratio)
                 fates_[li] = options_.max_size_ratio > 0 && big > options_.max_size_ratio ? LinkFate::too_large : LinkFate::too_small;
-                ++stats_.rejected_size;
-                continue;
-            }
         }
-        if (!same_part && radii_disagree) {
-            fates_[li] = LinkFate::radii_disagree;
-            ++stats_.rejected_size;
-            continue;
-        }
+        if (fates_[li] == LinkFate::kept && !same_part && radii_disagree) fates_[li] = LinkFate::radii_disagree;
         FramePoint p;
         if (typical_size > 0) {
             const double z = l.point.rig.z();
@@ -245,6 +238,11 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
         p.confidence = std::clamp(std::min(a.confidence, b.confidence), 0.0, 1.0) * area_agreement *
                        (a.clipped || b.clipped ? 0.5 : 1.0);
         if (!(p.confidence > 0)) p.confidence = 0.01;
+        if (fates_[li] != LinkFate::kept) {
+            ++stats_.rejected_size;
+            if (options_.keep_dropped_as_unlabelled && fates_[li] == LinkFate::too_large) dropped.push_back(p);
+            continue;
+        }
         points.push_back(p);
         stats_.abs_row_mismatch_px += std::abs(l.point.row_mismatch_px);
         stats_.depth_resolution_m += l.point.depth_resolution_m;
@@ -258,7 +256,8 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
     for (std::size_t p = 0; p < points.size(); ++p)
         if (!taken[p]) left_over.push_back(points[p]);
     unlabelled_.add_frame(left_over);
-    stats_.unlabelled += static_cast<long>(left_over.size());
+    dropped_.add_frame(dropped);
+    stats_.unlabelled += static_cast<long>(left_over.size() + dropped.size());
     ++stats_.frames;
     stats_.left_blobs += static_cast<long>(left.size());
     stats_.right_blobs += static_cast<long>(right.size());
@@ -280,7 +279,10 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
 
 MarkerSequence CaptureSession::result(const std::vector<std::string>& drop_if_never_seen, bool with_unlabelled) const {
     MarkerSequence out = labelled_result(drop_if_never_seen);
-    if (with_unlabelled) unlabelled_.append_to(out);
+    if (with_unlabelled) {
+        unlabelled_.append_to(out);
+        dropped_.append_to(out);
+    }
     return out;
 }
 

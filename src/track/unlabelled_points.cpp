@@ -68,7 +68,9 @@ void UnlabelledPoints::append_to(MarkerSequence& sequence) const {
             residuals.push_back(confidence_[c][static_cast<std::size_t>(f)]);
         }
     }
-    for (std::size_t c = 0; c < columns_.size(); ++c) sequence.names.push_back("*" + std::to_string(c + 1));
+    const std::size_t before = static_cast<std::size_t>(
+        std::count_if(sequence.names.begin(), sequence.names.end(), [](const std::string& n) { return !n.empty() && n[0] == '*'; }));
+    for (std::size_t c = 0; c < columns_.size(); ++c) sequence.names.push_back("*" + std::to_string(before + c + 1));
     sequence.positions = std::move(positions);
     sequence.residuals = std::move(residuals);
 }

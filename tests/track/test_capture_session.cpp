@@ -3,6 +3,7 @@
 // tracked.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "huecap/stereo/triangulate.hpp"
@@ -172,4 +173,75 @@ TEST(CaptureSession, AMergedBlobOfTwoKneesNeverBecomesOneKnee) {
     EXPECT_EQ(on_merged_point, 0);
     EXPECT_EQ(wrong, 0);
     EXPECT_GE(apart_labelled, 0.95 * apart);
+}
+
+// Links the size test drops as too large (a blob 1.7 times a marker's area in both views: two
+// markers merged, or one with a sliver of a same-colour one) are points the cameras saw: written
+// as unlabelled points where they are, never labelled; with keep_dropped_as_unlabelled off,
+// thrown away. Mostly hidden ones (0.3 of the area) stay dropped: their centres are off.
+TEST(CaptureSession, KeepsLinksTheSizeTestDropsAsUnlabelledPoints) {
+    StereoRig rig = StereoRig::paper();
+    rig.pose = RigPose::looking_at({0, 1.0, 0}, {0, 0.9, -6});
+    WalkSettings s;
+    s.heading_rad = M_PI / 2;
+    s.start = {-1.4, 0, -6.0};
+    const int frames = 60;
+    const auto truth = synthetic_walk(frames, s);
+    const int chest = 1, r_elbow = 8;
+    // Per frame, the marker whose blobs are scaled and by how much (of its disc's area).
+    const auto altered = [&](int f) -> std::pair<int, double> {
+        if (f >= 15 && f < 30) return {chest, 1.7};
+        if (f >= 40 && f < 52) return {r_elbow, 0.3};
+        return {-1, 1.0};
+    };
+    for (const bool keep : {true, false}) {
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<double> noise(-0.2, 0.2);
+        CaptureOptions options;
+        options.keep_dropped_as_unlabelled = keep;
+        CaptureSession session(rig, walk_tracker_model(), options);
+        for (int f = 0; f < frames; ++f) {
+            std::vector<Blob> views[2];
+            for (std::size_t m = 0; m < 16; ++m) {
+                const StereoProjection p = project(rig, truth[static_cast<std::size_t>(f)][m]);
+                for (int v = 0; v < 2; ++v) {
+                    Blob b;
+                    b.colour_class = walk_markers()[m].colour;
+                    b.radius = rig.focal_px() * 0.045 / p.depth_m;
+                    b.area = M_PI * b.radius * b.radius;
+                    if (altered(f).first == static_cast<int>(m)) b.area *= altered(f).second;
+                    b.confidence = 0.9;
+                    b.centre = (v == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng));
+                    views[v].push_back(b);
+                }
+            }
+            session.add_frame(views[0], views[1]);
+        }
+        const MarkerSequence seq = session.result();
+        int altered_frames = 0, labelled = 0, kept_near = 0, merged_frames = 0, hidden_kept = 0;
+        for (int f = 0; f < frames; ++f) {
+            const int m = altered(f).first;
+            if (m < 0) continue;
+            ++altered_frames;
+            const bool merged = altered(f).second > 1;
+            merged_frames += merged;
+            labelled += !seq.is_missing(f, m);
+            const Eigen::Vector3d t = truth[static_cast<std::size_t>(f)][static_cast<std::size_t>(m)];
+            for (int c = 0; c < seq.marker_count(); ++c)
+                if (seq.names[static_cast<std::size_t>(c)].front() == '*' && !seq.is_missing(f, c) &&
+                    (seq.at(f, c).cast<double>() - t).norm() < 0.05)
+                    ++(merged ? kept_near : hidden_kept);
+        }
+        std::printf("keep %d: %d altered frames, %d labelled, %d unlabelled points at the marker; %ld dropped\n", keep,
+                    altered_frames, labelled, kept_near, session.stats().rejected_size);
+        EXPECT_EQ(session.stats().rejected_size, altered_frames);
+        EXPECT_EQ(labelled, 0);
+        EXPECT_EQ(kept_near, keep ? merged_frames : 0);
+        EXPECT_EQ(hidden_kept, 0);
+        EXPECT_GT(merged_frames, 10);
+        // The dropped points' trajectories are numbered on after the tracker's unlabelled ones.
+        std::vector<std::string> names = seq.names;
+        std::sort(names.begin(), names.end());
+        EXPECT_EQ(std::adjacent_find(names.begin(), names.end()), names.end());
+    }
 }

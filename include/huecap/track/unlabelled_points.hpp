@@ -23,8 +23,9 @@ public:
     long samples() const { return samples_; }
     // Trajectory t at frame f (NaN where it has no point).
     Eigen::Vector3f at(int frame, int trajectory) const;
-    // Appends the trajectories to `sequence` as columns *1, *2, ... (sequence.frame_count()
-    // must equal frames()); residuals the points' detector confidence.
+    // Appends the trajectories to `sequence` as columns *1, *2, ..., numbered on after the
+    // unlabelled columns it already has (sequence.frame_count() must equal frames()); residuals
+    // the points' detector confidence.
     void append_to(MarkerSequence& sequence) const;
 
 private:
