@@ -238,6 +238,13 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
         p.confidence = std::clamp(std::min(a.confidence, b.confidence), 0.0, 1.0) * area_agreement *
                        (a.clipped || b.clipped ? 0.5 : 1.0);
         if (!(p.confidence > 0)) p.confidence = 0.01;
+        if (fates_[li] == LinkFate::too_large && !same_part) {
+            // Kept as a merged point: at the blobs' visible centroids, which a sliver of another
+            // marker moves less than it moves the circle round both (the partial-disc fit).
+            const StereoPoint by_centroids = triangulate(rig_, a.centre + a.centroid_offset, b.centre + b.centroid_offset);
+            if (std::abs(by_centroids.row_mismatch_px) <= options_.link.row_tolerance_px && by_centroids.rig.z() > 0)
+                p.position = by_centroids.world;
+        }
         if (fates_[li] != LinkFate::kept) {
             ++stats_.rejected_size;
             if (options_.keep_dropped_as_unlabelled && fates_[li] == LinkFate::too_large) dropped.push_back(p);

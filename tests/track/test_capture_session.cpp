@@ -245,3 +245,69 @@ TEST(CaptureSession, KeepsLinksTheSizeTestDropsAsUnlabelledPoints) {
         EXPECT_EQ(std::adjacent_find(names.begin(), names.end()), names.end());
     }
 }
+
+// The neck and head of the limb-colour suit, both yellow, one behind the other in both views:
+// the blob is the head's disc plus a sliver of the neck, and the partial-disc fit puts a circle
+// round both (centre between them, radius 1.6 markers, the visible centroid leaning to the
+// head). The size test drops it as merged; the point kept is at the visible centroids, within
+// 10 cm of the head (found, as the label matrix counts; at the circles, most frames 10-20 cm off), where the circle's centres differ by the slivers' parallax and
+// land tens of centimetres off in depth.
+TEST(CaptureSession, KeepsAMergedPointAtTheVisibleCentroids) {
+    StereoRig rig = StereoRig::paper();
+    rig.pose = RigPose::looking_at({0, 1.0, 0}, {0, 0.9, -6});
+    WalkSettings s;
+    s.heading_rad = M_PI / 2;
+    s.start = {-1.4, 0, -6.0};
+    const int frames = 40;
+    const auto truth = synthetic_walk(frames, s);
+    const int head = 3;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> noise(-0.2, 0.2), sliver(0.4, 0.6);
+    CaptureSession session(rig, walk_tracker_model(), {});
+    for (int f = 0; f < frames; ++f) {
+        std::vector<Blob> views[2];
+        for (std::size_t m = 0; m < 16; ++m) {
+            const StereoProjection p = project(rig, truth[static_cast<std::size_t>(f)][m]);
+            for (int v = 0; v < 2; ++v) {
+                Blob b;
+                b.colour_class = walk_markers()[m].colour;
+                b.radius = rig.focal_px() * 0.045 / p.depth_m;
+                b.area = M_PI * b.radius * b.radius;
+                b.confidence = 0.9;
+                const Eigen::Vector2d at = (v == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng));
+                b.centre = at;
+                if (m == static_cast<std::size_t>(head)) {
+                    // A sliver below the head, of another size and side in each view (parallax):
+                    // the circle round both is centred that far off, the centroid a third of it.
+                    const double down = sliver(rng) * b.radius;
+                    b.area *= 1.5;  // as the limb-colour bow measured: 311 pixels for 203
+                    // The left view sees the sliver a little to one side as well.
+                    const Eigen::Vector2d shift(v == 0 ? 0.3 * down : 0.0, down);
+                    b.centre = at + shift;
+                    b.centroid_offset = -shift * 2.0 / 3.0;
+                    b.radius *= 1.0 + down / b.radius;
+                    b.visible_fraction = 0.55;
+                    b.roundness = 0.62;
+                }
+                views[v].push_back(b);
+            }
+        }
+        session.add_frame(views[0], views[1]);
+    }
+    const MarkerSequence seq = session.result();
+    int near = 0, labelled = 0;
+    double worst = 0;
+    for (int f = 0; f < frames; ++f) {
+        labelled += !seq.is_missing(f, head);
+        const Eigen::Vector3d t = truth[static_cast<std::size_t>(f)][static_cast<std::size_t>(head)];
+        double nearest = 1e9;
+        for (int c = 0; c < seq.marker_count(); ++c)
+            if (seq.names[static_cast<std::size_t>(c)].front() == '*' && !seq.is_missing(f, c))
+                nearest = std::min(nearest, (seq.at(f, c).cast<double>() - t).norm());
+        near += nearest < 0.10;
+        worst = std::max(worst, nearest);
+    }
+    std::printf("merged head: %d of %d frames kept within 10 cm (worst %.3f m), %d labelled\n", near, frames, worst, labelled);
+    EXPECT_EQ(labelled, 0);
+    EXPECT_EQ(near, frames);
+}

@@ -47,8 +47,8 @@ struct CaptureOptions {
     double min_other_view_area_share = 0.75;
     // A link the size test drops as too large is still a point the cameras saw (two same-colour
     // markers merged in both views, or one with a sliver of another behind it): it is written
-    // as an unlabelled point (UnlabelledPoints, trajectories of their own) rather than thrown
-    // away, and never labelled. False drops it. Links dropped as too small or by the radius test
+    // as an unlabelled point (UnlabelledPoints, trajectories of their own) at the two blobs'
+    // visible centroids rather than thrown away, and never labelled. False drops it. Links dropped as too small or by the radius test
     // (mostly hidden markers) stay dropped: their centres are off by up to half a radius, tens of
     // centimetres in depth, and the solve takes unlabelled runs into gaps (huecap demo's walk:
     // knee 1.85 -> 6.8 deg when they were kept).
