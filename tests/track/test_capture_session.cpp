@@ -175,18 +175,46 @@ TEST(CaptureSession, AMergedBlobOfTwoKneesNeverBecomesOneKnee) {
     EXPECT_GE(apart_labelled, 0.95 * apart);
 }
 
+namespace {
+
+// The paper's rig and a walk across its view, 6 m away (knees passing each other on one row).
+struct SideOnWalk {
+    StereoRig rig;
+    std::vector<std::vector<Eigen::Vector3d>> truth;
+};
+
+SideOnWalk side_on_walk(int frames) {
+    SideOnWalk w{StereoRig::paper(), {}};
+    w.rig.pose = RigPose::looking_at({0, 1.0, 0}, {0, 0.9, -6});
+    WalkSettings s;
+    s.heading_rad = M_PI / 2;
+    s.start = {-1.4, 0, -6.0};
+    w.truth = synthetic_walk(frames, s);
+    return w;
+}
+
+// A walk marker's whole disc (4.5 cm ball) centred at `at`, `depth_m` away.
+Blob whole_disc(const StereoRig& rig, std::size_t marker, const Eigen::Vector2d& at, double depth_m) {
+    Blob b;
+    b.colour_class = walk_markers()[marker].colour;
+    b.radius = rig.focal_px() * 0.045 / depth_m;
+    b.area = M_PI * b.radius * b.radius;
+    b.confidence = 0.9;
+    b.centre = at;
+    return b;
+}
+
+}  // namespace
+
 // Links the size test drops as too large (a blob 1.7 times a marker's area in both views: two
 // markers merged, or one with a sliver of a same-colour one) are points the cameras saw: written
 // as unlabelled points where they are, never labelled; with keep_dropped_as_unlabelled off,
 // thrown away. Mostly hidden ones (0.3 of the area) stay dropped: their centres are off.
 TEST(CaptureSession, KeepsLinksTheSizeTestDropsAsUnlabelledPoints) {
-    StereoRig rig = StereoRig::paper();
-    rig.pose = RigPose::looking_at({0, 1.0, 0}, {0, 0.9, -6});
-    WalkSettings s;
-    s.heading_rad = M_PI / 2;
-    s.start = {-1.4, 0, -6.0};
     const int frames = 60;
-    const auto truth = synthetic_walk(frames, s);
+    const SideOnWalk walk = side_on_walk(frames);
+    const StereoRig& rig = walk.rig;
+    const auto& truth = walk.truth;
     const int chest = 1, r_elbow = 8;
     // Per frame, the marker whose blobs are scaled and by how much (of its disc's area).
     const auto altered = [&](int f) -> std::pair<int, double> {
@@ -205,13 +233,8 @@ TEST(CaptureSession, KeepsLinksTheSizeTestDropsAsUnlabelledPoints) {
             for (std::size_t m = 0; m < 16; ++m) {
                 const StereoProjection p = project(rig, truth[static_cast<std::size_t>(f)][m]);
                 for (int v = 0; v < 2; ++v) {
-                    Blob b;
-                    b.colour_class = walk_markers()[m].colour;
-                    b.radius = rig.focal_px() * 0.045 / p.depth_m;
-                    b.area = M_PI * b.radius * b.radius;
+                    Blob b = whole_disc(rig, m, (v == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng)), p.depth_m);
                     if (altered(f).first == static_cast<int>(m)) b.area *= altered(f).second;
-                    b.confidence = 0.9;
-                    b.centre = (v == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng));
                     views[v].push_back(b);
                 }
             }
@@ -253,13 +276,10 @@ TEST(CaptureSession, KeepsLinksTheSizeTestDropsAsUnlabelledPoints) {
 // 10 cm of the head (found, as the label matrix counts; at the circles, most frames 10-20 cm off), where the circle's centres differ by the slivers' parallax and
 // land tens of centimetres off in depth.
 TEST(CaptureSession, KeepsAMergedPointAtTheVisibleCentroids) {
-    StereoRig rig = StereoRig::paper();
-    rig.pose = RigPose::looking_at({0, 1.0, 0}, {0, 0.9, -6});
-    WalkSettings s;
-    s.heading_rad = M_PI / 2;
-    s.start = {-1.4, 0, -6.0};
     const int frames = 40;
-    const auto truth = synthetic_walk(frames, s);
+    const SideOnWalk walk = side_on_walk(frames);
+    const StereoRig& rig = walk.rig;
+    const auto& truth = walk.truth;
     const int head = 3;
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> noise(-0.2, 0.2), sliver(0.4, 0.6);
@@ -269,13 +289,8 @@ TEST(CaptureSession, KeepsAMergedPointAtTheVisibleCentroids) {
         for (std::size_t m = 0; m < 16; ++m) {
             const StereoProjection p = project(rig, truth[static_cast<std::size_t>(f)][m]);
             for (int v = 0; v < 2; ++v) {
-                Blob b;
-                b.colour_class = walk_markers()[m].colour;
-                b.radius = rig.focal_px() * 0.045 / p.depth_m;
-                b.area = M_PI * b.radius * b.radius;
-                b.confidence = 0.9;
                 const Eigen::Vector2d at = (v == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng));
-                b.centre = at;
+                Blob b = whole_disc(rig, m, at, p.depth_m);
                 if (m == static_cast<std::size_t>(head)) {
                     // A sliver below the head, of another size and side in each view (parallax):
                     // the circle round both is centred that far off, the centroid a third of it.
