@@ -64,7 +64,8 @@ int longest_wrong_run(const MarkerSequence& captured, const MarkerSequence& trut
 // Per truth marker (HUECAP_LABEL_DETAIL): samples both cameras saw and of those labelled,
 // labelled samples nearer another marker (with the first frame of each wrong run), and of the
 // seen ones left unlabelled, those with an unlabelled point within 10 cm and the frames of those
-// without (lost before the tracker: merged or rejected blobs).
+// without, each as frame:stage (test::LossStage: where the front end lost it, with the marker it
+// merged with or where its blob was looked for), then the cell's lost samples by stage.
 void print_detail(const MarkerSequence& captured, const MarkerSequence& truth, const synth::TakeVisibility& seen,
                   const test::MarkerLoss& loss) {
     std::array<long, static_cast<std::size_t>(test::LossStage::count)> cell_lost{};
