@@ -6,7 +6,8 @@
 # contain one of the parts; HUECAP_LABEL_DETAIL=1 prints each cell's markers (seen, labelled,
 # wrong and the frames they go wrong, lost before the tracker), each lost sample as frame:stage
 # (1/2 no blob in the left/right view, 3/4 merged there, 5-7 dropped by the size or radius
-# test, 8 not linked, 9 linked > 10 cm off, 10 labelled as another marker; tests/render/marker_loss.hpp).
+# test, 8 not linked, 9 linked > 10 cm off, 10 labelled as another marker, 11 unlabelled but nearer
+# another marker; tests/render/marker_loss.hpp).
 set -euo pipefail
 top="$(cd "$(dirname "$0")/.." && pwd)"
 build="${HUECAP_BUILD:-$top/build}"

@@ -238,7 +238,14 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
         p.confidence = std::clamp(std::min(a.confidence, b.confidence), 0.0, 1.0) * area_agreement *
                        (a.clipped || b.clipped ? 0.5 : 1.0);
         if (!(p.confidence > 0)) p.confidence = 0.01;
-        if (fates_[li] == LinkFate::too_large && !same_part) {
+        // Merged: too large, or dropped by the radius test where one view's disc is larger than
+        // one marker (a marker with a sliver of a same-colour one behind it in that view only:
+        // the circle the partial-disc fit puts round both).
+        const bool merged =
+            fates_[li] == LinkFate::too_large ||
+            (fates_[li] == LinkFate::radii_disagree && typical_size > 0 &&
+             std::max(a.radius, b.radius) * l.point.rig.z() * std::sqrt(3.14159265358979323846) > options_.max_size_ratio * typical_size);
+        if (merged && !same_part) {
             // Kept as a merged point: at the blobs' visible centroids, which a sliver of another
             // marker moves less than it moves the circle round both (the partial-disc fit).
             const StereoPoint by_centroids = triangulate(rig_, a.centre + a.centroid_offset, b.centre + b.centroid_offset);
@@ -247,7 +254,7 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
         }
         if (fates_[li] != LinkFate::kept) {
             ++stats_.rejected_size;
-            if (options_.keep_dropped_as_unlabelled && fates_[li] == LinkFate::too_large) dropped.push_back(p);
+            if (options_.keep_dropped_as_unlabelled && merged) dropped.push_back(p);
             continue;
         }
         points.push_back(p);

@@ -215,10 +215,14 @@ TEST(CaptureSession, KeepsLinksTheSizeTestDropsAsUnlabelledPoints) {
     const SideOnWalk walk = side_on_walk(frames);
     const StereoRig& rig = walk.rig;
     const auto& truth = walk.truth;
-    const int chest = 1, r_elbow = 8;
-    // Per frame, the marker whose blobs are scaled and by how much (of its disc's area).
+    const int chest = 1, r_elbow = 8, l_wrist = 6;
+    // Per frame, the marker whose blobs are scaled and by how much (of its disc's area); above 1
+    // merged. 1.2: in the left view only, with a sliver of another marker: a partial-disc circle
+    // round both, 1.4 times the marker's radius, centred 0.4 radii off along the row, its centroid
+    // leaning back (the radius test drops it).
     const auto altered = [&](int f) -> std::pair<int, double> {
         if (f >= 15 && f < 30) return {chest, 1.7};
+        if (f >= 32 && f < 38) return {l_wrist, 1.2};
         if (f >= 40 && f < 52) return {r_elbow, 0.3};
         return {-1, 1.0};
     };
@@ -234,7 +238,19 @@ TEST(CaptureSession, KeepsLinksTheSizeTestDropsAsUnlabelledPoints) {
                 const StereoProjection p = project(rig, truth[static_cast<std::size_t>(f)][m]);
                 for (int v = 0; v < 2; ++v) {
                     Blob b = whole_disc(rig, m, (v == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng)), p.depth_m);
-                    if (altered(f).first == static_cast<int>(m)) b.area *= altered(f).second;
+                    const auto [which, scale] = altered(f);
+                    if (which == static_cast<int>(m) && scale == 1.2) {
+                        if (v == 0) {
+                            const Eigen::Vector2d off(0.4 * b.radius, 0);  // along the row: still linked
+                            b.area *= scale;
+                            b.centre += off;
+                            b.centroid_offset = -off * 0.95;
+                            b.radius *= 1.4;
+                            b.visible_fraction = 0.6;
+                        }
+                    } else if (which == static_cast<int>(m)) {
+                        b.area *= scale;
+                    }
                     views[v].push_back(b);
                 }
             }
@@ -252,7 +268,7 @@ TEST(CaptureSession, KeepsLinksTheSizeTestDropsAsUnlabelledPoints) {
             const Eigen::Vector3d t = truth[static_cast<std::size_t>(f)][static_cast<std::size_t>(m)];
             for (int c = 0; c < seq.marker_count(); ++c)
                 if (seq.names[static_cast<std::size_t>(c)].front() == '*' && !seq.is_missing(f, c) &&
-                    (seq.at(f, c).cast<double>() - t).norm() < 0.05)
+                    (seq.at(f, c).cast<double>() - t).norm() < 0.10)  // found, as the label matrix counts
                     ++(merged ? kept_near : hidden_kept);
         }
         std::printf("keep %d: %d altered frames, %d labelled, %d unlabelled points at the marker; %ld dropped\n", keep,
