@@ -122,6 +122,16 @@ int rejoin_single_marker_splits(std::vector<Blob>& blobs, const std::vector<doub
     return rejoined;
 }
 
+// The front marker of a blob whose partial-disc circle (Blob::radius) is larger than the
+// marker's `radius_px`, being round it and a sliver of a same-colour marker behind it: the
+// marker's disc inside that circle, touching it on the side the visible centroid leans to. The
+// visible centroid when the blob has no such circle or lean.
+Eigen::Vector2d front_disc_centre(const Blob& b, double radius_px) {
+    const double lean = b.centroid_offset.norm();
+    if (!(lean > 0.1) || !(b.radius > radius_px)) return b.centre + b.centroid_offset;
+    return b.centre + (b.radius - radius_px) / lean * b.centroid_offset;
+}
+
 // Each blob's linked depth (NaN when unlinked), for one side.
 std::vector<double> linked_depths(std::size_t blobs, const std::vector<StereoLink>& links, bool left_side) {
     std::vector<double> depth(blobs, std::numeric_limits<double>::quiet_NaN());
@@ -247,10 +257,20 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
              std::max(a.radius, b.radius) * l.point.rig.z() * std::sqrt(3.14159265358979323846) > options_.max_size_ratio * typical_size);
         if (merged && !same_part) {
             // Kept as a merged point: at the blobs' visible centroids, which a sliver of another
-            // marker moves less than it moves the circle round both (the partial-disc fit).
-            const StereoPoint by_centroids = triangulate(rig_, a.centre + a.centroid_offset, b.centre + b.centroid_offset);
-            if (std::abs(by_centroids.row_mismatch_px) <= options_.link.row_tolerance_px && by_centroids.rig.z() > 0)
-                p.position = by_centroids.world;
+            // marker moves less than it moves the circle round both (the partial-disc fit); where
+            // one view sees a whole disc, the other's front marker (front_disc_centre) instead,
+            // since there a sliver in one view only moves the disparity by all of its pull.
+            const double z = l.point.rig.z();
+            const auto whole = [&](const Blob& o) {
+                return o.visible_fraction >= 0.95 && o.roundness >= 0.9 && o.centroid_offset == Eigen::Vector2d::Zero() &&
+                       size_of(o, z) <= options_.max_size_ratio * typical_size;
+            };
+            Eigen::Vector2d at_a = a.centre + a.centroid_offset, at_b = b.centre + b.centroid_offset;
+            if (typical_size > 0 && whole(a) && !whole(b)) at_b = front_disc_centre(b, a.radius);
+            else if (typical_size > 0 && whole(b) && !whole(a)) at_a = front_disc_centre(a, b.radius);
+            const StereoPoint kept_at = triangulate(rig_, at_a, at_b);
+            if (std::abs(kept_at.row_mismatch_px) <= options_.link.row_tolerance_px && kept_at.rig.z() > 0)
+                p.position = kept_at.world;
         }
         if (fates_[li] != LinkFate::kept) {
             ++stats_.rejected_size;

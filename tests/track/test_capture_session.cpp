@@ -200,6 +200,7 @@ Blob whole_disc(const StereoRig& rig, std::size_t marker, const Eigen::Vector2d&
     b.radius = rig.focal_px() * 0.045 / depth_m;
     b.area = M_PI * b.radius * b.radius;
     b.confidence = 0.9;
+    b.roundness = 1.0;
     b.centre = at;
     return b;
 }
@@ -219,7 +220,8 @@ TEST(CaptureSession, KeepsLinksTheSizeTestDropsAsUnlabelledPoints) {
     // Per frame, the marker whose blobs are scaled and by how much (of its disc's area); above 1
     // merged. 1.2: in the left view only, with a sliver of another marker: a partial-disc circle
     // round both, 1.4 times the marker's radius, centred 0.4 radii off along the row, its centroid
-    // leaning back (the radius test drops it).
+    // leaning back 0.24 radii (the radius test drops it; kept at the front disc, which that
+    // circle touches, rather than at the centroids, 1.3 pixels of disparity and 18 cm off).
     const auto altered = [&](int f) -> std::pair<int, double> {
         if (f >= 15 && f < 30) return {chest, 1.7};
         if (f >= 32 && f < 38) return {l_wrist, 1.2};
@@ -244,7 +246,7 @@ TEST(CaptureSession, KeepsLinksTheSizeTestDropsAsUnlabelledPoints) {
                             const Eigen::Vector2d off(0.4 * b.radius, 0);  // along the row: still linked
                             b.area *= scale;
                             b.centre += off;
-                            b.centroid_offset = -off * 0.95;
+                            b.centroid_offset = -off * 0.6;
                             b.radius *= 1.4;
                             b.visible_fraction = 0.6;
                         }
