@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "huecap/error.hpp"
+
 namespace huecap {
 
 namespace {
@@ -268,9 +270,13 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
             Eigen::Vector2d at_a = a.centre + a.centroid_offset, at_b = b.centre + b.centroid_offset;
             if (typical_size > 0 && whole(a) && !whole(b)) at_b = front_disc_centre(b, a.radius);
             else if (typical_size > 0 && whole(b) && !whole(a)) at_a = front_disc_centre(a, b.radius);
-            const StereoPoint kept_at = triangulate(rig_, at_a, at_b);
-            if (std::abs(kept_at.row_mismatch_px) <= options_.link.row_tolerance_px && kept_at.rig.z() > 0)
-                p.position = kept_at.world;
+            try {
+                const StereoPoint kept_at = triangulate(rig_, at_a, at_b);
+                if (std::abs(kept_at.row_mismatch_px) <= options_.link.row_tolerance_px && kept_at.rig.z() > 0)
+                    p.position = kept_at.world;
+            } catch (const Error&) {
+                // no positive disparity there: the link's own point stands
+            }
         }
         if (fates_[li] != LinkFate::kept) {
             ++stats_.rejected_size;

@@ -45,13 +45,15 @@ struct CaptureOptions {
     // partner, is cut the same way when it covers at least this share of the pair's area (two
     // merged markers whose split failed in this view). 0 turns it off.
     double min_other_view_area_share = 0.75;
-    // A link the size test drops as too large is still a point the cameras saw (two same-colour
-    // markers merged in both views, or one with a sliver of another behind it): it is written
-    // as an unlabelled point (UnlabelledPoints, trajectories of their own) at the two blobs'
-    // visible centroids rather than thrown away, and never labelled. False drops it. Links dropped as too small or by the radius test
-    // (mostly hidden markers) stay dropped: their centres are off by up to half a radius, tens of
-    // centimetres in depth, and the solve takes unlabelled runs into gaps (huecap demo's walk:
-    // knee 1.85 -> 6.8 deg when they were kept).
+    // A merged link, dropped by the size test as too large (two same-colour markers merged, or
+    // one with a sliver of another behind it) or by the radius test with one view's disc larger
+    // than one marker (such a sliver in that view only), is still a point the cameras saw: it is
+    // written as an unlabelled point (UnlabelledPoints, trajectories of their own), never
+    // labelled, at the blobs' visible centroids, or at the front marker's disc where the other
+    // view sees a whole one (capture_session.cpp). False drops it. Links dropped as mostly
+    // hidden stay dropped: their centres are off by up to half a radius, tens of centimetres in
+    // depth, and the solve takes unlabelled runs into gaps (huecap demo's walk: knee 1.85 ->
+    // 6.8 deg when they were kept).
     bool keep_dropped_as_unlabelled = true;
 };
 
@@ -69,8 +71,8 @@ struct CaptureStats {
     std::vector<int> gaps;     // per marker: runs of missing frames (leading and trailing included)
     std::vector<int> longest_gap;  // per marker: frames in its longest run of missing frames
     std::vector<int> repaired;     // per marker: frames whose label the body check changed
-    long unlabelled = 0;           // points written as unlabelled (no marker took them, or dropped as too
-                                   // large and kept: keep_dropped_as_unlabelled), summed
+    long unlabelled = 0;           // points written as unlabelled (no marker took them, or merged and kept:
+                                   // keep_dropped_as_unlabelled), summed
 
     double mean_row_mismatch_px() const { return points > 0 ? abs_row_mismatch_px / points : 0.0; }
     double mean_depth_resolution_m() const { return points > 0 ? depth_resolution_m / points : 0.0; }
@@ -117,7 +119,7 @@ private:
     TrackedFrame frame_;
     std::vector<int> missing_run_;  // per marker: frames missing since last seen
     UnlabelledPoints unlabelled_;
-    UnlabelledPoints dropped_;  // links dropped as too large, kept apart (keep_dropped_as_unlabelled)
+    UnlabelledPoints dropped_;  // merged links, kept apart (keep_dropped_as_unlabelled)
 };
 
 }  // namespace huecap
