@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "huecap/error.hpp"
+
 namespace huecap {
 
 namespace {
@@ -122,6 +124,16 @@ int rejoin_single_marker_splits(std::vector<Blob>& blobs, const std::vector<doub
     return rejoined;
 }
 
+// The front marker of a blob whose partial-disc circle (Blob::radius) is larger than the
+// marker's `radius_px`, being round it and a sliver of a same-colour marker behind it: the
+// marker's disc inside that circle, touching it on the side the visible centroid leans to. The
+// visible centroid when the blob has no such circle or lean.
+Eigen::Vector2d front_disc_centre(const Blob& b, double radius_px) {
+    const double lean = b.centroid_offset.norm();
+    if (!(lean > 0.1) || !(b.radius > radius_px)) return b.centre + b.centroid_offset;
+    return b.centre + (b.radius - radius_px) / lean * b.centroid_offset;
+}
+
 // Each blob's linked depth (NaN when unlinked), for one side.
 std::vector<double> linked_depths(std::size_t blobs, const std::vector<StereoLink>& links, bool left_side) {
     std::vector<double> depth(blobs, std::numeric_limits<double>::quiet_NaN());
@@ -189,9 +201,11 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
     }
     const std::vector<Blob>& left = fix_splits ? left_fixed : left_blobs;
     const std::vector<Blob>& right = fix_splits ? right_fixed : right_blobs;
-    std::vector<FramePoint> points;
+    std::vector<FramePoint> points, dropped;
     points.reserve(links_.size());
-    for (StereoLink& l : links_) {
+    fates_.assign(links_.size(), LinkFate::kept);
+    for (std::size_t li = 0; li < links_.size(); ++li) {
+        StereoLink& l = links_[li];
         const Blob& a = left[static_cast<std::size_t>(l.left)];
         const Blob& b = right[static_cast<std::size_t>(l.right)];
         // The two views of one marker have about the same area; a blob merged with another
@@ -221,15 +235,10 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
             const double z = l.point.rig.z();
             const double big = std::max(size_of(a, z), size_of(b, z)) / typical_size;
             const double small = std::min(size_of(a, z), size_of(b, z)) / typical_size;
-            if ((options_.max_size_ratio > 0 && big > options_.max_size_ratio) || small < options_.min_size_ratio) {
-                ++stats_.rejected_size;
-                continue;
-            }
+            if ((options_.max_size_ratio > 0 && big > options_.max_size_ratio) || small < options_.min_size_ratio)
+                fates_[li] = options_.max_size_ratio > 0 && big > options_.max_size_ratio ? LinkFate::too_large : LinkFate::too_small;
         }
-        if (!same_part && radii_disagree) {
-            ++stats_.rejected_size;
-            continue;
-        }
+        if (fates_[li] == LinkFate::kept && !same_part && radii_disagree) fates_[li] = LinkFate::radii_disagree;
         FramePoint p;
         if (typical_size > 0) {
             const double z = l.point.rig.z();
@@ -241,6 +250,39 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
         p.confidence = std::clamp(std::min(a.confidence, b.confidence), 0.0, 1.0) * area_agreement *
                        (a.clipped || b.clipped ? 0.5 : 1.0);
         if (!(p.confidence > 0)) p.confidence = 0.01;
+        // Merged: too large, or dropped by the radius test where one view's disc is larger than
+        // one marker (a marker with a sliver of a same-colour one behind it in that view only:
+        // the circle the partial-disc fit puts round both).
+        const bool merged =
+            fates_[li] == LinkFate::too_large ||
+            (fates_[li] == LinkFate::radii_disagree && typical_size > 0 &&
+             std::max(a.radius, b.radius) * l.point.rig.z() * std::sqrt(3.14159265358979323846) > options_.max_size_ratio * typical_size);
+        if (merged && !same_part) {
+            // Kept as a merged point: at the blobs' visible centroids, which a sliver of another
+            // marker moves less than it moves the circle round both (the partial-disc fit); where
+            // one view sees a whole disc, the other's front marker (front_disc_centre) instead,
+            // since there a sliver in one view only moves the disparity by all of its pull.
+            const double z = l.point.rig.z();
+            const auto whole = [&](const Blob& o) {
+                return o.visible_fraction >= 0.95 && o.roundness >= 0.9 && o.centroid_offset == Eigen::Vector2d::Zero() &&
+                       size_of(o, z) <= options_.max_size_ratio * typical_size;
+            };
+            Eigen::Vector2d at_a = a.centre + a.centroid_offset, at_b = b.centre + b.centroid_offset;
+            if (typical_size > 0 && whole(a) && !whole(b)) at_b = front_disc_centre(b, a.radius);
+            else if (typical_size > 0 && whole(b) && !whole(a)) at_a = front_disc_centre(a, b.radius);
+            try {
+                const StereoPoint kept_at = triangulate(rig_, at_a, at_b);
+                if (std::abs(kept_at.row_mismatch_px) <= options_.link.row_tolerance_px && kept_at.rig.z() > 0)
+                    p.position = kept_at.world;
+            } catch (const Error&) {
+                // no positive disparity there: the link's own point stands
+            }
+        }
+        if (fates_[li] != LinkFate::kept) {
+            ++stats_.rejected_size;
+            if (options_.keep_dropped_as_unlabelled && merged) dropped.push_back(p);
+            continue;
+        }
         points.push_back(p);
         stats_.abs_row_mismatch_px += std::abs(l.point.row_mismatch_px);
         stats_.depth_resolution_m += l.point.depth_resolution_m;
@@ -254,7 +296,8 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
     for (std::size_t p = 0; p < points.size(); ++p)
         if (!taken[p]) left_over.push_back(points[p]);
     unlabelled_.add_frame(left_over);
-    stats_.unlabelled += static_cast<long>(left_over.size());
+    dropped_.add_frame(dropped);
+    stats_.unlabelled += static_cast<long>(left_over.size() + dropped.size());
     ++stats_.frames;
     stats_.left_blobs += static_cast<long>(left.size());
     stats_.right_blobs += static_cast<long>(right.size());
@@ -276,7 +319,10 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
 
 MarkerSequence CaptureSession::result(const std::vector<std::string>& drop_if_never_seen, bool with_unlabelled) const {
     MarkerSequence out = labelled_result(drop_if_never_seen);
-    if (with_unlabelled) unlabelled_.append_to(out);
+    if (with_unlabelled) {
+        unlabelled_.append_to(out);
+        dropped_.append_to(out);
+    }
     return out;
 }
 

@@ -3,6 +3,7 @@
 // tracked.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "huecap/stereo/triangulate.hpp"
@@ -172,4 +173,174 @@ TEST(CaptureSession, AMergedBlobOfTwoKneesNeverBecomesOneKnee) {
     EXPECT_EQ(on_merged_point, 0);
     EXPECT_EQ(wrong, 0);
     EXPECT_GE(apart_labelled, 0.95 * apart);
+}
+
+namespace {
+
+// The paper's rig and a walk across its view, 6 m away (knees passing each other on one row).
+struct SideOnWalk {
+    StereoRig rig;
+    std::vector<std::vector<Eigen::Vector3d>> truth;
+};
+
+SideOnWalk side_on_walk(int frames) {
+    SideOnWalk w{StereoRig::paper(), {}};
+    w.rig.pose = RigPose::looking_at({0, 1.0, 0}, {0, 0.9, -6});
+    WalkSettings s;
+    s.heading_rad = M_PI / 2;
+    s.start = {-1.4, 0, -6.0};
+    w.truth = synthetic_walk(frames, s);
+    return w;
+}
+
+// A walk marker's whole disc (4.5 cm ball) centred at `at`, `depth_m` away.
+Blob whole_disc(const StereoRig& rig, std::size_t marker, const Eigen::Vector2d& at, double depth_m) {
+    Blob b;
+    b.colour_class = walk_markers()[marker].colour;
+    b.radius = rig.focal_px() * 0.045 / depth_m;
+    b.area = M_PI * b.radius * b.radius;
+    b.confidence = 0.9;
+    b.roundness = 1.0;
+    b.centre = at;
+    return b;
+}
+
+}  // namespace
+
+// Links the size test drops as too large (a blob 1.7 times a marker's area in both views: two
+// markers merged, or one with a sliver of a same-colour one) are points the cameras saw: written
+// as unlabelled points where they are, never labelled; with keep_dropped_as_unlabelled off,
+// thrown away. Mostly hidden ones (0.3 of the area) stay dropped: their centres are off.
+TEST(CaptureSession, KeepsLinksTheSizeTestDropsAsUnlabelledPoints) {
+    const int frames = 60;
+    const SideOnWalk walk = side_on_walk(frames);
+    const StereoRig& rig = walk.rig;
+    const auto& truth = walk.truth;
+    const int chest = 1, r_elbow = 8, l_wrist = 6;
+    // Per frame, the marker whose blobs are scaled and by how much (of its disc's area); above 1
+    // merged. 1.2: in the left view only, with a sliver of another marker: a partial-disc circle
+    // round both, 1.4 times the marker's radius, centred 0.4 radii off along the row, its centroid
+    // leaning back 0.24 radii (the radius test drops it; kept at the front disc, which that
+    // circle touches, rather than at the centroids, 1.3 pixels of disparity and 18 cm off).
+    const auto altered = [&](int f) -> std::pair<int, double> {
+        if (f >= 15 && f < 30) return {chest, 1.7};
+        if (f >= 32 && f < 38) return {l_wrist, 1.2};
+        if (f >= 40 && f < 52) return {r_elbow, 0.3};
+        return {-1, 1.0};
+    };
+    for (const bool keep : {true, false}) {
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<double> noise(-0.2, 0.2);
+        CaptureOptions options;
+        options.keep_dropped_as_unlabelled = keep;
+        CaptureSession session(rig, walk_tracker_model(), options);
+        for (int f = 0; f < frames; ++f) {
+            std::vector<Blob> views[2];
+            for (std::size_t m = 0; m < 16; ++m) {
+                const StereoProjection p = project(rig, truth[static_cast<std::size_t>(f)][m]);
+                for (int v = 0; v < 2; ++v) {
+                    Blob b = whole_disc(rig, m, (v == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng)), p.depth_m);
+                    const auto [which, scale] = altered(f);
+                    if (which == static_cast<int>(m) && scale == 1.2) {
+                        if (v == 0) {
+                            const Eigen::Vector2d off(0.4 * b.radius, 0);  // along the row: still linked
+                            b.area *= scale;
+                            b.centre += off;
+                            b.centroid_offset = -off * 0.6;
+                            b.radius *= 1.4;
+                            b.visible_fraction = 0.6;
+                        }
+                    } else if (which == static_cast<int>(m)) {
+                        b.area *= scale;
+                    }
+                    views[v].push_back(b);
+                }
+            }
+            session.add_frame(views[0], views[1]);
+        }
+        const MarkerSequence seq = session.result();
+        int altered_frames = 0, labelled = 0, kept_near = 0, merged_frames = 0, hidden_kept = 0;
+        for (int f = 0; f < frames; ++f) {
+            const int m = altered(f).first;
+            if (m < 0) continue;
+            ++altered_frames;
+            const bool merged = altered(f).second > 1;
+            merged_frames += merged;
+            labelled += !seq.is_missing(f, m);
+            const Eigen::Vector3d t = truth[static_cast<std::size_t>(f)][static_cast<std::size_t>(m)];
+            for (int c = 0; c < seq.marker_count(); ++c)
+                if (seq.names[static_cast<std::size_t>(c)].front() == '*' && !seq.is_missing(f, c) &&
+                    (seq.at(f, c).cast<double>() - t).norm() < 0.10)  // found, as the label matrix counts
+                    ++(merged ? kept_near : hidden_kept);
+        }
+        std::printf("keep %d: %d altered frames, %d labelled, %d unlabelled points at the marker; %ld dropped\n", keep,
+                    altered_frames, labelled, kept_near, session.stats().rejected_size);
+        EXPECT_EQ(session.stats().rejected_size, altered_frames);
+        EXPECT_EQ(labelled, 0);
+        EXPECT_EQ(kept_near, keep ? merged_frames : 0);
+        EXPECT_EQ(hidden_kept, 0);
+        EXPECT_GT(merged_frames, 10);
+        // The dropped points' trajectories are numbered on after the tracker's unlabelled ones.
+        std::vector<std::string> names = seq.names;
+        std::sort(names.begin(), names.end());
+        EXPECT_EQ(std::adjacent_find(names.begin(), names.end()), names.end());
+    }
+}
+
+// The neck and head of the limb-colour suit, both yellow, one behind the other in both views:
+// the blob is the head's disc plus a sliver of the neck, and the partial-disc fit puts a circle
+// round both (centre between them, radius 1.6 markers, the visible centroid leaning to the
+// head). The size test drops it as merged; the point kept is at the visible centroids, within
+// 10 cm of the head (found, as the label matrix counts; at the circles, most frames 10-20 cm off), where the circle's centres differ by the slivers' parallax and
+// land tens of centimetres off in depth.
+TEST(CaptureSession, KeepsAMergedPointAtTheVisibleCentroids) {
+    const int frames = 40;
+    const SideOnWalk walk = side_on_walk(frames);
+    const StereoRig& rig = walk.rig;
+    const auto& truth = walk.truth;
+    const int head = 3;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> noise(-0.2, 0.2), sliver(0.4, 0.6);
+    CaptureSession session(rig, walk_tracker_model(), {});
+    for (int f = 0; f < frames; ++f) {
+        std::vector<Blob> views[2];
+        for (std::size_t m = 0; m < 16; ++m) {
+            const StereoProjection p = project(rig, truth[static_cast<std::size_t>(f)][m]);
+            for (int v = 0; v < 2; ++v) {
+                const Eigen::Vector2d at = (v == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng));
+                Blob b = whole_disc(rig, m, at, p.depth_m);
+                if (m == static_cast<std::size_t>(head)) {
+                    // A sliver below the head, of another size and side in each view (parallax):
+                    // the circle round both is centred that far off, the centroid a third of it.
+                    const double down = sliver(rng) * b.radius;
+                    b.area *= 1.5;  // as the limb-colour bow measured: 311 pixels for 203
+                    // The left view sees the sliver a little to one side as well.
+                    const Eigen::Vector2d shift(v == 0 ? 0.3 * down : 0.0, down);
+                    b.centre = at + shift;
+                    b.centroid_offset = -shift * 2.0 / 3.0;
+                    b.radius *= 1.0 + down / b.radius;
+                    b.visible_fraction = 0.55;
+                    b.roundness = 0.62;
+                }
+                views[v].push_back(b);
+            }
+        }
+        session.add_frame(views[0], views[1]);
+    }
+    const MarkerSequence seq = session.result();
+    int near = 0, labelled = 0;
+    double worst = 0;
+    for (int f = 0; f < frames; ++f) {
+        labelled += !seq.is_missing(f, head);
+        const Eigen::Vector3d t = truth[static_cast<std::size_t>(f)][static_cast<std::size_t>(head)];
+        double nearest = 1e9;
+        for (int c = 0; c < seq.marker_count(); ++c)
+            if (seq.names[static_cast<std::size_t>(c)].front() == '*' && !seq.is_missing(f, c))
+                nearest = std::min(nearest, (seq.at(f, c).cast<double>() - t).norm());
+        near += nearest < 0.10;
+        worst = std::max(worst, nearest);
+    }
+    std::printf("merged head: %d of %d frames kept within 10 cm (worst %.3f m), %d labelled\n", near, frames, worst, labelled);
+    EXPECT_EQ(labelled, 0);
+    EXPECT_EQ(near, frames);
 }

@@ -45,6 +45,16 @@ struct CaptureOptions {
     // partner, is cut the same way when it covers at least this share of the pair's area (two
     // merged markers whose split failed in this view). 0 turns it off.
     double min_other_view_area_share = 0.75;
+    // A merged link, dropped by the size test as too large (two same-colour markers merged, or
+    // one with a sliver of another behind it) or by the radius test with one view's disc larger
+    // than one marker (such a sliver in that view only), is still a point the cameras saw: it is
+    // written as an unlabelled point (UnlabelledPoints, trajectories of their own), never
+    // labelled, at the blobs' visible centroids, or at the front marker's disc where the other
+    // view sees a whole one (capture_session.cpp). False drops it. Links dropped as mostly
+    // hidden stay dropped: their centres are off by up to half a radius, tens of centimetres in
+    // depth, and the solve takes unlabelled runs into gaps (huecap demo's walk: knee 1.85 ->
+    // 6.8 deg when they were kept).
+    bool keep_dropped_as_unlabelled = true;
 };
 
 struct CaptureStats {
@@ -61,12 +71,16 @@ struct CaptureStats {
     std::vector<int> gaps;     // per marker: runs of missing frames (leading and trailing included)
     std::vector<int> longest_gap;  // per marker: frames in its longest run of missing frames
     std::vector<int> repaired;     // per marker: frames whose label the body check changed
-    long unlabelled = 0;           // points handed to the tracker that no marker took, summed
+    long unlabelled = 0;           // points written as unlabelled (no marker took them, or merged and kept:
+                                   // keep_dropped_as_unlabelled), summed
 
     double mean_row_mismatch_px() const { return points > 0 ? abs_row_mismatch_px / points : 0.0; }
     double mean_depth_resolution_m() const { return points > 0 ? depth_resolution_m / points : 0.0; }
     double markers_per_frame() const { return frames > 0 ? static_cast<double>(labelled) / frames : 0.0; }
 };
+
+// What became of one link of a frame: handed to the tracker, or dropped and by which test.
+enum class LinkFate { kept, too_large, too_small, radii_disagree };
 
 class CaptureSession {
 public:
@@ -79,6 +93,9 @@ public:
     const TrackedFrame& add_frame(const std::vector<Blob>& left, const std::vector<Blob>& right);
 
     const std::vector<StereoLink>& last_links() const { return links_; }
+    // Per link of last_links(), in its order: kept (a point handed to the tracker; the kept
+    // links in order are the tracker's points) or dropped by the size or radius test.
+    const std::vector<LinkFate>& last_fates() const { return fates_; }
     const TrackedFrame& last_frame() const { return frame_; }
     const CaptureStats& stats() const { return stats_; }
     const TrackerModel& model() const { return tracker_.model(); }
@@ -98,9 +115,11 @@ private:
     MarkerSequence sequence_;
     CaptureStats stats_;
     std::vector<StereoLink> links_;
+    std::vector<LinkFate> fates_;
     TrackedFrame frame_;
     std::vector<int> missing_run_;  // per marker: frames missing since last seen
     UnlabelledPoints unlabelled_;
+    UnlabelledPoints dropped_;  // merged links, kept apart (keep_dropped_as_unlabelled)
 };
 
 }  // namespace huecap
