@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace huecap {
 
@@ -76,7 +77,9 @@ MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen:
     using Vector6d = Eigen::Matrix<double, 6, 1>;
     using Matrix6d = Eigen::Matrix<double, 6, 6>;
     for (int it = 0; it < options.rounds; ++it) {
-        Matrix6d jtj = Matrix6d::Zero();
+        // A point's residual depends on its nearer disc alone, so the normal equations are two
+        // 3 x 3 blocks on the diagonal (the rest stays zero); each is summed by itself.
+        std::array<Eigen::Matrix3d, 2> block{Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero()};
         Vector6d jtr = Vector6d::Zero();
         std::array<int, 2> used{0, 0};
         for (const OutlinePoint& p : outline) {
@@ -87,13 +90,15 @@ MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen:
             const Eigen::Vector2d d = p.at - c[static_cast<std::size_t>(k)].centre;
             const double len = d.norm();
             if (len < 1e-9) continue;
-            Vector6d j = Vector6d::Zero();
-            j.segment<3>(3 * k) = Eigen::Vector3d(-d.x() / len, -d.y() / len, -1.0);
-            jtj += j * j.transpose();
-            jtr += j * r;
+            const Eigen::Vector3d j(-d.x() / len, -d.y() / len, -1.0);
+            block[static_cast<std::size_t>(k)] += j * j.transpose();
+            jtr.segment<3>(3 * k) += j * r;
             ++used[static_cast<std::size_t>(k)];
         }
         if (used[0] < 4 || used[1] < 4) return out;  // one disc explains no part of the outline
+        Matrix6d jtj = Matrix6d::Zero();
+        jtj.topLeftCorner<3, 3>() = block[0];
+        jtj.bottomRightCorner<3, 3>() = block[1];
         jtj.diagonal().array() += 1e-3 * (1.0 + jtj.diagonal().array());
         const Vector6d step = jtj.ldlt().solve(-jtr);
         if (!step.allFinite()) return out;
@@ -117,7 +122,6 @@ MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen:
     }
     for (std::size_t k = 0; k < 2; ++k) out.arc_deg[k] = covered_arc_deg(bins[k]);
     out.rms_px = std::sqrt(sum / static_cast<double>(outline.size()));
-    out.single_rms_px = single_circle_rms(outline);
     const double overlap = disc_overlap_area(c[0].centre, c[0].radius, c[1].centre, c[1].radius);
     const double union_area = kPi * (c[0].radius * c[0].radius + c[1].radius * c[1].radius) - overlap;
     for (std::size_t k = 0; k < 2; ++k) {
@@ -127,10 +131,14 @@ MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen:
     }
     const double small = std::min(c[0].radius, c[1].radius), large = std::max(c[0].radius, c[1].radius);
     const double separation = (c[0].centre - c[1].centre).norm();
-    out.ok = out.rms_px <= options.max_rms_px && out.single_rms_px >= options.min_improvement * out.rms_px &&
-             small >= options.min_radius_ratio * large && small >= options.min_radius_px && separation >= options.min_separation_of_radius * large &&
+    out.ok = out.rms_px <= options.max_rms_px && small >= options.min_radius_ratio * large &&
+             small >= options.min_radius_px && separation >= options.min_separation_of_radius * large &&
              separation < c[0].radius + c[1].radius && std::min(out.arc_deg[0], out.arc_deg[1]) >= options.min_arc_deg &&
              std::abs(union_area - weight) <= options.max_area_error * weight;
+    // The single circle last: most blobs tried fail a test above, and it costs as much as the
+    // rounds of the union's fit.
+    out.single_rms_px = out.ok ? single_circle_rms(outline) : std::numeric_limits<double>::quiet_NaN();
+    out.ok = out.ok && out.single_rms_px >= options.min_improvement * out.rms_px;
     return out;
 }
 

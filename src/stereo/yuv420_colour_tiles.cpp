@@ -58,21 +58,21 @@ void farthest_of(const std::uint8_t* u, const std::uint8_t* v, int n, std::uint8
 }
 
 #if defined(__SSE2__)
-std::uint8_t smallest_byte(__m128i v) {
-    v = _mm_min_epu8(v, _mm_srli_si128(v, 8));
-    v = _mm_min_epu8(v, _mm_srli_si128(v, 4));
-    v = _mm_min_epu8(v, _mm_srli_si128(v, 2));
-    v = _mm_min_epu8(v, _mm_srli_si128(v, 1));
+// The 16 bytes of `v` folded into byte 0 by `pick` (_mm_min_epu8 or _mm_max_epu8), halving the
+// width each step.
+template <__m128i (*pick)(__m128i, __m128i)>
+std::uint8_t fold_bytes(__m128i v) {
+    v = pick(v, _mm_srli_si128(v, 8));
+    v = pick(v, _mm_srli_si128(v, 4));
+    v = pick(v, _mm_srli_si128(v, 2));
+    v = pick(v, _mm_srli_si128(v, 1));
     return static_cast<std::uint8_t>(_mm_cvtsi128_si32(v) & 0xFF);
 }
 
-std::uint8_t largest_byte(__m128i v) {
-    v = _mm_max_epu8(v, _mm_srli_si128(v, 8));
-    v = _mm_max_epu8(v, _mm_srli_si128(v, 4));
-    v = _mm_max_epu8(v, _mm_srli_si128(v, 2));
-    v = _mm_max_epu8(v, _mm_srli_si128(v, 1));
-    return static_cast<std::uint8_t>(_mm_cvtsi128_si32(v) & 0xFF);
-}
+__m128i min_bytes(__m128i a, __m128i b) { return _mm_min_epu8(a, b); }
+__m128i max_bytes(__m128i a, __m128i b) { return _mm_max_epu8(a, b); }
+std::uint8_t smallest_byte(__m128i v) { return fold_bytes<min_bytes>(v); }
+std::uint8_t largest_byte(__m128i v) { return fold_bytes<max_bytes>(v); }
 #endif
 
 }  // namespace

@@ -52,7 +52,7 @@ struct MergedSplit {
     // shares add up to the blob.
     std::array<double, 2> area{0.0, 0.0};
     double rms_px = 0.0;             // the union's fit to the outline
-    double single_rms_px = 0.0;      // the best single circle's
+    double single_rms_px = 0.0;      // the best single circle's; NaN when another test fails first
     std::array<double, 2> arc_deg{0.0, 0.0};  // the arc of each circle the outline follows
 };
 
