@@ -8,7 +8,6 @@ namespace huecap {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kOutlineRays = 48;  // for the partial-disc fit
 
 }  // namespace
 
@@ -252,12 +251,16 @@ CoverageShape coverage_shape(const CoverageSums& s) {
 }
 
 PartialDisc recover_partial_disc(const BlobWindow& window, const CoverageShape& shape, int min_hidden_rays,
-                                 MeasureWorkspace& ws) {
+                                 MeasureWorkspace& ws, bool merged_outline_traced) {
     PartialDisc out;
-    ws.outline.clear();
-    ray_outline(ws.coverage, window.w, window.h, Eigen::Vector2d(window.x0, window.y0), shape.centre, kOutlineRays,
-                ws.outline);
-    const DiscFit disc = fit_visible_disc(ws.outline);
+    if (merged_outline_traced) {
+        every_other_ray(ws.outline, ws.disc_outline);
+    } else {
+        ws.disc_outline.clear();
+        ray_outline(ws.coverage, window.w, window.h, Eigen::Vector2d(window.x0, window.y0), shape.centre, kDiscOutlineRays,
+                    ws.disc_outline);
+    }
+    const DiscFit disc = fit_visible_disc(ws.disc_outline);
     if (!disc.ok || disc.hidden < min_hidden_rays) return out;
     out.ok = true;
     out.centre = disc.centre;

@@ -4,13 +4,43 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <deque>
 #include <numeric>
 
 namespace huecap {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+// The unit directions of `rays` evenly spread rays, ray k at angle 2 pi k / rays: worked out once
+// per count and thread (the detector asks for two counts, thousands of times a second).
+const std::vector<Eigen::Vector2d>& ray_directions(int rays) {
+    thread_local std::deque<std::vector<Eigen::Vector2d>> tables;  // a deque keeps references
+    for (const auto& t : tables)
+        if (static_cast<int>(t.size()) == rays) return t;
+    std::vector<Eigen::Vector2d>& t = tables.emplace_back();
+    for (int k = 0; k < rays; ++k) {
+        const double angle = 2 * kPi * k / rays;
+        t.emplace_back(std::cos(angle), std::sin(angle));
+    }
+    return t;
 }
+
+// Each point's normal: across the chord to its neighbours, facing the same side as `outward`
+// (the ray's direction), which it replaces; kept where the neighbours coincide.
+void set_outline_normals(OutlinePoint* outline, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) {
+        const Eigen::Vector2d& before = outline[(k + n - 1) % n].at;
+        const Eigen::Vector2d& after = outline[(k + 1) % n].at;
+        Eigen::Vector2d normal(after.y() - before.y(), before.x() - after.x());
+        if (normal.norm() < 1e-9) continue;  // keep the ray's direction
+        normal.normalize();
+        if (normal.dot(outline[k].outward) < 0) normal = -normal;
+        outline[k].outward = normal;
+    }
+}
+
+}  // namespace
 
 void ray_outline(const std::vector<float>& coverage, int width, int height, const Eigen::Vector2d& origin,
                  const Eigen::Vector2d& centre, int rays, std::vector<OutlinePoint>& outline) {
@@ -45,9 +75,9 @@ void ray_outline(const std::vector<float>& coverage, int width, int height, cons
     const double reach = std::hypot(width, height);
     constexpr double step = 0.5;
     const std::size_t first = outline.size();
+    const std::vector<Eigen::Vector2d>& directions = ray_directions(rays);
     for (int k = 0; k < rays; ++k) {
-        const double angle = 2 * kPi * k / rays;
-        const Eigen::Vector2d u(std::cos(angle), std::sin(angle));
+        const Eigen::Vector2d& u = directions[static_cast<std::size_t>(k)];
         // Coverage summed along the ray is the distance to where it falls to one half, however
         // blurred the edge (video halves the colour resolution) as long as the blur is symmetric.
         double extent = 0.0;
@@ -61,17 +91,15 @@ void ray_outline(const std::vector<float>& coverage, int width, int height, cons
         }
         outline.push_back({centre + extent * u, u});
     }
-    // Each point's normal: across the chord to its neighbours, facing outwards.
-    const std::size_t n = outline.size() - first;
-    for (std::size_t k = 0; k < n; ++k) {
-        const Eigen::Vector2d& before = outline[first + (k + n - 1) % n].at;
-        const Eigen::Vector2d& after = outline[first + (k + 1) % n].at;
-        Eigen::Vector2d normal(after.y() - before.y(), before.x() - after.x());
-        if (normal.norm() < 1e-9) continue;  // keep the ray's direction
-        normal.normalize();
-        if (normal.dot(outline[first + k].outward) < 0) normal = -normal;
-        outline[first + k].outward = normal;
-    }
+    set_outline_normals(outline.data() + first, outline.size() - first);
+}
+
+void every_other_ray(const std::vector<OutlinePoint>& outline, std::vector<OutlinePoint>& half) {
+    const std::size_t n = outline.size() / 2;
+    const std::vector<Eigen::Vector2d>& directions = ray_directions(static_cast<int>(n));
+    half.resize(n);
+    for (std::size_t k = 0; k < n; ++k) half[k] = {outline[2 * k].at, directions[k]};
+    set_outline_normals(half.data(), n);
 }
 
 namespace {

@@ -202,7 +202,8 @@ void MarkerDetector::detect_components(const cv::Mat& bgr, const ImageTiles* whe
         if (!(shape.weight > 0.0)) continue;
         const bool clipped = c.x0 == 0 || c.y0 == 0 || c.x1 == bgr.cols - 1 || c.y1 == bgr.rows - 1;
         // Two markers of this colour merged into one blob: one blob per disc (merged_blob_split.hpp).
-        if (!clipped && shape.roundness < options_.merged_split_max_roundness) {
+        const bool split_tried = !clipped && shape.roundness < options_.merged_split_max_roundness;
+        if (split_tried) {
             const MergedSplit split = split_merged_blob(window, sums, shape, ws, options_.merged_split);
             if (split.ok) {
                 for (std::size_t k = 0; k < 2; ++k) {
@@ -229,7 +230,7 @@ void MarkerDetector::detect_components(const cv::Mat& bgr, const ImageTiles* whe
         blob.visible_fraction = 1.0;
         // A blob this round is whole enough for its centroid.
         if (clipped || shape.roundness < options_.partial_disc_max_roundness) {
-            const PartialDisc disc = recover_partial_disc(window, shape, options_.partial_disc_min_hidden_rays, ws);
+            const PartialDisc disc = recover_partial_disc(window, shape, options_.partial_disc_min_hidden_rays, ws, split_tried);
             if (disc.ok) {
                 blob.centre = disc.centre;
                 blob.centroid_offset = shape.centre - disc.centre;

@@ -10,7 +10,6 @@ namespace huecap {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kSplitOutlineRays = 96;  // a merged blob is long: more rays than one disc needs
 
 // Signed distance of p to the edge of a disc (negative inside).
 double edge_distance(const Eigen::Vector2d& p, const Circle& c) { return (p - c.centre).norm() - c.radius; }
@@ -175,7 +174,7 @@ MergedSplit split_merged_outline(const std::vector<OutlinePoint>& outline, const
 MergedSplit split_merged_blob(const BlobWindow& window, const CoverageSums& sums, const CoverageShape& shape,
                               MeasureWorkspace& ws, const MergedSplitOptions& options) {
     ws.outline.clear();
-    ray_outline(ws.coverage, window.w, window.h, Eigen::Vector2d(window.x0, window.y0), shape.centre, kSplitOutlineRays,
+    ray_outline(ws.coverage, window.w, window.h, Eigen::Vector2d(window.x0, window.y0), shape.centre, kMergedOutlineRays,
                 ws.outline);
     return split_merged_outline(ws.outline, shape.centre, major_axis(sums), shape.weight, options);
 }

@@ -2,6 +2,7 @@
 // coverage centroid is pulled towards the visible part.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -71,6 +72,43 @@ TEST(DiscFit, RayOutlineOfExactCoverageLiesOnTheCircle) {
     ASSERT_TRUE(fit.ok);
     EXPECT_LT((fit.centre - Eigen::Vector2d(100, 200) - c).norm(), 0.02);
     EXPECT_NEAR(fit.radius, r, 0.05);
+}
+
+// The detector traces a blob once with kMergedOutlineRays and gives the partial-disc fit every
+// other ray: that must be the outline traced with kDiscOutlineRays, to the last bit, on discs of
+// many sizes and positions, whole, cut by a limb, blurred, noisy and at the window's edge.
+TEST(DiscFit, EveryOtherRayIsTheOutlineOfHalfTheRays) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int trial = 0; trial < 300; ++trial) {
+        const int w = 8 + static_cast<int>(40 * unit(rng)), h = 8 + static_cast<int>(40 * unit(rng));
+        const Eigen::Vector2d c(w * (0.2 + 0.6 * unit(rng)), h * (0.2 + 0.6 * unit(rng)));
+        const double r = 1.5 + 0.4 * std::min(w, h) * unit(rng), cut = r * (2 * unit(rng) - 0.5), angle = 2 * kPi * unit(rng);
+        const Eigen::Vector2d u(std::cos(angle), std::sin(angle));
+        const double noise = trial % 3 == 0 ? 0.0 : 0.1 * unit(rng);
+        std::vector<float> coverage(static_cast<std::size_t>(w * h));
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                double a = disc_box_area(c, r, x - 0.5, y - 0.5, x + 0.5, y + 0.5);
+                if ((Eigen::Vector2d(x, y) - c).dot(u) > cut) a *= 0.1;  // behind the limb
+                a = std::clamp(a + noise * (unit(rng) - 0.5), 0.0, 1.0);
+                coverage[static_cast<std::size_t>(y * w + x)] = static_cast<float>(a);
+            }
+        const Eigen::Vector2d origin(100 * unit(rng), 100 * unit(rng));
+        const Eigen::Vector2d centre = origin + c + Eigen::Vector2d(unit(rng) - 0.5, unit(rng) - 0.5);
+        std::vector<OutlinePoint> merged, disc, half;
+        ray_outline(coverage, w, h, origin, centre, kMergedOutlineRays, merged);
+        ray_outline(coverage, w, h, origin, centre, kDiscOutlineRays, disc);
+        every_other_ray(merged, half);
+        ASSERT_EQ(half.size(), disc.size());
+        for (std::size_t k = 0; k < disc.size(); ++k) {
+            // Bitwise: EXPECT_EQ on doubles compares exactly.
+            ASSERT_EQ(half[k].at.x(), disc[k].at.x()) << "trial " << trial << " ray " << k;
+            ASSERT_EQ(half[k].at.y(), disc[k].at.y()) << "trial " << trial << " ray " << k;
+            ASSERT_EQ(half[k].outward.x(), disc[k].outward.x()) << "trial " << trial << " ray " << k;
+            ASSERT_EQ(half[k].outward.y(), disc[k].outward.y()) << "trial " << trial << " ray " << k;
+        }
+    }
 }
 
 // Spheres partly behind a grey limb (an ellipse drawn over them), through the real detector: the

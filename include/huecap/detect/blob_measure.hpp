@@ -105,7 +105,8 @@ struct MeasureWorkspace {
     std::vector<std::uint8_t> known;         // pass at which `reference` became known, 0 not yet
     std::vector<float> coverage;             // weight in the centroid
     std::vector<float> scratch;
-    std::vector<OutlinePoint> outline;
+    std::vector<OutlinePoint> outline;       // the merged-blob split's (kMergedOutlineRays)
+    std::vector<OutlinePoint> disc_outline;  // the partial-disc fit's (kDiscOutlineRays)
     LocalBackground background;
 };
 
@@ -154,7 +155,9 @@ CoverageShape coverage_shape(const CoverageSums& sums);
 
 // 9. The circle through the visible outline of a partly hidden blob: when its fit is good and
 // at least `min_hidden_rays` of 48 outline rays show a part hidden, the disc's centre, radius and
-// the fraction of it that shows; nullopt-like `ok` false otherwise.
+// the fraction of it that shows; nullopt-like `ok` false otherwise. The outline is traced here,
+// or, with `merged_outline_traced` (split_merged_blob has just traced this blob into
+// `ws.outline`), taken from every other ray of that one: the same outline.
 struct PartialDisc {
     bool ok = false;
     Eigen::Vector2d centre = Eigen::Vector2d::Zero();
@@ -162,7 +165,7 @@ struct PartialDisc {
     double visible_fraction = 1.0;
 };
 PartialDisc recover_partial_disc(const BlobWindow& window, const CoverageShape& shape, int min_hidden_rays,
-                                 MeasureWorkspace& ws);
+                                 MeasureWorkspace& ws, bool merged_outline_traced = false);
 
 // A blob's confidence in [0, 1]: round, filled like a disc, not tiny, and halved at the border.
 double marker_confidence(const CoverageShape& shape, long pixels, double min_area, bool clipped);

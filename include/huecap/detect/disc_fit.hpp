@@ -27,6 +27,17 @@ struct OutlinePoint {
 void ray_outline(const std::vector<float>& coverage, int width, int height, const Eigen::Vector2d& origin,
                  const Eigen::Vector2d& centre, int rays, std::vector<OutlinePoint>& outline);
 
+// Rays of a blob's outline: kDiscOutlineRays for one disc (the partial-disc fit), twice as many
+// for a blob tried as two merged markers, which is long (merged_blob_split.hpp). Ray k of the
+// first is ray 2k of the second to the last bit, so one tracing serves both (every_other_ray).
+constexpr int kDiscOutlineRays = 48;
+constexpr int kMergedOutlineRays = 2 * kDiscOutlineRays;
+
+// The outline `ray_outline` gives with half the rays, from one it gave (an even number of rays,
+// the whole of `outline`) around the same centre: every other point, with its normal taken
+// again from its new neighbours. Replaces `half`.
+void every_other_ray(const std::vector<OutlinePoint>& outline, std::vector<OutlinePoint>& half);
+
 // A circle in the image, pixels.
 struct Circle {
     Eigen::Vector2d centre = Eigen::Vector2d::Zero();

@@ -73,7 +73,8 @@ MergedSplit split_merged_outline(const std::vector<OutlinePoint>& outline, const
 Eigen::Vector2d major_axis(const CoverageSums& sums);
 
 // A step of the detector (after coverage_shape, blob_measure.hpp): the blob's outline from its
-// coverage map in `ws`, then split_merged_outline.
+// coverage map in `ws` (kMergedOutlineRays rays round its centroid, left in `ws.outline`), then
+// split_merged_outline.
 MergedSplit split_merged_blob(const BlobWindow& window, const CoverageSums& sums, const CoverageShape& shape,
                               MeasureWorkspace& ws, const MergedSplitOptions& options = {});
 
