@@ -162,23 +162,33 @@ void spread_reference_colour(const cv::Mat& bgr, const BlobWindow& window, int f
                 ws.reference[i] = opponent_chroma(window.pixel(bgr, i));
                 ws.known[i] = 1;
             }
+        // The 8 neighbours row by row (the pixel itself is not known yet, so it never counts).
+        const std::array<int, 8> around{-w - 1, -w, -w + 1, -1, 1, w - 1, w, w + 1};
         for (int pass = 1; pass <= fringe_px + 2; ++pass)
             for (const int i : ws.fringe) {
                 if (ws.known[i]) continue;
                 const int x = i % w, y = i / w;
                 Eigen::Vector2f sum = Eigen::Vector2f::Zero();
                 int known = 0;
-                const bool inside = x > 0 && y > 0 && x + 1 < w && y + 1 < h;  // all 8 neighbours exist
-                for (int dy = -1; dy <= 1; ++dy)
-                    for (int dx = -1; dx <= 1; ++dx) {
-                        const int nx = x + dx, ny = y + dy;
-                        if (!inside && (nx < 0 || ny < 0 || nx >= w || ny >= h)) continue;
-                        const int j = i + dy * w + dx;
-                        const std::uint8_t k = ws.known[j];
-                        if (k == 0 || k > pass) continue;
-                        sum += ws.reference[j];
-                        ++known;
-                    }
+                // Known before this pass: 1..pass (0 is unknown, pass + 1 known in this pass).
+                const auto counts = [&](int j) { return static_cast<unsigned>(ws.known[j]) - 1u < static_cast<unsigned>(pass); };
+                if (x > 0 && y > 0 && x + 1 < w && y + 1 < h) {  // all 8 neighbours exist
+                    for (const int o : around)
+                        if (counts(i + o)) {
+                            sum += ws.reference[i + o];
+                            ++known;
+                        }
+                } else {
+                    for (int dy = -1; dy <= 1; ++dy)
+                        for (int dx = -1; dx <= 1; ++dx) {
+                            const int nx = x + dx, ny = y + dy;
+                            if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+                            const int j = i + dy * w + dx;
+                            if (!counts(j)) continue;
+                            sum += ws.reference[j];
+                            ++known;
+                        }
+                }
                 if (known == 0) continue;
                 ws.reference[i] = sum / float(known);
                 ws.known[i] = static_cast<std::uint8_t>(pass + 1);
