@@ -7,6 +7,10 @@
 #include <deque>
 #include <numeric>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace huecap {
 
 namespace {
@@ -42,12 +46,101 @@ void set_outline_normals(OutlinePoint* outline, std::size_t n) {
 
 }  // namespace
 
+namespace {
+
+constexpr double kRayStep = 0.5;  // pixels between samples along a ray
+constexpr int kEmptyToEnd = 6;    // samples in a row with no coverage (3 px) end the blob
+
+// A coverage map copied into doubles with a border of zeros, one pixel before and two after
+// (see ray_outline): `at` pixel (x, y) of the map is at[(y + 1) * stride + x + 1].
+struct PaddedCoverage {
+    const double* at;
+    int stride, width, height;
+};
+
+// How far along the ray from `start` (map coordinates) in direction `u` the coverage adds up to.
+// Coverage between pixel centres is bilinear, 0 outside the map; samples stay within
+// [-1, width] x [-1, height] (the loop stops there), so every tap is inside the padded copy and
+// truncation after the correction is the floor.
+double ray_extent(const PaddedCoverage& map, const Eigen::Vector2d& start, const Eigen::Vector2d& u, double reach) {
+    double extent = 0.0;
+    int empty = 0;
+    for (double s = 0.5 * kRayStep; s < reach && empty < kEmptyToEnd; s += kRayStep) {
+        const Eigen::Vector2d q = start + s * u;
+        if (q.x() < -1 || q.y() < -1 || q.x() > map.width || q.y() > map.height) break;
+        int x0 = static_cast<int>(q.x()), y0 = static_cast<int>(q.y());
+        x0 -= x0 > q.x();
+        y0 -= y0 > q.y();
+        const double fx = q.x() - x0, fy = q.y() - y0;
+        const double* p = map.at + static_cast<std::ptrdiff_t>(y0 + 1) * map.stride + (x0 + 1);
+        const double c = (1 - fy) * ((1 - fx) * p[0] + fx * p[1]) + fy * ((1 - fx) * p[map.stride] + fx * p[map.stride + 1]);
+        extent += kRayStep * c;
+        empty = c > 0.0 ? 0 : empty + 1;
+    }
+    return extent;
+}
+
+#if defined(__SSE2__)
+// ray_extent of two rays at once, one in each lane: lane by lane the same operations on the
+// same values, so the same extents to the last bit. A lane whose ray has ended adds nothing and
+// reads a tap that exists; the loop ends when both have.
+void ray_extent_pair(const PaddedCoverage& map, const Eigen::Vector2d& start, const Eigen::Vector2d& u0,
+                     const Eigen::Vector2d& u1, double reach, double& extent0, double& extent1) {
+    const __m128d start_x = _mm_set1_pd(start.x()), start_y = _mm_set1_pd(start.y());
+    const __m128d ux = _mm_set_pd(u1.x(), u0.x()), uy = _mm_set_pd(u1.y(), u0.y());
+    const __m128d low = _mm_set1_pd(-1.0), high_x = _mm_set1_pd(map.width), high_y = _mm_set1_pd(map.height);
+    const __m128d one = _mm_set1_pd(1.0), step = _mm_set1_pd(kRayStep), zero = _mm_setzero_pd();
+    __m128d extent = zero;
+    int live = 3;  // bit l: lane l's ray goes on
+    std::array<int, 2> empty{0, 0};
+    for (double s = 0.5 * kRayStep; s < reach; s += kRayStep) {
+        const __m128d sv = _mm_set1_pd(s);
+        const __m128d qx = _mm_add_pd(start_x, _mm_mul_pd(sv, ux)), qy = _mm_add_pd(start_y, _mm_mul_pd(sv, uy));
+        const __m128d outside = _mm_or_pd(_mm_or_pd(_mm_cmplt_pd(qx, low), _mm_cmplt_pd(qy, low)),
+                                          _mm_or_pd(_mm_cmpgt_pd(qx, high_x), _mm_cmpgt_pd(qy, high_y)));
+        live &= ~_mm_movemask_pd(outside);
+        if (!live) break;
+        // The floor: truncate, then one less where that went up.
+        __m128d x0 = _mm_cvtepi32_pd(_mm_cvttpd_epi32(qx)), y0 = _mm_cvtepi32_pd(_mm_cvttpd_epi32(qy));
+        x0 = _mm_sub_pd(x0, _mm_and_pd(_mm_cmpgt_pd(x0, qx), one));
+        y0 = _mm_sub_pd(y0, _mm_and_pd(_mm_cmpgt_pd(y0, qy), one));
+        alignas(16) double xs[2], ys[2];
+        _mm_store_pd(xs, x0);
+        _mm_store_pd(ys, y0);
+        const double* p[2];
+        for (int l = 0; l < 2; ++l)
+            p[l] = live >> l & 1 ? map.at + static_cast<std::ptrdiff_t>(static_cast<int>(ys[l]) + 1) * map.stride +
+                                       (static_cast<int>(xs[l]) + 1)
+                                 : map.at;
+        const __m128d p00 = _mm_set_pd(p[1][0], p[0][0]), p01 = _mm_set_pd(p[1][1], p[0][1]);
+        const __m128d p10 = _mm_set_pd(p[1][map.stride], p[0][map.stride]);
+        const __m128d p11 = _mm_set_pd(p[1][map.stride + 1], p[0][map.stride + 1]);
+        const __m128d fx = _mm_sub_pd(qx, x0), fy = _mm_sub_pd(qy, y0);
+        const __m128d gx = _mm_sub_pd(one, fx), gy = _mm_sub_pd(one, fy);
+        const __m128d c = _mm_add_pd(_mm_mul_pd(gy, _mm_add_pd(_mm_mul_pd(gx, p00), _mm_mul_pd(fx, p01))),
+                                     _mm_mul_pd(fy, _mm_add_pd(_mm_mul_pd(gx, p10), _mm_mul_pd(fx, p11))));
+        const __m128d counted = live == 3 ? _mm_castsi128_pd(_mm_set1_epi32(-1))
+                                          : _mm_castsi128_pd(_mm_set_epi64x(live & 2 ? -1 : 0, live & 1 ? -1 : 0));
+        extent = _mm_add_pd(extent, _mm_and_pd(_mm_mul_pd(step, c), counted));
+        const int covered = _mm_movemask_pd(_mm_cmpgt_pd(c, zero));
+        for (int l = 0; l < 2; ++l) {
+            if (!(live >> l & 1)) continue;
+            empty[static_cast<std::size_t>(l)] = covered >> l & 1 ? 0 : empty[static_cast<std::size_t>(l)] + 1;
+            if (empty[static_cast<std::size_t>(l)] >= kEmptyToEnd) live &= ~(1 << l);
+        }
+        if (!live) break;
+    }
+    alignas(16) double e[2];
+    _mm_store_pd(e, extent);
+    extent0 = e[0];
+    extent1 = e[1];
+}
+#endif
+
+}  // namespace
+
 void ray_outline(const std::vector<float>& coverage, int width, int height, const Eigen::Vector2d& origin,
                  const Eigen::Vector2d& centre, int rays, std::vector<OutlinePoint>& outline) {
-    // Coverage between pixel centres, bilinear; 0 outside the map. Samples stay within
-    // [-1, width] x [-1, height] (the loop below stops there), so the map is copied once into
-    // doubles with a border of zeros (one pixel before, two after) that every tap stays inside;
-    // truncation after the correction is then the floor.
     // The copy lives on the stack for windows up to 61 x 61 pixels (markers up to about 26
     // pixels across the radius), so a detection allocates nothing for it.
     const int padded_w = width + 3;
@@ -63,34 +156,24 @@ void ray_outline(const std::vector<float>& coverage, int width, int height, cons
     for (int y = 0; y < height; ++y)
         for (int x = 0; x < width; ++x)
             padded[static_cast<std::size_t>(y + 1) * padded_w + x + 1] = coverage[static_cast<std::size_t>(y * width + x)];
-    const auto at = [&](double x, double y) {
-        int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
-        x0 -= x0 > x;
-        y0 -= y0 > y;
-        const double fx = x - x0, fy = y - y0;
-        const double* p = padded + static_cast<std::ptrdiff_t>(y0 + 1) * padded_w + (x0 + 1);
-        return (1 - fy) * ((1 - fx) * p[0] + fx * p[1]) + fy * ((1 - fx) * p[padded_w] + fx * p[padded_w + 1]);
-    };
+    const PaddedCoverage map{padded, padded_w, width, height};
     const Eigen::Vector2d start = centre - origin;
     const double reach = std::hypot(width, height);
-    constexpr double step = 0.5;
     const std::size_t first = outline.size();
     const std::vector<Eigen::Vector2d>& directions = ray_directions(rays);
-    for (int k = 0; k < rays; ++k) {
-        const Eigen::Vector2d& u = directions[static_cast<std::size_t>(k)];
-        // Coverage summed along the ray is the distance to where it falls to one half, however
-        // blurred the edge (video halves the colour resolution) as long as the blur is symmetric.
-        double extent = 0.0;
-        int empty = 0;  // samples in a row with no coverage: 3 px of them end the blob
-        for (double s = 0.5 * step; s < reach && empty < 6; s += step) {
-            const Eigen::Vector2d q = start + s * u;
-            if (q.x() < -1 || q.y() < -1 || q.x() > width || q.y() > height) break;
-            const double c = at(q.x(), q.y());
-            extent += step * c;
-            empty = c > 0.0 ? 0 : empty + 1;
-        }
-        outline.push_back({centre + extent * u, u});
+    // Coverage summed along a ray is the distance to where it falls to one half, however blurred
+    // the edge (video halves the colour resolution) as long as the blur is symmetric.
+    const auto add = [&](const Eigen::Vector2d& u, double extent) { outline.push_back({centre + extent * u, u}); };
+    std::size_t k = 0;
+#if defined(__SSE2__)
+    for (; k + 1 < directions.size(); k += 2) {
+        double extent0 = 0.0, extent1 = 0.0;
+        ray_extent_pair(map, start, directions[k], directions[k + 1], reach, extent0, extent1);
+        add(directions[k], extent0);
+        add(directions[k + 1], extent1);
     }
+#endif
+    for (; k < directions.size(); ++k) add(directions[k], ray_extent(map, start, directions[k], reach));
     set_outline_normals(outline.data() + first, outline.size() - first);
 }
 

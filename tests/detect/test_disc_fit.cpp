@@ -76,7 +76,8 @@ TEST(DiscFit, RayOutlineOfExactCoverageLiesOnTheCircle) {
 
 // The detector traces a blob once with kMergedOutlineRays and gives the partial-disc fit every
 // other ray: that must be the outline traced with kDiscOutlineRays, to the last bit, on discs of
-// many sizes and positions, whole, cut by a limb, blurred, noisy and at the window's edge.
+// many sizes and positions, whole, cut by a limb, blurred, noisy and at the window's edge; and a
+// ray traced in a pair must end where it ends traced alone.
 TEST(DiscFit, EveryOtherRayIsTheOutlineOfHalfTheRays) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -96,10 +97,15 @@ TEST(DiscFit, EveryOtherRayIsTheOutlineOfHalfTheRays) {
             }
         const Eigen::Vector2d origin(100 * unit(rng), 100 * unit(rng));
         const Eigen::Vector2d centre = origin + c + Eigen::Vector2d(unit(rng) - 0.5, unit(rng) - 0.5);
-        std::vector<OutlinePoint> merged, disc, half;
+        std::vector<OutlinePoint> merged, disc, half, alone;
         ray_outline(coverage, w, h, origin, centre, kMergedOutlineRays, merged);
         ray_outline(coverage, w, h, origin, centre, kDiscOutlineRays, disc);
         every_other_ray(merged, half);
+        // Rays are traced two at a time where the processor can; one ray alone is traced by
+        // itself. The first ray of any count points along +x.
+        ray_outline(coverage, w, h, origin, centre, 1, alone);
+        ASSERT_EQ(alone[0].at.x(), disc[0].at.x()) << "trial " << trial;
+        ASSERT_EQ(alone[0].at.y(), disc[0].at.y()) << "trial " << trial;
         ASSERT_EQ(half.size(), disc.size());
         for (std::size_t k = 0; k < disc.size(); ++k) {
             // Bitwise: EXPECT_EQ on doubles compares exactly.
