@@ -257,11 +257,12 @@ bool refine_circle(const std::vector<OutlinePoint>& outline, const std::uint8_t*
 }
 
 double covered_arc_deg(const std::array<bool, 72>& bins) {
-    int longest_gap = 0;
-    for (std::size_t start = 0; start < bins.size(); ++start) {
-        int gap = 0;
-        while (gap < 72 && !bins[(start + static_cast<std::size_t>(gap)) % 72]) ++gap;
-        longest_gap = std::max(longest_gap, gap);
+    // The longest run of empty bins, cyclic: one pass over the bins twice round (a run is at
+    // most all 72).
+    int longest_gap = 0, gap = 0;
+    for (std::size_t k = 0; k < 2 * bins.size(); ++k) {
+        gap = bins[k % bins.size()] ? 0 : gap + 1;
+        longest_gap = std::max(longest_gap, std::min(gap, 72));
     }
     return 5.0 * (72 - longest_gap);
 }

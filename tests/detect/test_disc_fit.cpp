@@ -74,6 +74,26 @@ TEST(DiscFit, RayOutlineOfExactCoverageLiesOnTheCircle) {
     EXPECT_NEAR(fit.radius, r, 0.05);
 }
 
+// 360 degrees less the longest cyclic run of empty 5-degree bins, against a count of every run
+// from every start, on generated patterns: none, all, one bin, runs across the wrap-around.
+TEST(DiscFit, CoveredArcIsTheCircleLessTheLongestGap) {
+    std::mt19937 rng(5);
+    for (int trial = 0; trial < 2000; ++trial) {
+        std::array<bool, 72> bins{};
+        const double fill = trial % 4 == 0 ? 0.02 : std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+        for (auto& b : bins) b = std::uniform_real_distribution<double>(0.0, 1.0)(rng) < fill;
+        if (trial == 0) bins.fill(false);
+        if (trial == 1) bins.fill(true);
+        int longest = 0;
+        for (int start = 0; start < 72; ++start) {
+            int run = 0;
+            while (run < 72 && !bins[static_cast<std::size_t>((start + run) % 72)]) ++run;
+            longest = std::max(longest, run);
+        }
+        ASSERT_EQ(covered_arc_deg(bins), 5.0 * (72 - longest)) << "trial " << trial;
+    }
+}
+
 // The detector traces a blob once with kMergedOutlineRays and gives the partial-disc fit every
 // other ray: that must be the outline traced with kDiscOutlineRays, to the last bit, on discs of
 // many sizes and positions, whole, cut by a limb, blurred, noisy and at the window's edge; and a
