@@ -75,12 +75,18 @@ MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen:
     // the first rounds, once the discs are near.
     using Vector6d = Eigen::Matrix<double, 6, 1>;
     using Matrix6d = Eigen::Matrix<double, 6, 6>;
+    struct Term {
+        double jx, jy, r;
+    };
+    thread_local std::array<std::vector<Term>, 2> terms;  // per disc; reused, so no allocation once grown
     for (int it = 0; it < options.rounds; ++it) {
         // A point's residual depends on its nearer disc alone, so the normal equations are two
-        // 3 x 3 blocks on the diagonal (the rest stays zero); each is summed by itself.
-        std::array<Eigen::Matrix3d, 2> block{Eigen::Matrix3d::Zero(), Eigen::Matrix3d::Zero()};
-        Vector6d jtr = Vector6d::Zero();
-        std::array<int, 2> used{0, 0};
+        // 3 x 3 blocks on the diagonal (the rest stays zero). The points' Jacobian rows
+        // (jx, jy, -1) and residuals are listed per disc first, then each block is summed over
+        // its list in outline order, in registers (summing into a block picked per point waits
+        // on memory every point).
+        terms[0].clear();
+        terms[1].clear();
         for (const OutlinePoint& p : outline) {
             const double e0 = edge_distance(p.at, c[0]), e1 = edge_distance(p.at, c[1]);
             const int k = e0 <= e1 ? 0 : 1;
@@ -89,15 +95,29 @@ MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen:
             const Eigen::Vector2d d = p.at - c[static_cast<std::size_t>(k)].centre;
             const double len = d.norm();
             if (len < 1e-9) continue;
-            const Eigen::Vector3d j(-d.x() / len, -d.y() / len, -1.0);
-            block[static_cast<std::size_t>(k)] += j * j.transpose();
-            jtr.segment<3>(3 * k) += j * r;
-            ++used[static_cast<std::size_t>(k)];
+            terms[static_cast<std::size_t>(k)].push_back({-d.x() / len, -d.y() / len, r});
         }
-        if (used[0] < 4 || used[1] < 4) return out;  // one disc explains no part of the outline
+        // one disc explains no part of the outline
+        if (terms[0].size() < 4 || terms[1].size() < 4) return out;
         Matrix6d jtj = Matrix6d::Zero();
-        jtj.topLeftCorner<3, 3>() = block[0];
-        jtj.bottomRightCorner<3, 3>() = block[1];
+        Vector6d jtr = Vector6d::Zero();
+        for (int k = 0; k < 2; ++k) {
+            // The sums of j j^T and j r, element by element as Eigen's products add them.
+            double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0, xr = 0, yr = 0, zr = 0;
+            for (const Term& t : terms[static_cast<std::size_t>(k)]) {
+                xx += t.jx * t.jx;
+                xy += t.jx * t.jy;
+                xz += t.jx * -1.0;
+                yy += t.jy * t.jy;
+                yz += t.jy * -1.0;
+                zz += -1.0 * -1.0;
+                xr += t.jx * t.r;
+                yr += t.jy * t.r;
+                zr += -1.0 * t.r;
+            }
+            jtj.block<3, 3>(3 * k, 3 * k) << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+            jtr.segment<3>(3 * k) << xr, yr, zr;
+        }
         jtj.diagonal().array() += 1e-3 * (1.0 + jtj.diagonal().array());
         const Vector6d step = jtj.ldlt().solve(-jtr);
         if (!step.allFinite()) return out;
