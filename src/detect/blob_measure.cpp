@@ -72,6 +72,7 @@ long split_window(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
     ws.ring.clear();
     ws.coverage.assign(static_cast<std::size_t>(window.size()), 0.0f);
     long deep = 0;
+    CoverageSums acc = sums;  // summed in registers, not through the caller's memory
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const int i = y * w + x;
@@ -81,7 +82,7 @@ long split_window(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
                 mask[i] = 2;
                 ++deep;
                 ws.coverage[static_cast<std::size_t>(i)] = 1.0f;
-                sums.add(window.x0 + i % w, window.y0 + i / w, 1.0);
+                acc.add(window.x0 + i % w, window.y0 + i / w, 1.0);
             } else if (d <= fringe_px) {
                 ws.fringe.push_back(i);
             } else if (d <= fringe_px + 2) {
@@ -91,6 +92,7 @@ long split_window(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
                 ws.ring.push_back({float(x), float(y), q.x(), q.y()});
             }
         }
+    sums = acc;
     return deep;
 }
 
@@ -113,11 +115,12 @@ void estimate_background(const ClassComponent& c, const BlobWindow& window, int 
         std::nth_element(ws.scratch.begin(), ws.scratch.begin() + static_cast<long>(ws.scratch.size() / 2), ws.scratch.end());
         bg.median[k] = ws.scratch[ws.scratch.size() / 2];
     }
+    float noise = 0.0f;  // in a register, not through the workspace
     for (const auto& r : ws.ring) {
-        bg.noise += std::abs(r[2] - bg.median.x()) + std::abs(r[3] - bg.median.y());
+        noise += std::abs(r[2] - bg.median.x()) + std::abs(r[3] - bg.median.y());
         bg.bin_q[static_cast<std::size_t>(bg.bins.of(r[0], r[1]))] += Eigen::Vector3f(r[2], r[3], 1.0f);
     }
-    bg.noise /= static_cast<float>(ws.ring.size());
+    bg.noise = noise / static_cast<float>(ws.ring.size());
     // Empty bins borrow from the nearest filled neighbour (z counts the hops + 1 once filled).
     const int bins = bg.bins.count;
     int filled = 0;
@@ -216,6 +219,7 @@ void spread_reference_colour(const cv::Mat& bgr, const BlobWindow& window, int f
 void weigh_fringe(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindow& window, MeasureWorkspace& ws,
                   CoverageSums& sums) {
     const LocalBackground& bg = ws.background;
+    CoverageSums acc = sums;  // summed in registers, not through the caller's memory
     for (const int i : ws.fringe) {
         const bool in_blob = ws.mask[i] != 0;
         const std::uint8_t* p = window.pixel(bgr, i);
@@ -238,9 +242,10 @@ void weigh_fringe(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
         }
         if (weight > 0.0) {
             ws.coverage[static_cast<std::size_t>(i)] = static_cast<float>(weight);
-            sums.add(window.x0 + i % window.w, window.y0 + i / window.w, weight);
+            acc.add(window.x0 + i % window.w, window.y0 + i / window.w, weight);
         }
     }
+    sums = acc;
 }
 
 CoverageShape coverage_shape(const CoverageSums& s) {
