@@ -85,17 +85,21 @@ MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen:
         // (jx, jy, -1) and residuals are listed per disc first, then each block is summed over
         // its list in outline order, in registers (summing into a block picked per point waits
         // on memory every point).
+        // The distances to both centres side by side (one square root and one division for
+        // two; each lane is edge_distance's arithmetic, so the same values).
         terms[0].clear();
         terms[1].clear();
+        const Eigen::Array2d centre_x(c[0].centre.x(), c[1].centre.x()), centre_y(c[0].centre.y(), c[1].centre.y());
+        const Eigen::Array2d radius(c[0].radius, c[1].radius);
         for (const OutlinePoint& p : outline) {
-            const double e0 = edge_distance(p.at, c[0]), e1 = edge_distance(p.at, c[1]);
-            const int k = e0 <= e1 ? 0 : 1;
-            const double r = std::min(e0, e1);
+            const Eigen::Array2d dx = p.at.x() - centre_x, dy = p.at.y() - centre_y;
+            const Eigen::Array2d len = (dx * dx + dy * dy).sqrt(), e = len - radius;
+            const int k = e[0] <= e[1] ? 0 : 1;
+            const double r = std::min(e[0], e[1]);
             if (it >= 3 && std::abs(r) > options.outlier_px) continue;
-            const Eigen::Vector2d d = p.at - c[static_cast<std::size_t>(k)].centre;
-            const double len = d.norm();
-            if (len < 1e-9) continue;
-            terms[static_cast<std::size_t>(k)].push_back({-d.x() / len, -d.y() / len, r});
+            if (len[k] < 1e-9) continue;
+            const Eigen::Array2d j = -Eigen::Array2d(dx[k], dy[k]) / len[k];
+            terms[static_cast<std::size_t>(k)].push_back({j[0], j[1], r});
         }
         // one disc explains no part of the outline
         if (terms[0].size() < 4 || terms[1].size() < 4) return out;
