@@ -242,7 +242,8 @@ bool refine_circle(const std::vector<OutlinePoint>& outline, const std::uint8_t*
             const Eigen::Vector2d d = outline[k].at - circle.centre;
             const double len = d.norm();
             if (len < 1e-9) continue;
-            const double jx = -d.x() / len, jy = -d.y() / len, r = len - circle.radius;
+            const Eigen::Array2d j = -d.array() / len;  // both in one packed division
+            const double jx = j[0], jy = j[1], r = len - circle.radius;
             xx += jx * jx;
             xy += jx * jy;
             xz += jx * -1.0;
