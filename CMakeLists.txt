@@ -80,6 +80,8 @@ target_compile_definitions(huecap_image_files PRIVATE HUECAP_IMAGE_CODECS_BUILT=
 add_dependencies(huecap_image_files huecap_image_codecs)
 huecap_library(huecap_detect    src/detect  huecap_colour huecap_image_files nlohmann_json::nlohmann_json
   ${HUECAP_OPENCV_VISION})
+# The detector's square roots inline to one instruction (no errno to set: the values are the same).
+target_compile_options(huecap_detect PRIVATE -fno-math-errno)
 huecap_library(huecap_stereo    src/stereo  huecap_io huecap_image_files nlohmann_json::nlohmann_json
   ${HUECAP_OPENCV_VISION} PkgConfig::FFMPEG)
 huecap_library(huecap_solve     src/solve   huecap_io nlohmann_json::nlohmann_json)
