@@ -96,6 +96,31 @@ long split_window(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
     return deep;
 }
 
+namespace {
+
+// The value nth_element would put at values[n / 2]. Opponent chroma from 8-bit colour is a
+// multiple of one half, within +-255, so the values are counted by half steps over their range
+// (no branch on the data to mispredict); any other values are selected by nth_element.
+float middle_value(std::vector<float>& values, std::vector<int>& counts) {
+    const std::size_t middle = values.size() / 2;
+    const auto [low, high] = std::minmax_element(values.begin(), values.end());
+    const float lowest = *low, highest = *high;
+    bool halves = lowest >= -255.0f && highest <= 255.0f;
+    for (std::size_t i = 0; halves && i < values.size(); ++i) halves = 2.0f * values[i] == std::floor(2.0f * values[i]);
+    if (!halves) {
+        std::nth_element(values.begin(), values.begin() + static_cast<long>(middle), values.end());
+        return values[middle];
+    }
+    const int base = static_cast<int>(2.0f * lowest);
+    counts.assign(static_cast<std::size_t>(static_cast<int>(2.0f * highest) - base + 1), 0);
+    for (const float v : values) ++counts[static_cast<std::size_t>(static_cast<int>(2.0f * v) - base)];
+    std::size_t seen = 0, key = 0;
+    while ((seen += static_cast<std::size_t>(counts[key])) <= middle) ++key;
+    return 0.5f * static_cast<float>(base + static_cast<int>(key));
+}
+
+}  // namespace
+
 void estimate_background(const ClassComponent& c, const BlobWindow& window, int fringe_px, MeasureWorkspace& ws) {
     // Per direction from the blob the mean of the ring pixels there, so a background that
     // changes around the marker (a gradient, a body's edge, a neighbouring object) is taken from
@@ -112,8 +137,7 @@ void estimate_background(const ClassComponent& c, const BlobWindow& window, int 
     for (int k = 0; k < 2; ++k) {
         ws.scratch.clear();
         for (const auto& r : ws.ring) ws.scratch.push_back(r[2 + k]);
-        std::nth_element(ws.scratch.begin(), ws.scratch.begin() + static_cast<long>(ws.scratch.size() / 2), ws.scratch.end());
-        bg.median[k] = ws.scratch[ws.scratch.size() / 2];
+        bg.median[k] = middle_value(ws.scratch, ws.counts);
     }
     float noise = 0.0f;  // in a register, not through the workspace
     for (const auto& r : ws.ring) {

@@ -105,6 +105,7 @@ struct MeasureWorkspace {
     std::vector<std::uint8_t> known;         // pass at which `reference` became known, 0 not yet
     std::vector<float> coverage;             // weight in the centroid
     std::vector<float> scratch;
+    std::vector<int> counts;  // step 4's count of ring colours
     std::vector<OutlinePoint> outline;       // the merged-blob split's (kMergedOutlineRays)
     std::vector<OutlinePoint> disc_outline;  // the partial-disc fit's (kDiscOutlineRays)
     LocalBackground background;
