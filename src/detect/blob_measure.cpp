@@ -69,6 +69,7 @@ long split_window(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
     const int w = window.w, h = window.h;
     std::vector<std::uint8_t>& mask = ws.mask;
     ws.fringe.clear();
+    ws.fringe_xy.clear();
     ws.ring.clear();
     ws.coverage.assign(static_cast<std::size_t>(window.size()), 0.0f);
     long deep = 0;
@@ -82,9 +83,10 @@ long split_window(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
                 mask[i] = 2;
                 ++deep;
                 ws.coverage[static_cast<std::size_t>(i)] = 1.0f;
-                acc.add(window.x0 + i % w, window.y0 + i / w, 1.0);
+                acc.add(window.x0 + x, window.y0 + y, 1.0);
             } else if (d <= fringe_px) {
                 ws.fringe.push_back(i);
+                ws.fringe_xy.push_back({x, y});
             } else if (d <= fringe_px + 2) {
                 const std::uint8_t* p = window.pixel(bgr, i);
                 if (lut.fast_class_of(p[2], p[1], p[0]) != MarkerClassLut::kNoClass) continue;
@@ -170,10 +172,14 @@ bool stands_out(const cv::Mat& bgr, const BlobWindow& window, const MeasureWorks
     if (!bg.usable) return true;
     Eigen::Vector2f contrast = Eigen::Vector2f::Zero();
     long count = 0;
-    for (int i = 0; i < window.size(); ++i) {
-        if (!ws.mask[i]) continue;
-        contrast += opponent_chroma(window.pixel(bgr, i)) - bg.at(i, window.w);
-        ++count;
+    for (int y = 0; y < window.h; ++y) {
+        const std::uint8_t* row = bgr.ptr<std::uint8_t>(window.y0 + y) + 3 * window.x0;
+        const std::uint8_t* mask = ws.mask.data() + static_cast<std::ptrdiff_t>(y) * window.w;
+        for (int x = 0; x < window.w; ++x) {
+            if (!mask[x]) continue;
+            contrast += opponent_chroma(row + 3 * x) - bg.at_xy(x, y);
+            ++count;
+        }
     }
     return !(contrast.norm() / static_cast<float>(count) < std::max(float(min_contrast), 2.0f * bg.noise));
 }
@@ -192,9 +198,10 @@ void spread_reference_colour(const cv::Mat& bgr, const BlobWindow& window, int f
         // The 8 neighbours row by row (the pixel itself is not known yet, so it never counts).
         const std::array<int, 8> around{-w - 1, -w, -w + 1, -1, 1, w - 1, w, w + 1};
         for (int pass = 1; pass <= fringe_px + 2; ++pass)
-            for (const int i : ws.fringe) {
+            for (std::size_t f = 0; f < ws.fringe.size(); ++f) {
+                const int i = ws.fringe[f];
                 if (ws.known[i]) continue;
-                const int x = i % w, y = i / w;
+                const int x = ws.fringe_xy[f][0], y = ws.fringe_xy[f][1];
                 Eigen::Vector2f sum = Eigen::Vector2f::Zero();
                 int known = 0;
                 // Known before this pass: 1..pass (0 is unknown, pass + 1 known in this pass).
@@ -244,15 +251,16 @@ void weigh_fringe(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
                   CoverageSums& sums) {
     const LocalBackground& bg = ws.background;
     CoverageSums acc = sums;  // summed in registers, not through the caller's memory
-    for (const int i : ws.fringe) {
+    for (std::size_t f = 0; f < ws.fringe.size(); ++f) {
+        const int i = ws.fringe[f], x = ws.fringe_xy[f][0], y = ws.fringe_xy[f][1];
         const bool in_blob = ws.mask[i] != 0;
-        const std::uint8_t* p = window.pixel(bgr, i);
+        const std::uint8_t* p = bgr.ptr<std::uint8_t>(window.y0 + y) + 3 * (window.x0 + x);
         if (!in_blob && lut.fast_class_of(p[2], p[1], p[0]) != MarkerClassLut::kNoClass) continue;  // another marker
         double weight = in_blob ? 1.0 : 0.0;
         if (bg.usable && ws.known[i]) {
             const Eigen::Vector2f q = opponent_chroma(p);
             float best_residual = 1e30f;
-            for (const Eigen::Vector2f& b : {bg.at(i, window.w), bg.median}) {
+            for (const Eigen::Vector2f& b : {bg.at_xy(x, y), bg.median}) {
                 const Eigen::Vector2f e = ws.reference[i] - b;
                 const float den = e.squaredNorm();
                 if (den <= 1.0f) continue;
@@ -266,7 +274,7 @@ void weigh_fringe(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
         }
         if (weight > 0.0) {
             ws.coverage[static_cast<std::size_t>(i)] = static_cast<float>(weight);
-            acc.add(window.x0 + i % window.w, window.y0 + i / window.w, weight);
+            acc.add(window.x0 + x, window.y0 + y, weight);
         }
     }
     sums = acc;

@@ -89,8 +89,10 @@ struct LocalBackground {
     Eigen::Vector2f median = Eigen::Vector2f::Zero();
     float noise = 0.0f;
     Eigen::Vector2f at(int window_index, int window_width) const {
-        const Eigen::Vector3f& b =
-            bin_q[static_cast<std::size_t>(bins.of(float(window_index % window_width), float(window_index / window_width)))];
+        return at_xy(window_index % window_width, window_index / window_width);
+    }
+    Eigen::Vector2f at_xy(int x, int y) const {  // window x, y
+        const Eigen::Vector3f& b = bin_q[static_cast<std::size_t>(bins.of(float(x), float(y)))];
         return {b.x(), b.y()};
     }
 };
@@ -100,6 +102,7 @@ struct MeasureWorkspace {
     std::vector<std::uint8_t> mask;      // 0 outside, 1 blob, 2 deep interior
     std::vector<std::uint8_t> distance;  // chessboard distance to the blob (255 beyond)
     std::vector<int> fringe;             // window pixels within the fringe, not deep
+    std::vector<std::array<int, 2>> fringe_xy;  // their window x and y (no division per use)
     std::vector<std::array<float, 4>> ring;  // background ring pixels: window x, y, q
     std::vector<Eigen::Vector2f> reference;  // reference marker colour (opponent plane)
     std::vector<std::uint8_t> known;         // pass at which `reference` became known, 0 not yet
