@@ -44,10 +44,6 @@ void set_outline_normals(OutlinePoint* outline, std::size_t n) {
     }
 }
 
-}  // namespace
-
-namespace {
-
 constexpr double kRayStep = 0.5;  // pixels between samples along a ray
 constexpr int kEmptyToEnd = 6;    // samples in a row with no coverage (3 px) end the blob
 
