@@ -8,7 +8,6 @@ namespace huecap {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kOutlineRays = 48;  // for the partial-disc fit
 
 }  // namespace
 
@@ -70,9 +69,11 @@ long split_window(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
     const int w = window.w, h = window.h;
     std::vector<std::uint8_t>& mask = ws.mask;
     ws.fringe.clear();
+    ws.fringe_xy.clear();
     ws.ring.clear();
     ws.coverage.assign(static_cast<std::size_t>(window.size()), 0.0f);
     long deep = 0;
+    CoverageSums acc = sums;  // summed in registers, not through the caller's memory
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const int i = y * w + x;
@@ -82,9 +83,10 @@ long split_window(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
                 mask[i] = 2;
                 ++deep;
                 ws.coverage[static_cast<std::size_t>(i)] = 1.0f;
-                sums.add(window.x0 + i % w, window.y0 + i / w, 1.0);
+                acc.add(window.x0 + x, window.y0 + y, 1.0);
             } else if (d <= fringe_px) {
                 ws.fringe.push_back(i);
+                ws.fringe_xy.push_back({x, y});
             } else if (d <= fringe_px + 2) {
                 const std::uint8_t* p = window.pixel(bgr, i);
                 if (lut.fast_class_of(p[2], p[1], p[0]) != MarkerClassLut::kNoClass) continue;
@@ -92,8 +94,34 @@ long split_window(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
                 ws.ring.push_back({float(x), float(y), q.x(), q.y()});
             }
         }
+    sums = acc;
     return deep;
 }
+
+namespace {
+
+// The value nth_element would put at values[n / 2]. Opponent chroma from 8-bit colour is a
+// multiple of one half, within +-255, so the values are counted by half steps over their range
+// (no branch on the data to mispredict); any other values are selected by nth_element.
+float middle_value(std::vector<float>& values, std::vector<int>& counts) {
+    const std::size_t middle = values.size() / 2;
+    const auto [low, high] = std::minmax_element(values.begin(), values.end());
+    const float lowest = *low, highest = *high;
+    bool halves = lowest >= -255.0f && highest <= 255.0f;
+    for (std::size_t i = 0; halves && i < values.size(); ++i) halves = 2.0f * values[i] == std::floor(2.0f * values[i]);
+    if (!halves) {
+        std::nth_element(values.begin(), values.begin() + static_cast<long>(middle), values.end());
+        return values[middle];
+    }
+    const int base = static_cast<int>(2.0f * lowest);
+    counts.assign(static_cast<std::size_t>(static_cast<int>(2.0f * highest) - base + 1), 0);
+    for (const float v : values) ++counts[static_cast<std::size_t>(static_cast<int>(2.0f * v) - base)];
+    std::size_t seen = 0, key = 0;
+    while ((seen += static_cast<std::size_t>(counts[key])) <= middle) ++key;
+    return 0.5f * static_cast<float>(base + static_cast<int>(key));
+}
+
+}  // namespace
 
 void estimate_background(const ClassComponent& c, const BlobWindow& window, int fringe_px, MeasureWorkspace& ws) {
     // Per direction from the blob the mean of the ring pixels there, so a background that
@@ -111,14 +139,14 @@ void estimate_background(const ClassComponent& c, const BlobWindow& window, int 
     for (int k = 0; k < 2; ++k) {
         ws.scratch.clear();
         for (const auto& r : ws.ring) ws.scratch.push_back(r[2 + k]);
-        std::nth_element(ws.scratch.begin(), ws.scratch.begin() + static_cast<long>(ws.scratch.size() / 2), ws.scratch.end());
-        bg.median[k] = ws.scratch[ws.scratch.size() / 2];
+        bg.median[k] = middle_value(ws.scratch, ws.counts);
     }
+    float noise = 0.0f;  // in a register, not through the workspace
     for (const auto& r : ws.ring) {
-        bg.noise += std::abs(r[2] - bg.median.x()) + std::abs(r[3] - bg.median.y());
+        noise += std::abs(r[2] - bg.median.x()) + std::abs(r[3] - bg.median.y());
         bg.bin_q[static_cast<std::size_t>(bg.bins.of(r[0], r[1]))] += Eigen::Vector3f(r[2], r[3], 1.0f);
     }
-    bg.noise /= static_cast<float>(ws.ring.size());
+    bg.noise = noise / static_cast<float>(ws.ring.size());
     // Empty bins borrow from the nearest filled neighbour (z counts the hops + 1 once filled).
     const int bins = bg.bins.count;
     int filled = 0;
@@ -144,10 +172,14 @@ bool stands_out(const cv::Mat& bgr, const BlobWindow& window, const MeasureWorks
     if (!bg.usable) return true;
     Eigen::Vector2f contrast = Eigen::Vector2f::Zero();
     long count = 0;
-    for (int i = 0; i < window.size(); ++i) {
-        if (!ws.mask[i]) continue;
-        contrast += opponent_chroma(window.pixel(bgr, i)) - bg.at(i, window.w);
-        ++count;
+    for (int y = 0; y < window.h; ++y) {
+        const std::uint8_t* row = bgr.ptr<std::uint8_t>(window.y0 + y) + 3 * window.x0;
+        const std::uint8_t* mask = ws.mask.data() + static_cast<std::ptrdiff_t>(y) * window.w;
+        for (int x = 0; x < window.w; ++x) {
+            if (!mask[x]) continue;
+            contrast += opponent_chroma(row + 3 * x) - bg.at_xy(x, y);
+            ++count;
+        }
     }
     return !(contrast.norm() / static_cast<float>(count) < std::max(float(min_contrast), 2.0f * bg.noise));
 }
@@ -163,23 +195,34 @@ void spread_reference_colour(const cv::Mat& bgr, const BlobWindow& window, int f
                 ws.reference[i] = opponent_chroma(window.pixel(bgr, i));
                 ws.known[i] = 1;
             }
+        // The 8 neighbours row by row (the pixel itself is not known yet, so it never counts).
+        const std::array<int, 8> around{-w - 1, -w, -w + 1, -1, 1, w - 1, w, w + 1};
         for (int pass = 1; pass <= fringe_px + 2; ++pass)
-            for (const int i : ws.fringe) {
+            for (std::size_t f = 0; f < ws.fringe.size(); ++f) {
+                const int i = ws.fringe[f];
                 if (ws.known[i]) continue;
-                const int x = i % w, y = i / w;
+                const int x = ws.fringe_xy[f][0], y = ws.fringe_xy[f][1];
                 Eigen::Vector2f sum = Eigen::Vector2f::Zero();
                 int known = 0;
-                const bool inside = x > 0 && y > 0 && x + 1 < w && y + 1 < h;  // all 8 neighbours exist
-                for (int dy = -1; dy <= 1; ++dy)
-                    for (int dx = -1; dx <= 1; ++dx) {
-                        const int nx = x + dx, ny = y + dy;
-                        if (!inside && (nx < 0 || ny < 0 || nx >= w || ny >= h)) continue;
-                        const int j = i + dy * w + dx;
-                        const std::uint8_t k = ws.known[j];
-                        if (k == 0 || k > pass) continue;
-                        sum += ws.reference[j];
-                        ++known;
-                    }
+                // Known before this pass: 1..pass (0 is unknown, pass + 1 known in this pass).
+                const auto counts = [&](int j) { return static_cast<unsigned>(ws.known[j]) - 1u < static_cast<unsigned>(pass); };
+                if (x > 0 && y > 0 && x + 1 < w && y + 1 < h) {  // all 8 neighbours exist
+                    for (const int o : around)
+                        if (counts(i + o)) {
+                            sum += ws.reference[i + o];
+                            ++known;
+                        }
+                } else {
+                    for (int dy = -1; dy <= 1; ++dy)
+                        for (int dx = -1; dx <= 1; ++dx) {
+                            const int nx = x + dx, ny = y + dy;
+                            if ((dx == 0 && dy == 0) || nx < 0 || ny < 0 || nx >= w || ny >= h) continue;
+                            const int j = i + dy * w + dx;
+                            if (!counts(j)) continue;
+                            sum += ws.reference[j];
+                            ++known;
+                        }
+                }
                 if (known == 0) continue;
                 ws.reference[i] = sum / float(known);
                 ws.known[i] = static_cast<std::uint8_t>(pass + 1);
@@ -207,15 +250,17 @@ void spread_reference_colour(const cv::Mat& bgr, const BlobWindow& window, int f
 void weigh_fringe(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindow& window, MeasureWorkspace& ws,
                   CoverageSums& sums) {
     const LocalBackground& bg = ws.background;
-    for (const int i : ws.fringe) {
+    CoverageSums acc = sums;  // summed in registers, not through the caller's memory
+    for (std::size_t f = 0; f < ws.fringe.size(); ++f) {
+        const int i = ws.fringe[f], x = ws.fringe_xy[f][0], y = ws.fringe_xy[f][1];
         const bool in_blob = ws.mask[i] != 0;
-        const std::uint8_t* p = window.pixel(bgr, i);
+        const std::uint8_t* p = bgr.ptr<std::uint8_t>(window.y0 + y) + 3 * (window.x0 + x);
         if (!in_blob && lut.fast_class_of(p[2], p[1], p[0]) != MarkerClassLut::kNoClass) continue;  // another marker
         double weight = in_blob ? 1.0 : 0.0;
         if (bg.usable && ws.known[i]) {
             const Eigen::Vector2f q = opponent_chroma(p);
             float best_residual = 1e30f;
-            for (const Eigen::Vector2f& b : {bg.at(i, window.w), bg.median}) {
+            for (const Eigen::Vector2f& b : {bg.at_xy(x, y), bg.median}) {
                 const Eigen::Vector2f e = ws.reference[i] - b;
                 const float den = e.squaredNorm();
                 if (den <= 1.0f) continue;
@@ -229,9 +274,10 @@ void weigh_fringe(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
         }
         if (weight > 0.0) {
             ws.coverage[static_cast<std::size_t>(i)] = static_cast<float>(weight);
-            sums.add(window.x0 + i % window.w, window.y0 + i / window.w, weight);
+            acc.add(window.x0 + x, window.y0 + y, weight);
         }
     }
+    sums = acc;
 }
 
 CoverageShape coverage_shape(const CoverageSums& s) {
@@ -252,12 +298,16 @@ CoverageShape coverage_shape(const CoverageSums& s) {
 }
 
 PartialDisc recover_partial_disc(const BlobWindow& window, const CoverageShape& shape, int min_hidden_rays,
-                                 MeasureWorkspace& ws) {
+                                 MeasureWorkspace& ws, bool merged_outline_traced) {
     PartialDisc out;
-    ws.outline.clear();
-    ray_outline(ws.coverage, window.w, window.h, Eigen::Vector2d(window.x0, window.y0), shape.centre, kOutlineRays,
-                ws.outline);
-    const DiscFit disc = fit_visible_disc(ws.outline);
+    if (merged_outline_traced) {
+        every_other_ray(ws.outline, ws.disc_outline);
+    } else {
+        ws.disc_outline.clear();
+        ray_outline(ws.coverage, window.w, window.h, Eigen::Vector2d(window.x0, window.y0), shape.centre, kDiscOutlineRays,
+                    ws.disc_outline);
+    }
+    const DiscFit disc = fit_visible_disc(ws.disc_outline);
     if (!disc.ok || disc.hidden < min_hidden_rays) return out;
     out.ok = true;
     out.centre = disc.centre;

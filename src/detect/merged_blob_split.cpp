@@ -3,13 +3,13 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace huecap {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kSplitOutlineRays = 96;  // a merged blob is long: more rays than one disc needs
 
 // Signed distance of p to the edge of a disc (negative inside).
 double edge_distance(const Eigen::Vector2d& p, const Circle& c) { return (p - c.centre).norm() - c.radius; }
@@ -75,25 +75,53 @@ MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen:
     // the first rounds, once the discs are near.
     using Vector6d = Eigen::Matrix<double, 6, 1>;
     using Matrix6d = Eigen::Matrix<double, 6, 6>;
+    struct Term {
+        double jx, jy, r;
+    };
+    thread_local std::array<std::vector<Term>, 2> terms;  // per disc; reused, so no allocation once grown
     for (int it = 0; it < options.rounds; ++it) {
+        // A point's residual depends on its nearer disc alone, so the normal equations are two
+        // 3 x 3 blocks on the diagonal (the rest stays zero). The points' Jacobian rows
+        // (jx, jy, -1) and residuals are listed per disc first, then each block is summed over
+        // its list in outline order, in registers (summing into a block picked per point waits
+        // on memory every point).
+        // The distances to both centres side by side (one square root and one division for
+        // two; each lane is edge_distance's arithmetic, so the same values).
+        terms[0].clear();
+        terms[1].clear();
+        const Eigen::Array2d centre_x(c[0].centre.x(), c[1].centre.x()), centre_y(c[0].centre.y(), c[1].centre.y());
+        const Eigen::Array2d radius(c[0].radius, c[1].radius);
+        for (const OutlinePoint& p : outline) {
+            const Eigen::Array2d dx = p.at.x() - centre_x, dy = p.at.y() - centre_y;
+            const Eigen::Array2d len = (dx * dx + dy * dy).sqrt(), e = len - radius;
+            const int k = e[0] <= e[1] ? 0 : 1;
+            const double r = std::min(e[0], e[1]);
+            if (it >= 3 && std::abs(r) > options.outlier_px) continue;
+            if (len[k] < 1e-9) continue;
+            const Eigen::Array2d j = -Eigen::Array2d(dx[k], dy[k]) / len[k];
+            terms[static_cast<std::size_t>(k)].push_back({j[0], j[1], r});
+        }
+        // one disc explains no part of the outline
+        if (terms[0].size() < 4 || terms[1].size() < 4) return out;
         Matrix6d jtj = Matrix6d::Zero();
         Vector6d jtr = Vector6d::Zero();
-        std::array<int, 2> used{0, 0};
-        for (const OutlinePoint& p : outline) {
-            const double e0 = edge_distance(p.at, c[0]), e1 = edge_distance(p.at, c[1]);
-            const int k = e0 <= e1 ? 0 : 1;
-            const double r = std::min(e0, e1);
-            if (it >= 3 && std::abs(r) > options.outlier_px) continue;
-            const Eigen::Vector2d d = p.at - c[static_cast<std::size_t>(k)].centre;
-            const double len = d.norm();
-            if (len < 1e-9) continue;
-            Vector6d j = Vector6d::Zero();
-            j.segment<3>(3 * k) = Eigen::Vector3d(-d.x() / len, -d.y() / len, -1.0);
-            jtj += j * j.transpose();
-            jtr += j * r;
-            ++used[static_cast<std::size_t>(k)];
+        for (int k = 0; k < 2; ++k) {
+            // The sums of j j^T and j r, element by element as Eigen's products add them.
+            double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0, xr = 0, yr = 0, zr = 0;
+            for (const Term& t : terms[static_cast<std::size_t>(k)]) {
+                xx += t.jx * t.jx;
+                xy += t.jx * t.jy;
+                xz += t.jx * -1.0;
+                yy += t.jy * t.jy;
+                yz += t.jy * -1.0;
+                zz += -1.0 * -1.0;
+                xr += t.jx * t.r;
+                yr += t.jy * t.r;
+                zr += -1.0 * t.r;
+            }
+            jtj.block<3, 3>(3 * k, 3 * k) << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+            jtr.segment<3>(3 * k) << xr, yr, zr;
         }
-        if (used[0] < 4 || used[1] < 4) return out;  // one disc explains no part of the outline
         jtj.diagonal().array() += 1e-3 * (1.0 + jtj.diagonal().array());
         const Vector6d step = jtj.ldlt().solve(-jtr);
         if (!step.allFinite()) return out;
@@ -117,7 +145,6 @@ MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen:
     }
     for (std::size_t k = 0; k < 2; ++k) out.arc_deg[k] = covered_arc_deg(bins[k]);
     out.rms_px = std::sqrt(sum / static_cast<double>(outline.size()));
-    out.single_rms_px = single_circle_rms(outline);
     const double overlap = disc_overlap_area(c[0].centre, c[0].radius, c[1].centre, c[1].radius);
     const double union_area = kPi * (c[0].radius * c[0].radius + c[1].radius * c[1].radius) - overlap;
     for (std::size_t k = 0; k < 2; ++k) {
@@ -127,10 +154,14 @@ MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen:
     }
     const double small = std::min(c[0].radius, c[1].radius), large = std::max(c[0].radius, c[1].radius);
     const double separation = (c[0].centre - c[1].centre).norm();
-    out.ok = out.rms_px <= options.max_rms_px && out.single_rms_px >= options.min_improvement * out.rms_px &&
-             small >= options.min_radius_ratio * large && small >= options.min_radius_px && separation >= options.min_separation_of_radius * large &&
+    out.ok = out.rms_px <= options.max_rms_px && small >= options.min_radius_ratio * large &&
+             small >= options.min_radius_px && separation >= options.min_separation_of_radius * large &&
              separation < c[0].radius + c[1].radius && std::min(out.arc_deg[0], out.arc_deg[1]) >= options.min_arc_deg &&
              std::abs(union_area - weight) <= options.max_area_error * weight;
+    // The single circle last: most blobs tried fail a test above, and it costs as much as the
+    // rounds of the union's fit.
+    out.single_rms_px = out.ok ? single_circle_rms(outline) : std::numeric_limits<double>::quiet_NaN();
+    out.ok = out.ok && out.single_rms_px >= options.min_improvement * out.rms_px;
     return out;
 }
 
@@ -167,7 +198,7 @@ MergedSplit split_merged_outline(const std::vector<OutlinePoint>& outline, const
 MergedSplit split_merged_blob(const BlobWindow& window, const CoverageSums& sums, const CoverageShape& shape,
                               MeasureWorkspace& ws, const MergedSplitOptions& options) {
     ws.outline.clear();
-    ray_outline(ws.coverage, window.w, window.h, Eigen::Vector2d(window.x0, window.y0), shape.centre, kSplitOutlineRays,
+    ray_outline(ws.coverage, window.w, window.h, Eigen::Vector2d(window.x0, window.y0), shape.centre, kMergedOutlineRays,
                 ws.outline);
     return split_merged_outline(ws.outline, shape.centre, major_axis(sums), shape.weight, options);
 }

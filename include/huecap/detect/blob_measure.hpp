@@ -89,8 +89,10 @@ struct LocalBackground {
     Eigen::Vector2f median = Eigen::Vector2f::Zero();
     float noise = 0.0f;
     Eigen::Vector2f at(int window_index, int window_width) const {
-        const Eigen::Vector3f& b =
-            bin_q[static_cast<std::size_t>(bins.of(float(window_index % window_width), float(window_index / window_width)))];
+        return at_xy(window_index % window_width, window_index / window_width);
+    }
+    Eigen::Vector2f at_xy(int x, int y) const {  // window x, y
+        const Eigen::Vector3f& b = bin_q[static_cast<std::size_t>(bins.of(float(x), float(y)))];
         return {b.x(), b.y()};
     }
 };
@@ -100,12 +102,15 @@ struct MeasureWorkspace {
     std::vector<std::uint8_t> mask;      // 0 outside, 1 blob, 2 deep interior
     std::vector<std::uint8_t> distance;  // chessboard distance to the blob (255 beyond)
     std::vector<int> fringe;             // window pixels within the fringe, not deep
+    std::vector<std::array<int, 2>> fringe_xy;  // their window x and y (no division per use)
     std::vector<std::array<float, 4>> ring;  // background ring pixels: window x, y, q
     std::vector<Eigen::Vector2f> reference;  // reference marker colour (opponent plane)
     std::vector<std::uint8_t> known;         // pass at which `reference` became known, 0 not yet
     std::vector<float> coverage;             // weight in the centroid
     std::vector<float> scratch;
-    std::vector<OutlinePoint> outline;
+    std::vector<int> counts;  // step 4's count of ring colours
+    std::vector<OutlinePoint> outline;       // the merged-blob split's (kMergedOutlineRays)
+    std::vector<OutlinePoint> disc_outline;  // the partial-disc fit's (kDiscOutlineRays)
     LocalBackground background;
 };
 
@@ -154,7 +159,9 @@ CoverageShape coverage_shape(const CoverageSums& sums);
 
 // 9. The circle through the visible outline of a partly hidden blob: when its fit is good and
 // at least `min_hidden_rays` of 48 outline rays show a part hidden, the disc's centre, radius and
-// the fraction of it that shows; nullopt-like `ok` false otherwise.
+// the fraction of it that shows; nullopt-like `ok` false otherwise. The outline is traced here,
+// or, with `merged_outline_traced` (split_merged_blob has just traced this blob into
+// `ws.outline`), taken from every other ray of that one: the same outline.
 struct PartialDisc {
     bool ok = false;
     Eigen::Vector2d centre = Eigen::Vector2d::Zero();
@@ -162,7 +169,7 @@ struct PartialDisc {
     double visible_fraction = 1.0;
 };
 PartialDisc recover_partial_disc(const BlobWindow& window, const CoverageShape& shape, int min_hidden_rays,
-                                 MeasureWorkspace& ws);
+                                 MeasureWorkspace& ws, bool merged_outline_traced = false);
 
 // A blob's confidence in [0, 1]: round, filled like a disc, not tiny, and halved at the border.
 double marker_confidence(const CoverageShape& shape, long pixels, double min_area, bool clipped);

@@ -52,7 +52,7 @@ struct MergedSplit {
     // shares add up to the blob.
     std::array<double, 2> area{0.0, 0.0};
     double rms_px = 0.0;             // the union's fit to the outline
-    double single_rms_px = 0.0;      // the best single circle's
+    double single_rms_px = 0.0;      // the best single circle's; NaN when another test fails first
     std::array<double, 2> arc_deg{0.0, 0.0};  // the arc of each circle the outline follows
 };
 
@@ -73,7 +73,8 @@ MergedSplit split_merged_outline(const std::vector<OutlinePoint>& outline, const
 Eigen::Vector2d major_axis(const CoverageSums& sums);
 
 // A step of the detector (after coverage_shape, blob_measure.hpp): the blob's outline from its
-// coverage map in `ws`, then split_merged_outline.
+// coverage map in `ws` (kMergedOutlineRays rays round its centroid, left in `ws.outline`), then
+// split_merged_outline.
 MergedSplit split_merged_blob(const BlobWindow& window, const CoverageSums& sums, const CoverageShape& shape,
                               MeasureWorkspace& ws, const MergedSplitOptions& options = {});
 
