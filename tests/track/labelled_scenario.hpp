@@ -66,6 +66,20 @@ inline Scenario make_scenario(const WalkSettings& s, int frames,
     return sc;
 }
 
+// The walk 6 s long from 0.37 s into it (mid-step), seen at `heading_rad`, with the `hidden`
+// markers hidden for the whole take (what a side-on view leaves out).
+inline Scenario hidden_for_the_take(const std::vector<const char*>& hidden, double rate, double heading_rad,
+                                    unsigned seed, const std::vector<int>& colours = paper15_colours()) {
+    WalkSettings s;
+    s.rate = rate;
+    s.heading_rad = heading_rad;
+    s.start_s = 0.37;
+    const int frames = static_cast<int>(std::lround(6 * rate));
+    std::vector<std::tuple<const char*, int, int>> occlusions;
+    for (const char* name : hidden) occlusions.emplace_back(name, 0, frames);
+    return make_scenario(s, frames, occlusions, seed, colours);
+}
+
 struct Score {
     int visible = 0, labelled = 0, wrong = 0, hidden = 0, hidden_labelled = 0;
     int longest_wrong_run = 0;  // frames, over markers: how long a wrong label lasted at most

@@ -219,14 +219,7 @@ TEST(MarkerTracker, StartsSideOnWithHalfTheBodyHidden) {
     unsigned seed = 40;
     for (double rate : {30.0, 3.0})
         for (double heading : {M_PI / 2, -M_PI / 2, 2.1}) {
-            WalkSettings s;
-            s.rate = rate;
-            s.heading_rad = heading;
-            s.start_s = 0.37;
-            const int frames = static_cast<int>(std::lround(6 * rate));
-            std::vector<std::tuple<const char*, int, int>> occlusions;
-            for (const char* name : hidden) occlusions.emplace_back(name, 0, frames);
-            const Scenario sc = make_scenario(s, frames, occlusions, ++seed);
+            const Scenario sc = hidden_for_the_take(hidden, rate, heading, ++seed);
             TrackerOptions options;
             options.rate = rate;
             const MarkerSequence seq = track_take(walk_tracker_model(), sc.points, options);
@@ -258,14 +251,8 @@ TEST(MarkerTracker, AHiddenShoulderDoesNotTakeItsElbowsPoint) {
     unsigned seed = 70;
     for (double rate : {30.0, 10.0, 3.0})
         for (double heading : {M_PI / 2, 2.1}) {
-            WalkSettings s;
-            s.rate = rate;
-            s.heading_rad = heading;
-            s.start_s = 0.37;
-            const int frames = static_cast<int>(std::lround(6 * rate));
-            std::vector<std::tuple<const char*, int, int>> occlusions;
-            for (const char* name : hidden) occlusions.emplace_back(name, 0, frames);
-            const Scenario sc = make_scenario(s, frames, occlusions, ++seed, limb_colours());
+            const Scenario sc = hidden_for_the_take(hidden, rate, heading, ++seed, limb_colours());
+            const int frames = static_cast<int>(sc.truth.size());
             TrackerOptions options;
             options.rate = rate;
             const MarkerSequence seq = track_take(walk_tracker_model(limb_colours()), sc.points, options);
