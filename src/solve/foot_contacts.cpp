@@ -117,7 +117,6 @@ void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved
                 const ContactOptions& o) {
     const int feet = static_cast<int>(c.feet.size());
     const auto p = all_positions(solved);
-    std::vector<Eigen::Isometry3d> world;
     if (targets.bridged.size() != targets.positions.size()) targets.bridged.assign(targets.positions.size(), 0);
     const bool shaped = targets.shapes.size() == targets.positions.size();
     for (int k = 0; k < feet; ++k) {
@@ -153,13 +152,12 @@ void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved
         std::vector<Eigen::Vector3d> toe_track(c.frames);
         std::vector<double> heading(c.frames, 0.0);
         for (int f = 0; f < c.frames; ++f) {
-            world_transforms(solved, f, world);
             // The foot's frame: up along the shin (knee over ankle, which the targets fix), facing
             // the pelvis's way. Not the shin's own rotation: with the knee nearly straight its
             // twist about the leg is hardly fixed and may spin the foot around from frame to frame.
             const Eigen::Vector3d up =
                 shin >= 0 ? Eigen::Vector3d((p[f][shin] - p[f][a]).normalized()) : Eigen::Vector3d(Eigen::Vector3d::UnitY());
-            const Eigen::Vector3d facing = world[0].linear() * Eigen::Vector3d::UnitZ();
+            const Eigen::Vector3d facing = solved.rotation(f, 0).toRotationMatrix() * Eigen::Vector3d::UnitZ();  // the root's
             Eigen::Vector3d forward = facing - facing.dot(up) * up;
             if (forward.norm() < 1e-6) forward = Eigen::Vector3d::UnitZ() - up.z() * up;
             forward.normalize();
@@ -196,7 +194,7 @@ void plant_feet(JointTargets& targets, const FootContacts& c, const Clip& solved
             targets.bridged[static_cast<std::size_t>(f) * targets.joints + toe] = 0;
             // As sure as the ankle it hangs from, in the same directions: a toe made up from the
             // foot's plane turns the foot, it must not outweigh the ankle's own (stereo-weak) depth.
-            if (targets.shapes.size() == targets.positions.size())
+            if (shaped)
                 targets.shapes[static_cast<std::size_t>(f) * targets.joints + toe] = targets.shapes[static_cast<std::size_t>(f) * targets.joints + a];
         }
     }
