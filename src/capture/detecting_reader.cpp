@@ -1,5 +1,6 @@
 #include "detecting_reader.hpp"
 
+#include "huecap/detect/blob_measure.hpp"
 #include "huecap/stereo/yuv420_colour_tiles.hpp"
 
 namespace huecap {
@@ -13,10 +14,10 @@ DetectingReader::DetectingReader(FrameSource& source, const MarkerDetector& dete
 bool DetectingReader::produce(DetectedFrame& f) {
     if (!source_.read_frame(f.frame)) return false;
     if (f.frame.planar && detector_.options().centres == CentreMethod::components) {
-        // Measuring a blob reads BGR up to fringe + 2 pixels around it (its background ring).
+        // Measuring a blob reads BGR as far as its window reaches (its background ring).
         const MarkerClassLut::ChromaBound& bound = detector_.lut().marker_chroma_bound();
         yuv420_colour_tiles(f.frame.planes(), bound.shift, bound.offset, colour_, scratch_);
-        colour_.around(f.frame.width, f.frame.height, detector_.options().fringe_px + 2, CameraFrame::kConvertTile, around_);
+        colour_.around(f.frame.width, f.frame.height, blob_window_margin(detector_.options().fringe_px), CameraFrame::kConvertTile, around_);
         f.frame.convert(around_, scratch_);
         detector_.detect(f.frame.bgr, colour_, f.blobs);
     } else {

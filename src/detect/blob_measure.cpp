@@ -12,7 +12,7 @@ constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
 BlobWindow blob_window(const ClassComponent& c, int fringe_px, int image_width, int image_height) {
-    const int margin = fringe_px + 2;  // the fringe, then two rings of background
+    const int margin = blob_window_margin(fringe_px);
     BlobWindow win;
     win.x0 = std::max(0, c.x0 - margin);
     win.y0 = std::max(0, c.y0 - margin);

@@ -78,9 +78,7 @@ std::uint8_t largest_byte(__m128i v) { return fold_bytes<max_bytes>(v); }
 }  // namespace
 
 void yuv420_colour_tiles(const Yuv420Planes& in, int shift, int offset, ImageTiles& tiles, Yuv420Scratch& scratch) {
-    if (in.width <= 0 || in.height <= 0 || in.width % 2 || in.height % 2)
-        throw Error("4:2:0 frame of " + std::to_string(in.width) + "x" + std::to_string(in.height) +
-                    ": expected an even width and height");
+    check_planes(in);
     if (shift < 0 || shift > 8 || offset < 0) throw Error("colour tiles: shift must be 0..8 and offset at least 0");
     tiles.reset(in.width, in.height);
     const std::array<int, 256> need = least_needed(shift, offset);

@@ -165,12 +165,6 @@ void vertical(const std::uint8_t* plane, int stride, int rows, int r, int half, 
         for (int i = half; i < half + 8; ++i) out[i] = static_cast<std::int16_t>(3 * a[half - 1] + b[half - 1]);
 }
 
-void check_planes(const Yuv420Planes& in) {
-    if (in.width <= 0 || in.height <= 0 || in.width % 2 || in.height % 2)
-        throw Error("4:2:0 frame of " + std::to_string(in.width) + "x" + std::to_string(in.height) +
-                    ": expected an even width and height");
-}
-
 void prepare(const Yuv420Planes& in, cv::Mat& bgr, Yuv420Scratch& scratch) {
     check_planes(in);
     bgr.create(in.height, in.width, CV_8UC3);
@@ -197,6 +191,12 @@ void convert_span(const Yuv420Planes& in, int r, int x0, int x1, cv::Mat& bgr, Y
 }
 
 }  // namespace
+
+void check_planes(const Yuv420Planes& in) {
+    if (in.width <= 0 || in.height <= 0 || in.width % 2 || in.height % 2)
+        throw Error("4:2:0 frame of " + std::to_string(in.width) + "x" + std::to_string(in.height) +
+                    ": expected an even width and height");
+}
 
 void yuv420_to_bgr(const Yuv420Planes& in, cv::Mat& bgr, Yuv420Scratch& scratch) {
     prepare(in, bgr, scratch);

@@ -50,6 +50,8 @@ struct BlobWindow {
     int size() const { return w * h; }
     const std::uint8_t* pixel(const cv::Mat& bgr, int i) const { return bgr.ptr<std::uint8_t>(y0 + i / w) + 3 * (x0 + i % w); }
 };
+// How far a blob's window reaches beyond its component: the fringe, then two rings of background.
+constexpr int blob_window_margin(int fringe_px) { return fringe_px + 2; }
 BlobWindow blob_window(const ClassComponent& c, int fringe_px, int image_width, int image_height);
 
 // Coverage-weighted sums over pixel centres (image coordinates).

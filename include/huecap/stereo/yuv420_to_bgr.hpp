@@ -34,6 +34,9 @@ struct Yuv420Scratch {
     std::vector<std::pair<int, int>> spans;       // yuv420_to_bgr_tiles: one row of tiles' stretches
 };
 
+// Throws Error unless the frame has a positive, even width and height (4:2:0 halves both).
+void check_planes(const Yuv420Planes& in);
+
 // Writes a width x height CV_8UC3 BGR image (reallocated only when its size or type differs).
 void yuv420_to_bgr(const Yuv420Planes& in, cv::Mat& bgr, Yuv420Scratch& scratch);
 
