@@ -21,13 +21,18 @@ imported() {
 # setsid: the editor, xvfb-run and Xvfb get a process group of their own, ended together.
 setsid xvfb-run -a godot3 --no-window --path "$project" -e --quit &
 editor=$!
+# True once the editor has exited, waiting at most $1 tenths of a second.
+exited_within() {
+  for _ in $(seq "$1"); do
+    kill -0 "$editor" 2>/dev/null || return 0
+    sleep 0.1
+  done
+  ! kill -0 "$editor" 2>/dev/null
+}
 deadline=$((SECONDS + limit))
 while kill -0 "$editor" 2>/dev/null && [ "$SECONDS" -lt "$deadline" ]; do
   if imported "$@"; then
-    for _ in $(seq 50); do
-      kill -0 "$editor" 2>/dev/null || break
-      sleep 0.1
-    done
+    exited_within 50 || true
     break
   fi
   sleep 0.2
@@ -35,11 +40,7 @@ done
 if kill -0 "$editor" 2>/dev/null; then
   echo "godot_import.sh: ending the editor (pid $editor), which did not exit after the import" >&2
   kill -TERM -- "-$editor" 2>/dev/null
-  for _ in $(seq 30); do
-    kill -0 "$editor" 2>/dev/null || break
-    sleep 0.1
-  done
-  kill -KILL -- "-$editor" 2>/dev/null
+  exited_within 30 || kill -KILL -- "-$editor" 2>/dev/null
 fi
 wait "$editor" 2>/dev/null
 if imported "$@"; then exit 0; fi

@@ -186,35 +186,28 @@ TEST(ImageTiles, AroundFlagsEveryPixelWithinTheMarginOfAFlaggedTile) {
                 for (auto& t : coarse.flags) t = pick(random);
                 coarse.around(w, h, margin, fine_size, fine);
                 ASSERT_TRUE(fine.fits(w, h));
-                long flagged_pixels = 0;
+                // Whether pixel x, y is within d (chessboard) of a pixel of a flagged tile.
+                const auto within = [&](int x, int y, int d) {
+                    for (int r = 0; r < coarse.rows; ++r)
+                        for (int c = 0; c < coarse.columns; ++c)
+                            if (coarse.at(c, r)) {
+                                const int dx = std::max({0, 16 * c - x, x - (16 * c + 15)});
+                                const int dy = std::max({0, 16 * r - y, y - (16 * r + 15)});
+                                if (std::max(dx, dy) <= d) return true;
+                            }
+                    return false;
+                };
                 for (int y = 0; y < h; ++y)
                     for (int x = 0; x < w; ++x) {
-                        bool near = false;  // within `margin` (chessboard) of a pixel of a flagged tile
-                        for (int r = 0; r < coarse.rows && !near; ++r)
-                            for (int c = 0; c < coarse.columns && !near; ++c)
-                                if (coarse.at(c, r)) {
-                                    const int dx = std::max({0, 16 * c - x, x - (16 * c + 15)});
-                                    const int dy = std::max({0, 16 * r - y, y - (16 * r + 15)});
-                                    near = std::max(dx, dy) <= margin;
-                                }
+                        const bool near = within(x, y, margin);
                         const bool in = fine.at(x / fine_size, y / fine_size);
                         if (near) {
                             ASSERT_TRUE(in) << "pixel " << x << ", " << y;
                         }
-                        flagged_pixels += in;
                         // Nothing farther than the margin rounded up to a whole fine tile.
                         if (!near && in) {
-                            bool close = false;
-                            for (int r = 0; r < coarse.rows && !close; ++r)
-                                for (int c = 0; c < coarse.columns && !close; ++c)
-                                    if (coarse.at(c, r)) {
-                                        const int dx = std::max({0, 16 * c - x, x - (16 * c + 15)});
-                                        const int dy = std::max({0, 16 * r - y, y - (16 * r + 15)});
-                                        close = std::max(dx, dy) <= margin + fine_size;
-                                    }
-                            ASSERT_TRUE(close) << "pixel " << x << ", " << y << " flagged far from any flagged tile";
+                            ASSERT_TRUE(within(x, y, margin + fine_size)) << "pixel " << x << ", " << y << " flagged far from any flagged tile";
                         }
                     }
-                (void)flagged_pixels;
             }
 }
