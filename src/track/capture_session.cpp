@@ -141,6 +141,21 @@ std::vector<double> linked_depths(std::size_t blobs, const std::vector<StereoLin
     return depth;
 }
 
+// The point two image positions triangulate to, when they do (positive disparity) within the
+// link's row tolerance and in front of the rig: a link re-placed at other image positions
+// (visible centroids, a front disc) keeps its own point otherwise.
+bool triangulate_within(const StereoRig& rig, const Eigen::Vector2d& left, const Eigen::Vector2d& right,
+                        double row_tolerance_px, StereoPoint& out) {
+    try {
+        const StereoPoint p = triangulate(rig, left, right);
+        if (!(std::abs(p.row_mismatch_px) <= row_tolerance_px) || !(p.rig.z() > 0)) return false;
+        out = p;
+        return true;
+    } catch (const Error&) {
+        return false;  // no positive disparity there
+    }
+}
+
 bool any_split(const std::vector<Blob>& blobs) {
     return std::any_of(blobs.begin(), blobs.end(), [](const Blob& b) { return b.split; });
 }
@@ -226,24 +241,21 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
             area_agreement >= options_.same_part_min_area_ratio &&
             (a.centroid_offset != Eigen::Vector2d::Zero() || b.centroid_offset != Eigen::Vector2d::Zero()) &&
             (radii_disagree || std::min(a.visible_fraction, b.visible_fraction) >= options_.same_part_min_visible_fraction);
-        if (same_part) {
-            const StereoPoint by_centroids = triangulate(rig_, a.centre + a.centroid_offset, b.centre + b.centroid_offset);
-            if (std::abs(by_centroids.row_mismatch_px) <= options_.link.row_tolerance_px && by_centroids.rig.z() > 0)
-                l.point = by_centroids;
-        }
+        if (same_part)
+            triangulate_within(rig_, a.centre + a.centroid_offset, b.centre + b.centroid_offset, options_.link.row_tolerance_px,
+                               l.point);
+        FramePoint p;
         if (typical_size > 0) {
             const double z = l.point.rig.z();
             const double big = std::max(size_of(a, z), size_of(b, z)) / typical_size;
             const double small = std::min(size_of(a, z), size_of(b, z)) / typical_size;
-            if ((options_.max_size_ratio > 0 && big > options_.max_size_ratio) || small < options_.min_size_ratio)
-                fates_[li] = options_.max_size_ratio > 0 && big > options_.max_size_ratio ? LinkFate::too_large : LinkFate::too_small;
+            p.size_ratio = big;
+            if (options_.max_size_ratio > 0 && big > options_.max_size_ratio)
+                fates_[li] = LinkFate::too_large;
+            else if (small < options_.min_size_ratio)
+                fates_[li] = LinkFate::too_small;
         }
         if (fates_[li] == LinkFate::kept && !same_part && radii_disagree) fates_[li] = LinkFate::radii_disagree;
-        FramePoint p;
-        if (typical_size > 0) {
-            const double z = l.point.rig.z();
-            p.size_ratio = std::max(size_of(a, z), size_of(b, z)) / typical_size;
-        }
         p.position = l.point.world;
         p.colour_class = l.colour_class;
         p.depth_resolution_m = l.point.depth_resolution_m;
@@ -270,13 +282,8 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
             Eigen::Vector2d at_a = a.centre + a.centroid_offset, at_b = b.centre + b.centroid_offset;
             if (typical_size > 0 && whole(a) && !whole(b)) at_b = front_disc_centre(b, a.radius);
             else if (typical_size > 0 && whole(b) && !whole(a)) at_a = front_disc_centre(a, b.radius);
-            try {
-                const StereoPoint kept_at = triangulate(rig_, at_a, at_b);
-                if (std::abs(kept_at.row_mismatch_px) <= options_.link.row_tolerance_px && kept_at.rig.z() > 0)
-                    p.position = kept_at.world;
-            } catch (const Error&) {
-                // no positive disparity there: the link's own point stands
-            }
+            StereoPoint kept_at;
+            if (triangulate_within(rig_, at_a, at_b, options_.link.row_tolerance_px, kept_at)) p.position = kept_at.world;
         }
         if (fates_[li] != LinkFate::kept) {
             ++stats_.rejected_size;
