@@ -142,6 +142,33 @@ MarkerClassLut::MarkerClassLut(std::vector<MarkerColourClass> classes, const Col
     code_bound_ = fit_chroma_bound(least_code[0]);
     class_data_ = class_.data();
     code_data_ = code_.empty() ? nullptr : code_.data();
+    build_mixed_blocks();
+}
+
+void MarkerClassLut::build_mixed_blocks() {
+    mixed_cell_slot_.assign(coarse_.size(), 0);
+    cell_blocks_.clear();
+    mixed_blocks_.clear();
+    std::uint16_t slot = 0;  // at most 2^15 cells
+    for (std::uint32_t cell = 0; cell < coarse_.size(); ++cell) {
+        if (coarse_[cell] != kMixedCell) continue;
+        mixed_cell_slot_[cell] = slot++;
+        const int cb = cell & 31, cg = cell >> 5 & 31, cr = cell >> 10;
+        for (int sub = 0; sub < 8; ++sub) {
+            const int r0 = cr * 8 + (sub >> 2 & 1) * 4, g0 = cg * 8 + (sub >> 1 & 1) * 4, b0 = cb * 8 + (sub & 1) * 4;
+            std::array<std::uint8_t, 64> block;
+            for (int k = 0; k < 64; ++k)
+                block[static_cast<std::size_t>(k)] = class_data_[index(static_cast<std::uint8_t>(r0 + (k >> 4)),
+                                                                       static_cast<std::uint8_t>(g0 + (k >> 2 & 3)),
+                                                                       static_cast<std::uint8_t>(b0 + (k & 3)))];
+            if (std::all_of(block.begin(), block.end(), [&](std::uint8_t v) { return v == block[0]; })) {
+                cell_blocks_.push_back(block[0]);
+            } else {
+                cell_blocks_.push_back(kFirstBlock + static_cast<std::uint32_t>(mixed_blocks_.size() / 64));
+                mixed_blocks_.insert(mixed_blocks_.end(), block.begin(), block.end());
+            }
+        }
+    }
 }
 
 }  // namespace huecap

@@ -282,6 +282,7 @@ struct MarkerClassLutStore {
         t.class_data_ = class_table;
         t.code_data_ = code_table;
         t.mapping_ = std::move(mapping);
+        t.build_mixed_blocks();
         return lut;
     }
 };

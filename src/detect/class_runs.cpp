@@ -66,18 +66,17 @@ inline void scan_row(const std::uint8_t* row, int x_begin, int x_end, int width,
 }
 
 // Appends the runs of pixels [x_begin, x_end) of one row `width` pixels long.
-void row_runs(const std::uint8_t* row, int x_begin, int x_end, int width, int y, const std::uint8_t* coarse,
-              const std::uint8_t* table, const MarkerClassLut::ChromaBound& bound, std::vector<ClassRun>& runs) {
+void row_runs(const std::uint8_t* row, int x_begin, int x_end, int width, int y, const MarkerClassLut& lut,
+              std::vector<ClassRun>& runs) {
     int open_class = MarkerClassLut::kNoClass, open_x = 0;
     auto close = [&](int x) {
         if (open_class != MarkerClassLut::kNoClass) runs.push_back({open_x, x, y, open_class});
     };
     scan_row(
-        row, x_begin, x_end, width, bound,
+        row, x_begin, x_end, width, lut.marker_chroma_bound(),
         [&](int x) {
             const std::uint8_t* p = row + 3 * x;
-            int c = coarse[(p[0] >> 3) | (p[1] >> 3) << 5 | (p[2] >> 3) << 10];
-            if (c == MarkerClassLut::kMixedCell) c = table[bgr_index(p)];
+            const int c = lut.fast_class_of(p[2], p[1], p[0]);
             if (c == open_class) return;
             close(x);
             open_class = c;
@@ -97,11 +96,9 @@ void extract_class_runs(const cv::Mat& bgr, const MarkerClassLut& lut, int row_b
     check_image(bgr);
     runs.clear();
     row_first_run.clear();
-    const std::uint8_t* table = lut.class_table();
     for (int y = row_begin; y < row_end; ++y) {
         row_first_run.push_back(static_cast<int>(runs.size()));
-        row_runs(bgr.ptr<std::uint8_t>(y), 0, bgr.cols, bgr.cols, y, lut.coarse_class_table(), table,
-                 lut.marker_chroma_bound(), runs);
+        row_runs(bgr.ptr<std::uint8_t>(y), 0, bgr.cols, bgr.cols, y, lut, runs);
     }
     row_first_run.push_back(static_cast<int>(runs.size()));
 }
@@ -113,7 +110,6 @@ void extract_class_runs(const cv::Mat& bgr, const MarkerClassLut& lut, const Ima
         throw Error("class runs: the tiles are of another image size");
     runs.clear();
     row_first_run.clear();
-    const std::uint8_t* table = lut.class_table();
     for (int y = 0; y < bgr.rows; ++y) {
         row_first_run.push_back(static_cast<int>(runs.size()));
         const int row = y / where.size;
@@ -124,8 +120,8 @@ void extract_class_runs(const cv::Mat& bgr, const MarkerClassLut& lut, const Ima
             }
             int end = c + 1;  // consecutive tiles scan as one span: a run may cross between them
             while (end < where.columns && where.at(end, row)) ++end;
-            row_runs(bgr.ptr<std::uint8_t>(y), c * where.size, std::min(bgr.cols, end * where.size), bgr.cols, y,
-                     lut.coarse_class_table(), table, lut.marker_chroma_bound(), runs);
+            row_runs(bgr.ptr<std::uint8_t>(y), c * where.size, std::min(bgr.cols, end * where.size), bgr.cols, y, lut,
+                     runs);
             c = end;
         }
     }

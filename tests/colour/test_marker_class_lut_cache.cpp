@@ -26,6 +26,11 @@ void expect_same_tables(const MarkerClassLut& a, const MarkerClassLut& b) {
     const std::size_t full = std::size_t(1) << 24;
     EXPECT_EQ(std::memcmp(a.class_table(), b.class_table(), full), 0);
     EXPECT_EQ(std::memcmp(a.coarse_class_table(), b.coarse_class_table(), std::size_t(1) << 15), 0);
+    long fast_differs = 0;  // the two-level lookup of the table read back, for every triple
+    for (std::uint32_t i = 0; i < full; ++i)
+        fast_differs += b.fast_class_of(static_cast<std::uint8_t>(i >> 16), static_cast<std::uint8_t>(i >> 8),
+                                        static_cast<std::uint8_t>(i)) != a.class_table()[i];
+    EXPECT_EQ(fast_differs, 0);
     ASSERT_EQ(a.has_wavelength_codes(), b.has_wavelength_codes());
     if (a.has_wavelength_codes()) {
         EXPECT_EQ(std::memcmp(a.wavelength_table(), b.wavelength_table(), full), 0);

@@ -45,9 +45,18 @@ public:
         return std::uint32_t(b >> 3) | std::uint32_t(g >> 3) << 5 | std::uint32_t(r >> 3) << 10;
     }
     const std::uint8_t* coarse_class_table() const { return coarse_.data(); }
+    // class_of(r, g, b) from the coarse table, and in a mixed cell from its 4 x 4 x 4 block: a
+    // copy of the full table's values kept where they share one class or, for the mixed blocks
+    // (about 1.3 MB for the shipped colours), packed 64 bytes each, so a marker's anti-aliased
+    // edge is classified from memory that stays in the second-level cache, not from 16 MB.
     std::uint8_t fast_class_of(std::uint8_t r, std::uint8_t g, std::uint8_t b) const {
-        const std::uint8_t c = coarse_[coarse_index(r, g, b)];
-        return c == kMixedCell ? class_data_[index(r, g, b)] : c;
+        const std::uint32_t cell = coarse_index(r, g, b);
+        const std::uint8_t c = coarse_[cell];
+        if (c != kMixedCell) return c;
+        const std::uint32_t sub = (r >> 2 & 1u) << 2 | (g >> 2 & 1u) << 1 | (b >> 2 & 1u);
+        const std::uint32_t block = cell_blocks_[std::size_t(mixed_cell_slot_[cell]) * 8 + sub];
+        if (block < kFirstBlock) return static_cast<std::uint8_t>(block);
+        return mixed_blocks_[std::size_t(block - kFirstBlock) * 64 + ((r & 3u) << 4 | (g & 3u) << 2 | (b & 3u))];
     }
 
     bool has_wavelength_codes() const { return code_data_ != nullptr; }
@@ -97,6 +106,14 @@ private:
     const std::uint8_t* code_data_ = nullptr;  // null without wavelength codes
     std::shared_ptr<const void> mapping_;
     std::vector<std::uint8_t> coarse_;
+    // fast_class_of's blocks, made from class_data_ and coarse_ (build_mixed_blocks): per mixed
+    // cell its slot, per slot its 8 blocks (a class below kFirstBlock, else kFirstBlock + the
+    // index of its 64 bytes in mixed_blocks_).
+    static constexpr std::uint32_t kFirstBlock = 256;
+    void build_mixed_blocks();
+    std::vector<std::uint16_t> mixed_cell_slot_;
+    std::vector<std::uint32_t> cell_blocks_;
+    std::vector<std::uint8_t> mixed_blocks_;
     std::vector<std::uint8_t> class_of_code_;
     int min_marker_chroma_ = 0;
     int min_code_chroma_ = 0;
