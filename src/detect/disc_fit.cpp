@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <numeric>
 
 #if defined(__SSE2__)
@@ -275,6 +276,59 @@ double covered_arc_deg(const std::array<bool, 72>& bins) {
     return 5.0 * (72 - longest_gap);
 }
 
+namespace {
+
+// Where atan2(y, x) falls among the 72 bins, before truncation.
+double bin_position(double angle) { return std::min(71.0, (angle + kPi) / (2 * kPi) * 72); }
+
+// edge[k]: the smallest angle whose bin_position is k or more (k = 1..71), found by bisection over
+// the doubles; bin_position is non-decreasing (rounding is monotone), so an angle's bin is the k
+// with edge[k] <= angle < edge[k + 1].
+const std::array<double, 73>& bin_edges() {
+    static const std::array<double, 73> edges = [] {
+        std::array<double, 73> e{};
+        e[0] = -std::numeric_limits<double>::infinity();
+        e[72] = std::numeric_limits<double>::infinity();
+        for (int k = 1; k < 72; ++k) {
+            double below = -4.0, at = 4.0;  // bin_position(below) < k <= bin_position(at)
+            for (;;) {
+                const double mid = below + 0.5 * (at - below);
+                if (!(mid > below && mid < at)) break;
+                (bin_position(mid) >= k ? at : below) = mid;
+            }
+            e[static_cast<std::size_t>(k)] = at;
+        }
+        return e;
+    }();
+    return edges;
+}
+
+// atan(z) for 0 <= z <= 1 (Abramowitz and Stegun 4.4.49, error below 2e-8 rad).
+double atan_unit(double z) {
+    const double z2 = z * z;
+    return z * (1.0 + z2 * (-0.3333314528 + z2 * (0.1999355085 + z2 * (-0.1420889944 + z2 * (0.1065626393 + z2 * (-0.0752896400 +
+                z2 * (0.0429096138 + z2 * (-0.0161657367 + z2 * 0.0028662257))))))));
+}
+
+}  // namespace
+
+std::size_t angle_bin_72(double x, double y) {
+    // atan2's value lies within the polynomial's angle +- a margin (50 times its error): when
+    // that bracket is inside one bin, so is atan2's value.
+    constexpr double kMargin = 1e-6;
+    const double ax = std::abs(x), ay = std::abs(y);
+    if (ax > 0 || ay > 0) {
+        double a = atan_unit(std::min(ax, ay) / std::max(ax, ay));
+        if (ay > ax) a = 0.5 * kPi - a;
+        if (x < 0) a = kPi - a;
+        a = std::copysign(a, y);  // the sign of a zero y too, as atan2 takes it
+        const std::array<double, 73>& edge = bin_edges();
+        const auto k = static_cast<std::size_t>(std::clamp((a + kPi) * (72 / (2 * kPi)), 0.0, 71.0));
+        if (edge[k] <= a - kMargin && a + kMargin < edge[k + 1]) return k;
+    }
+    return static_cast<std::size_t>(bin_position(std::atan2(y, x)));
+}
+
 DiscFit fit_visible_disc(const std::vector<OutlinePoint>& outline, const DiscFitOptions& options) {
     DiscFit fit;
     if (outline.size() < 8) return fit;
@@ -318,8 +372,7 @@ DiscFit fit_visible_disc(const std::vector<OutlinePoint>& outline, const DiscFit
         const double r = d.norm() - circle.radius;
         sum_sq += r * r;
         ++fit.inliers;
-        const double angle = std::atan2(d.y(), d.x()) + kPi;  // 0..2 pi
-        bins[static_cast<std::size_t>(std::min(71.0, angle / (2 * kPi) * 72))] = true;
+        bins[angle_bin_72(d.x(), d.y())] = true;
     }
     if (fit.inliers == 0) return fit;
     fit.centre = circle.centre;

@@ -141,7 +141,7 @@ MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen:
         if (std::abs(r) >= options.outlier_px) continue;
         const std::size_t k = e0 <= e1 ? 0 : 1;
         const Eigen::Vector2d d = p.at - c[k].centre;
-        bins[k][static_cast<std::size_t>(std::min(71.0, (std::atan2(d.y(), d.x()) + kPi) / (2 * kPi) * 72))] = true;
+        bins[k][angle_bin_72(d.x(), d.y())] = true;
     }
     for (std::size_t k = 0; k < 2; ++k) out.arc_deg[k] = covered_arc_deg(bins[k]);
     out.rms_px = std::sqrt(sum / static_cast<double>(outline.size()));

@@ -219,3 +219,35 @@ TEST(DiscFit, DetectorPlacesPartlyHiddenMarkersAtTheirWholeDisc) {
     EXPECT_LT(worst_fraction, 0.15);
     EXPECT_LT(worst_radius, 0.5);
 }
+
+// The bins the fits count arcs in: the polynomial's answer is atan2's formula's, to the last bit,
+// on random directions of every size, on both sides of every bin edge at distances down to
+// 1e-12 rad (where the polynomial must hand over to atan2), on the axes and at signed zeros.
+TEST(DiscFit, AngleBinIsTheAtan2Formulas) {
+    const auto reference = [](double x, double y) {
+        return static_cast<std::size_t>(std::min(71.0, (std::atan2(y, x) + kPi) / (2 * kPi) * 72));
+    };
+    long checked = 0, differ = 0;
+    const auto check = [&](double x, double y) {
+        ++checked;
+        differ += angle_bin_72(x, y) != reference(x, y);
+    };
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0), exponent(-30.0, 30.0);
+    for (int i = 0; i < 300000; ++i) {
+        const double scale = std::exp2(exponent(rng));
+        check(scale * unit(rng), scale * unit(rng));
+    }
+    for (int k = 0; k <= 72; ++k)
+        for (const double offset : {0.0, 1e-12, -1e-12, 1e-9, -1e-9, 1e-7, -1e-7, 1e-6, -1e-6, 3e-6, -3e-6, 1e-4, -1e-4})
+            for (const double radius : {1e-3, 0.7, 13.0, 4e5}) {
+                const double angle = -kPi + k * (2 * kPi / 72) + offset;
+                check(radius * std::cos(angle), radius * std::sin(angle));
+            }
+    for (const double x : {-2.5, -0.0, 0.0, 2.5})
+        for (const double y : {-2.5, -0.0, 0.0, 2.5}) check(x, y);
+    EXPECT_EQ(differ, 0) << "of " << checked;
+    EXPECT_EQ(angle_bin_72(-1.0, 0.0), 71u);   // +180 degrees: the last bin
+    EXPECT_EQ(angle_bin_72(-1.0, -0.0), 0u);   // -180 degrees: the first
+    EXPECT_EQ(angle_bin_72(1.0, 1e-300), 36u);
+}

@@ -55,6 +55,12 @@ bool refine_circle(const std::vector<OutlinePoint>& outline, const std::uint8_t*
 // run of empty bins.
 double covered_arc_deg(const std::array<bool, 72>& bins);
 
+// The bin of 72 (5 degrees each, the first from -180 degrees) that direction (x, y) points into:
+// min(71, (atan2(y, x) + pi) / (2 pi) * 72) to the last bit, which a polynomial arctangent
+// decides for all but directions within a millionth of a radian of a bin's edge (those, and
+// (0, 0), are asked of std::atan2).
+std::size_t angle_bin_72(double x, double y);
+
 struct DiscFitOptions {
     // An outline point further inside the circle than this is the occluder's edge, not the
     // disc's: generous at first (pixels plus a fraction of the radius; the enclosing circle can be
