@@ -26,6 +26,22 @@ struct ImageTiles {
     bool fits(int width, int height) const { return columns == (width + size - 1) / size && rows == (height + size - 1) / size; }
     bool at(int column, int row) const { return flags[static_cast<std::size_t>(row) * columns + column] != 0; }
 
+    // visit(x0, x1) for each stretch of consecutive flagged tiles in tile row `row`, left to
+    // right: pixels x0 .. x1 - 1 of a frame `width` pixels wide.
+    template <class Visit>
+    void for_each_span(int row, int width, Visit&& visit) const {
+        for (int c = 0; c < columns;) {
+            if (!at(c, row)) {
+                ++c;
+                continue;
+            }
+            int end = c + 1;
+            while (end < columns && at(end, row)) ++end;
+            visit(c * size, std::min(width, end * size));
+            c = end;
+        }
+    }
+
     // `out` = tiles of `fine_size` (dividing `size`) over a width x height frame flagging every
     // pixel of these tiles and every pixel within `margin` of one.
     void around(int width, int height, int margin, int fine_size, ImageTiles& out) const {

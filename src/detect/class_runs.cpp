@@ -112,18 +112,9 @@ void extract_class_runs(const cv::Mat& bgr, const MarkerClassLut& lut, const Ima
     row_first_run.clear();
     for (int y = 0; y < bgr.rows; ++y) {
         row_first_run.push_back(static_cast<int>(runs.size()));
-        const int row = y / where.size;
-        for (int c = 0; c < where.columns;) {
-            if (!where.at(c, row)) {
-                ++c;
-                continue;
-            }
-            int end = c + 1;  // consecutive tiles scan as one span: a run may cross between them
-            while (end < where.columns && where.at(end, row)) ++end;
-            row_runs(bgr.ptr<std::uint8_t>(y), c * where.size, std::min(bgr.cols, end * where.size), bgr.cols, y, lut,
-                     runs);
-            c = end;
-        }
+        // Consecutive tiles scan as one span: a run may cross between them.
+        where.for_each_span(y / where.size, bgr.cols,
+                            [&](int x0, int x1) { row_runs(bgr.ptr<std::uint8_t>(y), x0, x1, bgr.cols, y, lut, runs); });
     }
     row_first_run.push_back(static_cast<int>(runs.size()));
 }

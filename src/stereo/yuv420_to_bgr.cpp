@@ -213,21 +213,13 @@ void yuv420_to_bgr_tiles(const Yuv420Planes& in, const ImageTiles& tiles, cv::Ma
         // The row of tiles as spans of consecutive flagged tiles, each a multiple of 16 pixels
         // wide where it can be (so it runs wholly on the vector path): widened by up to 8.
         spans.clear();
-        for (int c = 0; c < tiles.columns;) {
-            if (!tiles.at(c, row)) {
-                ++c;
-                continue;
-            }
-            int end = c + 1;
-            while (end < tiles.columns && tiles.at(end, row)) ++end;
-            int x0 = c * tiles.size, x1 = std::min(in.width, end * tiles.size);
+        tiles.for_each_span(row, in.width, [&](int x0, int x1) {
             if ((x1 - x0) % 16 == 8) {
                 if (x1 + 8 <= in.width) x1 += 8;
                 else if (x0 >= 8) x0 -= 8;
             }
             spans.emplace_back(x0, x1);
-            c = end;
-        }
+        });
         const int r1 = std::min(in.height, (row + 1) * tiles.size);
         for (int r = row * tiles.size; r < r1; ++r)
             for (const auto& [x0, x1] : spans) convert_span(in, r, x0, x1, bgr, scratch);
