@@ -9,7 +9,7 @@ DetectingReader::DetectingReader(FrameSource& source, const MarkerDetector& dete
     : source_(source), detector_(detector),
       // A frame goes back for reuse unless someone else still holds its image.
       ahead_([this](DetectedFrame& frame) { return produce(frame); }, depth,
-             [](const DetectedFrame& frame) { return frame.frame.bgr.empty() || image_held_alone(frame.frame.bgr); }) {}
+             [](const DetectedFrame& frame) { return image_reusable(frame.frame.bgr); }) {}
 
 bool DetectingReader::produce(DetectedFrame& f) {
     if (!source_.read_frame(f.frame)) return false;

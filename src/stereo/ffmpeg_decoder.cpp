@@ -142,11 +142,7 @@ bool FfmpegDecoder::next_frame() {
     }
 }
 
-bool FfmpegDecoder::read(cv::Mat& bgr) { return read_into(&bgr, nullptr); }
-
-bool FfmpegDecoder::read(CameraFrame& frame) { return read_into(nullptr, &frame); }
-
-bool FfmpegDecoder::read_into(cv::Mat* bgr, CameraFrame* frame) {
+bool FfmpegDecoder::read(CameraFrame& frame) {
     if (ended_) return false;
     last_ffmpeg_message.clear();
     if (!next_frame()) {
@@ -157,23 +153,18 @@ bool FfmpegDecoder::read_into(cv::Mat* bgr, CameraFrame* frame) {
     const auto format = static_cast<AVPixelFormat>(frame_->format);
     const std::size_t luma = static_cast<std::size_t>(width_) * height_;
     if (even && format == AV_PIX_FMT_YUV420P && frame_->width == width_ && frame_->height == height_) {
-        // The decoder's planes as they are: converted straight to BGR, or copied for a
-        // CameraFrame (the decoder reuses its own buffers).
+        // The decoder's planes as they are, no copy: the frame keeps the decoder's buffers
+        // (reference counted) until it is done with them.
         const Yuv420Planes in{frame_->data[0], frame_->data[1], frame_->data[2], frame_->linesize[0],
                               frame_->linesize[1], width_, height_};
-        if (bgr) {
-            yuv420_to_bgr(in, *bgr, scratch_);
-        } else {
-            // The frame keeps the decoder's buffers (reference counted) until it is done with them.
-            AVFrame* kept = av_frame_alloc();
-            if (!kept) fail("out of memory", 0);
-            av_frame_move_ref(kept, frame_);
-            frame->borrow_planes(in, std::shared_ptr<const void>(kept, [](const void* f) {
-                AVFrame* owned = static_cast<AVFrame*>(const_cast<void*>(f));
-                av_frame_free(&owned);
-            }));
-            return true;
-        }
+        AVFrame* kept = av_frame_alloc();
+        if (!kept) fail("out of memory", 0);
+        av_frame_move_ref(kept, frame_);
+        frame.borrow_planes(in, std::shared_ptr<const void>(kept, [](const void* f) {
+            AVFrame* owned = static_cast<AVFrame*>(const_cast<void*>(f));
+            av_frame_free(&owned);
+        }));
+        return true;
     } else {
         // Any other 4:2:0 flavour (full range, another subsampling, more bits) is brought to
         // video-range yuv420p; odd sizes go to BGR with full-resolution colour.
@@ -186,22 +177,14 @@ bool FfmpegDecoder::read_into(cv::Mat* bgr, CameraFrame* frame) {
             if (!convert_) fail("frames in pixel format " + std::to_string(frame_->format) + " cannot be converted", 0);
         }
         if (even) {
-            std::uint8_t* planes = nullptr;
-            if (bgr) {
-                planes_.resize(luma * 3 / 2);
-                planes = planes_.data();
-            } else {
-                frame->make_planar(width_, height_);
-                planes = frame->yuv.data();
-            }
+            frame.make_planar(width_, height_);
+            std::uint8_t* planes = frame.yuv.data();
             std::uint8_t* out[4] = {planes, planes + luma, planes + luma + luma / 4, nullptr};
             const int strides[4] = {width_, width_ / 2, width_ / 2, 0};
             sws_scale(convert_, frame_->data, frame_->linesize, 0, frame_->height, out, strides);
-            const Yuv420Planes in{out[0], out[1], out[2], width_, width_ / 2, width_, height_};
-            if (bgr) yuv420_to_bgr(in, *bgr, scratch_);
         } else {
-            cv::Mat& image = bgr ? *bgr : frame->bgr;
-            if (frame) frame->planar = false;
+            cv::Mat& image = frame.bgr;
+            frame.planar = false;
             image.create(height_, width_, CV_8UC3);
             std::uint8_t* out[4] = {image.data, nullptr, nullptr, nullptr};
             const int strides[4] = {static_cast<int>(image.step[0]), 0, 0, 0};

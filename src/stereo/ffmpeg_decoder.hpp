@@ -4,19 +4,17 @@
 // OpenCV's decoder repeats each colour sample over 2 x 2 pixels, which turns a marker's round
 // edge into steps and moves its centre by tenths of a pixel, a different amount in each view.
 // Interpolated colour keeps the edge smooth (demo take: 3-D marker RMS 27 -> 20 mm). The
-// decoder's own 4:2:0 planes are converted straight to BGR (yuv420_to_bgr.hpp), without a copy
-// or a pipe in between; other pixel formats are first brought to video-range yuv420p by
-// libswscale, and frames of odd width or height to BGR (bicubic, full chroma). One process
+// decoder's own 4:2:0 planes are handed on as they are (camera_frame.hpp; converted to BGR where
+// needed, yuv420_to_bgr.hpp), without a copy or a pipe in between; other pixel formats are first
+// brought to video-range yuv420p by libswscale, and frames of odd width or height to BGR
+// (bicubic, full chroma). One process
 // opens, probes and decodes: no ffmpeg program is started, and nothing of ffmpeg's reaches the
 // terminal (its messages go into the Error a failure throws).
 #include <cstdint>
 #include <filesystem>
-#include <opencv2/core/mat.hpp>
 #include <string>
-#include <vector>
 
 #include "huecap/stereo/camera_frame.hpp"
-#include "huecap/stereo/yuv420_to_bgr.hpp"
 
 struct AVFormatContext;
 struct AVCodecContext;
@@ -42,15 +40,12 @@ public:
     int frame_count() const { return frame_count_; }
     double fps() const { return fps_; }
 
-    // The next frame as width x height 8-bit BGR; false at the end of the video. Throws Error
+    // The next frame as 4:2:0 planes (the decoder's own, or brought to yuv420p), to be converted
+    // where needed; frames of odd size come as BGR. False at the end of the video. Throws Error
     // naming the file when the video cannot be decoded.
-    bool read(cv::Mat& bgr);
-    // The same frame as 4:2:0 planes (copied), to be converted where needed; frames of odd size
-    // come as BGR.
     bool read(CameraFrame& frame);
 
 private:
-    bool read_into(cv::Mat* bgr, CameraFrame* frame);  // one of them
     bool next_frame();  // the next decoded frame into frame_; false at the end
     void release();     // frees whatever is open
     [[noreturn]] void fail(const std::string& what, int code) const;
@@ -66,8 +61,6 @@ private:
     AVFrame* frame_ = nullptr;
     SwsContext* convert_ = nullptr;     // for frames not in yuv420p (or of odd size)
     int convert_from_ = -1;             // the pixel format convert_ was made for
-    std::vector<std::uint8_t> planes_;  // one converted 4:2:0 frame
-    Yuv420Scratch scratch_;
 };
 
 }  // namespace huecap

@@ -87,8 +87,9 @@ public:
     // extra copies and latency.
     explicit VideoSource(const fs::path& file) : file_(file), decoder_(file, 1) {}
     bool read(cv::Mat& bgr) override {
-        if (!decoder_.read(bgr)) return false;
-        ++frames_read_;
+        if (!read_frame(frame_)) return false;
+        if (frame_.planar) yuv420_to_bgr(frame_.planes(), bgr, scratch_);
+        else frame_.bgr.copyTo(bgr);  // frame_'s image is decoded into again
         return true;
     }
     bool read_frame(CameraFrame& frame) override {
@@ -107,6 +108,8 @@ private:
     fs::path file_;
     FfmpegDecoder decoder_;
     int frames_read_ = 0;
+    CameraFrame frame_;  // read(): the frame before its conversion to BGR
+    Yuv420Scratch scratch_;
 };
 
 }  // namespace
@@ -152,6 +155,6 @@ bool FrameSource::read_frame(CameraFrame& frame) {
     return true;
 }
 
-bool image_held_alone(const cv::Mat& image) { return !image.empty() && image.u && image.u->refcount == 1; }
+bool image_reusable(const cv::Mat& image) { return image.empty() || (image.u && image.u->refcount == 1); }
 
 }  // namespace huecap

@@ -11,7 +11,7 @@ PrefetchedFrames::PrefetchedFrames(std::unique_ptr<FrameSource> inner, int depth
       fps_(inner_->fps()),
       // A frame goes back to the reader unless someone else still holds its image.
       ahead_([this](CameraFrame& frame) { return produce(frame); }, depth,
-             [](const CameraFrame& frame) { return frame.bgr.empty() || image_held_alone(frame.bgr); }) {}
+             [](const CameraFrame& frame) { return image_reusable(frame.bgr); }) {}
 
 bool PrefetchedFrames::produce(CameraFrame& frame) {
     if (limit_ > 0 && produced_ >= limit_) return false;

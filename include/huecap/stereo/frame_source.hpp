@@ -38,7 +38,7 @@ public:
 // With `max_frames` > 0 it ends after that many frames, and decodes none beyond them.
 std::unique_ptr<FrameSource> open_frame_source(const std::string& spec, int max_frames = 0);
 
-// Whether no other cv::Mat holds `image`'s pixels, so a reader may decode into them again.
-bool image_held_alone(const cv::Mat& image);
+// Whether a reader may decode into `image` again: it is empty, or no other cv::Mat holds its pixels.
+bool image_reusable(const cv::Mat& image);
 
 }  // namespace huecap
