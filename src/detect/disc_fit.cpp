@@ -230,9 +230,7 @@ Circle smallest_enclosing(const std::vector<OutlinePoint>& outline) {
 bool refine_circle(const std::vector<OutlinePoint>& outline, const std::uint8_t* use, int max_steps, double stop_step,
                    Circle& circle) {
     for (int it = 0; it < max_steps; ++it) {
-        // The sums of j j^T and j r over the points, j = (jx, jy, -1), element by element as
-        // Eigen's products add them, in registers.
-        double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0, xr = 0, yr = 0, zr = 0;
+        CircleNormalSums sums;
         int used = 0;
         for (std::size_t k = 0; k < outline.size(); ++k) {
             if (use && !use[k]) continue;
@@ -240,23 +238,11 @@ bool refine_circle(const std::vector<OutlinePoint>& outline, const std::uint8_t*
             const double len = d.norm();
             if (len < 1e-9) continue;
             const Eigen::Array2d j = -d.array() / len;  // both in one packed division
-            const double jx = j[0], jy = j[1], r = len - circle.radius;
-            xx += jx * jx;
-            xy += jx * jy;
-            xz += jx * -1.0;
-            yy += jy * jy;
-            yz += jy * -1.0;
-            zz += -1.0 * -1.0;
-            xr += jx * r;
-            yr += jy * r;
-            zr += -1.0 * r;
+            sums.add(j[0], j[1], len - circle.radius);
             ++used;
         }
         if (used < 3) return false;
-        Eigen::Matrix3d jtj;
-        jtj << xx, xy, xz, xy, yy, yz, xz, yz, zz;
-        const Eigen::Vector3d jtr(xr, yr, zr);
-        const Eigen::Vector3d step = jtj.ldlt().solve(-jtr);
+        const Eigen::Vector3d step = sums.jtj().ldlt().solve(-sums.jtr());
         if (!step.allFinite()) return false;
         circle.centre += step.head<2>();
         circle.radius += step.z();

@@ -106,21 +106,10 @@ MergedSplit fit_two_discs(const std::vector<OutlinePoint>& outline, const Eigen:
         Matrix6d jtj = Matrix6d::Zero();
         Vector6d jtr = Vector6d::Zero();
         for (int k = 0; k < 2; ++k) {
-            // The sums of j j^T and j r, element by element as Eigen's products add them.
-            double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0, xr = 0, yr = 0, zr = 0;
-            for (const Term& t : terms[static_cast<std::size_t>(k)]) {
-                xx += t.jx * t.jx;
-                xy += t.jx * t.jy;
-                xz += t.jx * -1.0;
-                yy += t.jy * t.jy;
-                yz += t.jy * -1.0;
-                zz += -1.0 * -1.0;
-                xr += t.jx * t.r;
-                yr += t.jy * t.r;
-                zr += -1.0 * t.r;
-            }
-            jtj.block<3, 3>(3 * k, 3 * k) << xx, xy, xz, xy, yy, yz, xz, yz, zz;
-            jtr.segment<3>(3 * k) << xr, yr, zr;
+            CircleNormalSums sums;
+            for (const Term& t : terms[static_cast<std::size_t>(k)]) sums.add(t.jx, t.jy, t.r);
+            jtj.block<3, 3>(3 * k, 3 * k) = sums.jtj();
+            jtr.segment<3>(3 * k) = sums.jtr();
         }
         jtj.diagonal().array() += 1e-3 * (1.0 + jtj.diagonal().array());
         const Vector6d step = jtj.ldlt().solve(-jtr);

@@ -44,6 +44,26 @@ struct Circle {
     double radius = 0.0;
 };
 
+// The Gauss-Newton normal equations of a circle (centre x, y, radius) over outline points: the
+// sums of j j^T and j r for Jacobian rows j = (jx, jy, -1) and residuals r, element by element
+// as Eigen's products add them, in registers (a local of the fit, not memory it waits on).
+struct CircleNormalSums {
+    double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0, xr = 0, yr = 0, zr = 0;
+    void add(double jx, double jy, double r) {
+        xx += jx * jx;
+        xy += jx * jy;
+        xz += jx * -1.0;
+        yy += jy * jy;
+        yz += jy * -1.0;
+        zz += -1.0 * -1.0;
+        xr += jx * r;
+        yr += jy * r;
+        zr += -1.0 * r;
+    }
+    Eigen::Matrix3d jtj() const { return (Eigen::Matrix3d() << xx, xy, xz, xy, yy, yz, xz, yz, zz).finished(); }
+    Eigen::Vector3d jtr() const { return {xr, yr, zr}; }
+};
+
 // Up to `max_steps` Gauss-Newton steps on the geometric distance of the outline's points to
 // `circle` (only the points whose `use[k]` is set; all when `use` is null), stopping once a
 // step is shorter than `stop_step`. False, with `circle` as the last good step left it, when
