@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <thread>
 
 namespace huecap {
@@ -153,15 +154,20 @@ void MarkerClassLut::build_mixed_blocks() {
     for (std::uint32_t cell = 0; cell < coarse_.size(); ++cell) {
         if (coarse_[cell] != kMixedCell) continue;
         mixed_cell_slot_[cell] = slot++;
-        const int cb = cell & 31, cg = cell >> 5 & 31, cr = cell >> 10;
-        for (int sub = 0; sub < 8; ++sub) {
-            const int r0 = cr * 8 + (sub >> 2 & 1) * 4, g0 = cg * 8 + (sub >> 1 & 1) * 4, b0 = cb * 8 + (sub & 1) * 4;
+        const unsigned cb = cell & 31, cg = cell >> 5 & 31, cr = cell >> 10;
+        for (unsigned sub = 0; sub < 8; ++sub) {
+            const unsigned r0 = cr * 8 + (sub >> 2 & 1) * 4, g0 = cg * 8 + (sub >> 1 & 1) * 4, b0 = cb * 8 + (sub & 1) * 4;
+            // The block's 16 rows of 4 blue values each lie together in the full table.
             std::array<std::uint8_t, 64> block;
-            for (int k = 0; k < 64; ++k)
-                block[static_cast<std::size_t>(k)] = class_data_[index(static_cast<std::uint8_t>(r0 + (k >> 4)),
-                                                                       static_cast<std::uint8_t>(g0 + (k >> 2 & 3)),
-                                                                       static_cast<std::uint8_t>(b0 + (k & 3)))];
-            if (std::all_of(block.begin(), block.end(), [&](std::uint8_t v) { return v == block[0]; })) {
+            for (unsigned k = 0; k < 16; ++k)
+                std::memcpy(&block[4 * k], class_data_ + ((r0 + (k >> 2)) << 16 | (g0 + (k & 3)) << 8 | b0), 4);
+            std::uint64_t first = block[0] * 0x0101010101010101ull, differs = 0;
+            for (unsigned k = 0; k < 8; ++k) {
+                std::uint64_t eight;
+                std::memcpy(&eight, &block[8 * k], 8);
+                differs |= eight ^ first;
+            }
+            if (!differs) {
                 cell_blocks_.push_back(block[0]);
             } else {
                 cell_blocks_.push_back(kFirstBlock + static_cast<std::uint32_t>(mixed_blocks_.size() / 64));
