@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace huecap {
 
@@ -74,7 +75,8 @@ long split_window(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
     ws.coverage.assign(static_cast<std::size_t>(window.size()), 0.0f);
     long deep = 0;
     CoverageSums acc = sums;  // summed in registers, not through the caller's memory
-    for (int y = 0; y < h; ++y)
+    for (int y = 0; y < h; ++y) {
+        const std::uint8_t* row = bgr.ptr<std::uint8_t>(window.y0 + y) + 3 * window.x0;  // no division per pixel
         for (int x = 0; x < w; ++x) {
             const int i = y * w + x;
             const int d = ws.distance[i];
@@ -88,12 +90,13 @@ long split_window(const cv::Mat& bgr, const MarkerClassLut& lut, const BlobWindo
                 ws.fringe.push_back(i);
                 ws.fringe_xy.push_back({x, y});
             } else if (d <= fringe_px + 2) {
-                const std::uint8_t* p = window.pixel(bgr, i);
+                const std::uint8_t* p = row + 3 * x;
                 if (lut.fast_class_of(p[2], p[1], p[0]) != MarkerClassLut::kNoClass) continue;
                 const Eigen::Vector2f q = opponent_chroma(p);
                 ws.ring.push_back({float(x), float(y), q.x(), q.y()});
             }
         }
+    }
     sums = acc;
     return deep;
 }
@@ -190,17 +193,25 @@ void spread_reference_colour(const cv::Mat& bgr, const BlobWindow& window, int f
     ws.known.assign(static_cast<std::size_t>(n), 0);
     if (!ws.background.usable) return;
     if (deep > 0) {
-        for (int i = 0; i < n; ++i)
-            if (ws.mask[i] == 2) {
-                ws.reference[i] = opponent_chroma(window.pixel(bgr, i));
-                ws.known[i] = 1;
-            }
+        for (int y = 0; y < h; ++y) {
+            const std::uint8_t* row = bgr.ptr<std::uint8_t>(window.y0 + y) + 3 * window.x0;  // no division per pixel
+            for (int x = 0; x < w; ++x)
+                if (ws.mask[y * w + x] == 2) {
+                    ws.reference[y * w + x] = opponent_chroma(row + 3 * x);
+                    ws.known[y * w + x] = 1;
+                }
+        }
         // The 8 neighbours row by row (the pixel itself is not known yet, so it never counts).
         const std::array<int, 8> around{-w - 1, -w, -w + 1, -1, 1, w - 1, w, w + 1};
-        for (int pass = 1; pass <= fringe_px + 2; ++pass)
-            for (std::size_t f = 0; f < ws.fringe.size(); ++f) {
-                const int i = ws.fringe[f];
-                if (ws.known[i]) continue;
+        // Each pass visits only the fringe pixels not known yet (a pass reads what the passes
+        // before it made known, so the order within one does not matter).
+        std::vector<int>& pending = ws.pending;
+        pending.resize(ws.fringe.size());
+        std::iota(pending.begin(), pending.end(), 0);
+        for (int pass = 1; pass <= fringe_px + 2 && !pending.empty(); ++pass) {
+            std::size_t still = 0;
+            for (const int f : pending) {
+                const int i = ws.fringe[static_cast<std::size_t>(f)];
                 const int x = ws.fringe_xy[f][0], y = ws.fringe_xy[f][1];
                 Eigen::Vector2f sum = Eigen::Vector2f::Zero();
                 int known = 0;
@@ -223,10 +234,15 @@ void spread_reference_colour(const cv::Mat& bgr, const BlobWindow& window, int f
                             ++known;
                         }
                 }
-                if (known == 0) continue;
+                if (known == 0) {
+                    pending[still++] = f;
+                    continue;
+                }
                 ws.reference[i] = sum / float(known);
                 ws.known[i] = static_cast<std::uint8_t>(pass + 1);
             }
+            pending.resize(still);
+        }
         return;
     }
     // Too small for a deep pixel: the blob pixel farthest from the background stands for all.

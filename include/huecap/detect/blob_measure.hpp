@@ -108,6 +108,7 @@ struct MeasureWorkspace {
     std::vector<std::array<float, 4>> ring;  // background ring pixels: window x, y, q
     std::vector<Eigen::Vector2f> reference;  // reference marker colour (opponent plane)
     std::vector<std::uint8_t> known;         // pass at which `reference` became known, 0 not yet
+    std::vector<int> pending;                // step 6's fringe entries not known yet
     std::vector<float> coverage;             // weight in the centroid
     std::vector<float> scratch;
     std::vector<int> counts;  // step 4's count of ring colours
