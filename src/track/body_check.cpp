@@ -11,9 +11,8 @@ namespace huecap {
 
 namespace {
 
-// A marker hangs off the trunk when its parent sits on the body's midline (|x| below this in
-// the rest pose, x the actor's left) and it sits clearly to one side.
-constexpr double kMidline_m = 0.05;
+// A marker hangs off the trunk when its parent sits on the body's midline
+// (TrackerMarker::on_midline) and it sits clearly (this far) to one side.
 constexpr double kSideOffset_m = 0.07;
 constexpr double kWrongSide_m = 0.03;  // how far across its midline marker a sided marker may be
 
@@ -51,16 +50,16 @@ BodyCheck::BodyCheck(TrackerModel model, BodyCheckOptions options) : model_(std:
     on_trunk_.assign(n, 0);
     for (std::size_t m = 0; m < n; ++m) {
         const int p = model_.markers[m].parent;
-        const auto midline = [&](int k) { return std::abs(model_.markers[static_cast<std::size_t>(k)].rest_position.x()) < kMidline_m; };
+        const auto midline = [&](int k) { return model_.markers[static_cast<std::size_t>(k)].on_midline(); };
         on_trunk_[m] = midline(static_cast<int>(m)) || (p >= 0 && midline(p));
     }
     // Markers within two bones of a midline marker (shoulders, elbows, hips, knees) keep to their
     // side of it; the ends of the limbs (wrists, ankles) may cross over.
     for (std::size_t m = 0; m < n; ++m) {
         int anchor = model_.markers[m].parent;
-        if (anchor >= 0 && std::abs(model_.markers[static_cast<std::size_t>(anchor)].rest_position.x()) >= kMidline_m)
+        if (anchor >= 0 && !model_.markers[static_cast<std::size_t>(anchor)].on_midline())
             anchor = model_.markers[static_cast<std::size_t>(anchor)].parent;
-        if (anchor < 0 || std::abs(model_.markers[static_cast<std::size_t>(anchor)].rest_position.x()) >= kMidline_m) continue;
+        if (anchor < 0 || !model_.markers[static_cast<std::size_t>(anchor)].on_midline()) continue;
         const double offset = model_.markers[m].rest_position.x() - model_.markers[static_cast<std::size_t>(anchor)].rest_position.x();
         if (std::abs(offset) < kSideOffset_m) continue;
         side_[m] = offset > 0 ? 1 : -1;
@@ -81,10 +80,11 @@ void BodyCheck::bone(std::size_t m, const FramePoint& a, const FramePoint& b, do
     }
 }
 
-double BodyCheck::bone_cost(std::size_t m, const FramePoint& a, const FramePoint& b, double scale) const {
+double BodyCheck::bone_cost(std::size_t m, const FramePoint& a, const FramePoint& b, double scale,
+                            double extra_tolerance) const {
     double length = 0, tolerance = 1;
     bone(m, a, b, scale, length, tolerance);
-    const double r = ((a.position - b.position).norm() - length) / tolerance;
+    const double r = ((a.position - b.position).norm() - length) / (tolerance + extra_tolerance);
     return std::min(r * r, options_.max_bone_cost);
 }
 
@@ -97,10 +97,7 @@ double BodyCheck::gap_parent_cost(std::size_t m, const FramePoint& a, const std:
         return c;
     FramePoint parent = a;
     parent.position = placed[static_cast<std::size_t>(p)];
-    double length = 0, tolerance = 1;
-    bone(m, a, parent, scale, length, tolerance);
-    const double r = ((a.position - parent.position).norm() - length) / (tolerance + options_.placed_tolerance_m);
-    return c + std::min(r * r, options_.max_bone_cost);
+    return c + bone_cost(m, a, parent, scale, options_.placed_tolerance_m);
 }
 
 double BodyCheck::unary_cost(std::size_t m, int point, const std::vector<FramePoint>& points,
@@ -163,7 +160,7 @@ double BodyCheck::chain_cost(std::size_t m, int point, int parent_point, int gra
     if (stand_in(p, parent_point, points, placed, xp)) {
         // A limb bends at its middle joint (an elbow, a knee); the trunk's chains barely bend.
         const double middle = (xp - xg).norm();
-        const double bend = std::abs(model_.markers[p].rest_position.x()) >= kMidline_m ? options_.order_fraction * middle : 0.0;
+        const double bend = model_.markers[p].on_midline() ? 0.0 : options_.order_fraction * middle;
         const double r = std::max(0.0, middle - (x - xg).norm()) / (options_.order_tolerance_m + bend);
         c += options_.order_cost * std::min(r * r, options_.max_bone_cost);
     }

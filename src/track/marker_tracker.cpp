@@ -171,7 +171,7 @@ std::vector<Eigen::Vector3d> MarkerTracker::place_trunk(const TrackedFrame& fram
         for (std::size_t m = 0; m < n; ++m)
             if (labels[m].allFinite()) {
                 ++count;
-                sided += std::abs(model_.markers[m].rest_position.x()) >= 0.05;
+                sided += !model_.markers[m].on_midline();
             }
         TemplateFit upright;
         if (count >= 4 && sided >= 2) upright = fit_template(model_, labels, options_.alignment);

@@ -1,10 +1,13 @@
 #include "huecap/track/tracker_model.hpp"
 
+#include <cmath>
 #include <set>
 
 #include "huecap/error.hpp"
 
 namespace huecap {
+
+bool TrackerMarker::on_midline() const { return std::abs(rest_position.x()) < 0.05; }
 
 void TrackerModel::validate() const {
     if (markers.empty()) throw Error("tracker model: no markers");

@@ -51,6 +51,22 @@ Cell run(const WalkSettings& s, const std::vector<int>& colours, bool body_check
     return {score(sc, seq, false)};
 }
 
+// Each truth marker but those `hidden` as a point of its colour with 1 cm of noise, in marker
+// order; `index` gets each marker's point (-1 for a hidden one).
+std::vector<FramePoint> noisy_points(const std::vector<Eigen::Vector3d>& truth, const std::vector<int>& colours,
+                                     std::mt19937& rng, std::vector<int>& index, const std::vector<int>& hidden = {},
+                                     double depth_resolution_m = 0.05) {
+    std::normal_distribution<double> noise(0, 0.01);
+    std::vector<FramePoint> points;
+    index.assign(truth.size(), -1);
+    for (std::size_t m = 0; m < truth.size(); ++m) {
+        if (std::find(hidden.begin(), hidden.end(), static_cast<int>(m)) != hidden.end()) continue;
+        index[m] = static_cast<int>(points.size());
+        points.push_back({truth[m] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)), colours[m], depth_resolution_m, 0.9});
+    }
+    return points;
+}
+
 }  // namespace
 
 // Three colours (left side, right side, midline: skeletons/README.md's minimum) hold at every
@@ -113,7 +129,6 @@ TEST(BodyCheck, AHiddenShoulderPlacedByTheBodyTellsElbowFromWrist) {
     const TrackerModel model = walk_tracker_model(colours);
     const int shoulder = index_of("l_shoulder"), elbow = index_of("l_elbow"), wrist = index_of("l_wrist");
     std::mt19937 rng(3);  // 1 cm noise on the points; the placement 4.7 cm off
-    std::normal_distribution<double> noise(0, 0.01);
     int repaired = 0, repaired_without = 0, frames = 0;
     for (std::size_t f = 0; f < truth.size(); ++f) {
         // Frames where the wrist is clearly (20 cm) further from the shoulder than the elbow.
@@ -121,14 +136,8 @@ TEST(BodyCheck, AHiddenShoulderPlacedByTheBodyTellsElbowFromWrist) {
         const double to_wrist = (truth[f][wrist] - truth[f][shoulder]).norm();
         if (to_wrist - to_elbow < 0.2) continue;
         ++frames;
-        std::vector<FramePoint> points;
-        std::vector<int> swapped(16, -1);
-        for (int m = 0; m < 16; ++m) {
-            if (m == shoulder) continue;
-            swapped[static_cast<std::size_t>(m)] = static_cast<int>(points.size());
-            points.push_back({truth[f][static_cast<std::size_t>(m)] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)),
-                              colours[static_cast<std::size_t>(m)], 0.05, 0.9});
-        }
+        std::vector<int> swapped;
+        const std::vector<FramePoint> points = noisy_points(truth[f], colours, rng, swapped, {shoulder});
         std::vector<int> correct = swapped;
         std::swap(swapped[static_cast<std::size_t>(elbow)], swapped[static_cast<std::size_t>(wrist)]);
         std::vector<Eigen::Vector3d> placed(16, Eigen::Vector3d::Constant(std::nan("")));
@@ -140,7 +149,7 @@ TEST(BodyCheck, AHiddenShoulderPlacedByTheBodyTellsElbowFromWrist) {
     std::printf("%d frames: the swap repaired in %d with the shoulder placed, in %d without\n", frames, repaired,
                 repaired_without);
     ASSERT_GE(frames, 10);
-    // (26 frames: 26 with, 13 without.)
+    // (26 frames: 26 with, 12 without.)
     EXPECT_GE(repaired, 0.85 * frames);
     EXPECT_LE(repaired_without, 0.5 * frames);
 }
@@ -160,15 +169,10 @@ TEST(BodyCheck, ANeckAsFarFromTheChestAsTheHeadFromTheNeckIsToldByTheChainOrder)
     const BodyCheck check(walk_tracker_model(colours));
     const int neck = index_of("neck"), head = index_of("head");
     std::mt19937 rng(11);
-    std::normal_distribution<double> noise(0, 0.01);
     int repaired = 0;
     for (const std::vector<Eigen::Vector3d>& frame : truth) {
-        std::vector<FramePoint> points;
         std::vector<int> correct;
-        for (std::size_t m = 0; m < frame.size(); ++m) {
-            correct.push_back(static_cast<int>(points.size()));
-            points.push_back({frame[m] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)), colours[m], 0.05, 0.9});
-        }
+        const std::vector<FramePoint> points = noisy_points(frame, colours, rng, correct);
         std::vector<int> swapped = correct;
         std::swap(swapped[static_cast<std::size_t>(neck)], swapped[static_cast<std::size_t>(head)]);
         repaired += check.check(points, swapped, 1.0) == correct;
@@ -177,3 +181,4 @@ TEST(BodyCheck, ANeckAsFarFromTheChestAsTheHeadFromTheNeckIsToldByTheChainOrder)
     // (58 of 60 frames; with the order judged against the tracker's labels, 0.)
     EXPECT_GE(repaired, 0.8 * static_cast<double>(truth.size()));
 }
+

@@ -112,7 +112,9 @@ private:
     // Length and tolerance of marker m's bone to its parent for points a and b.
     void bone(std::size_t m, const FramePoint& a, const FramePoint& b, double scale, double& length,
               double& tolerance) const;
-    double bone_cost(std::size_t m, const FramePoint& a, const FramePoint& b, double scale) const;
+    // (bone error / (tolerance + extra_tolerance))^2, capped at max_bone_cost.
+    double bone_cost(std::size_t m, const FramePoint& a, const FramePoint& b, double scale,
+                     double extra_tolerance = 0.0) const;
     // Marker m on point a while its parent is a gap: child_gap_cost, plus its bone to the
     // parent's placement when the parent is on the trunk and placed.
     double gap_parent_cost(std::size_t m, const FramePoint& a, const std::vector<Eigen::Vector3d>& placed,

@@ -19,6 +19,9 @@ struct TrackerMarker {
     // the elbow for a wrist, the pelvis for a hip), or -1: the bones whose lengths the
     // per-frame body check holds labels to. The order along a chain follows from it.
     int parent = -1;
+    // On the body's midline in the rest pose (|x| under 5 cm, x the actor's left): the chest,
+    // the pelvis, the head. The markers off it (shoulders, hips, limbs) say which way the body faces.
+    bool on_midline() const;
 };
 
 struct TrackerModel {
