@@ -182,3 +182,57 @@ TEST(BodyCheck, ANeckAsFarFromTheChestAsTheHeadFromTheNeckIsToldByTheChainOrder)
     EXPECT_GE(repaired, 0.8 * static_cast<double>(truth.size()));
 }
 
+// A bow at 3 frames per second on the limb-colour suit: the left arm, straight in the first
+// frame, folds within one frame interval (the wrist about 40 cm from the shoulder, the elbow 29)
+// while its elbow is hidden, leaving the arm's one point of that colour, the wrist's, about as
+// near the elbow's last place as the wrist's; it stays folded for two seconds. The bones seen in
+// the first frame, where the whole arm showed, keep that point off the elbow. With the rest
+// pose's lengths alone (a tenth of a bone's length and a quarter of the depth step at each end
+// either way) the elbow took it, and the swap held while the arm stayed folded.
+TEST(BodyCheck, AnElbowHiddenAsItsArmFoldsDoesNotTakeItsWrist) {
+    const std::vector<int> colours = limb_colours();
+    const TrackerModel model = walk_tracker_model(colours);
+    const int shoulder = index_of("l_shoulder"), elbow = index_of("l_elbow"), wrist = index_of("l_wrist");
+    const std::vector<double> bend_deg = {10, 80, 95, 100, 95, 90, 95, 90, 60, 20, 15, 10};
+    int wrong = 0, labelled = 0, longest = 0;
+    for (int take = 0; take < 8; ++take) {
+        WalkSettings s;
+        s.rate = 3.0;
+        s.speed_m_s = 0.1;
+        s.heading_rad = 0.35 * take - 1.2;
+        std::vector<std::vector<Eigen::Vector3d>> truth = synthetic_walk(static_cast<int>(bend_deg.size()), s);
+        std::mt19937 rng(60 + take);
+        int run = 0;
+        TrackerOptions options;
+        options.rate = s.rate;
+        MarkerTracker tracker(model, options);
+        for (std::size_t f = 0; f < truth.size(); ++f) {
+            // The upper arm forwards by 20 degrees and the forearm bent up from it in the body's
+            // sagittal plane (forwards: the walk's heading).
+            const Eigen::Vector3d forward(std::sin(s.heading_rad), 0, std::cos(s.heading_rad));
+            const double swing = 20 * M_PI / 180, bend = (bend_deg[f] + 1.5 * take) * M_PI / 180;
+            std::vector<Eigen::Vector3d>& t = truth[f];
+            t[elbow] = t[shoulder] + 0.29 * (std::sin(swing) * forward - std::cos(swing) * Eigen::Vector3d::UnitY());
+            t[wrist] = t[elbow] + 0.25 * (std::sin(swing + bend) * forward - std::cos(swing + bend) * Eigen::Vector3d::UnitY());
+            std::vector<int> index;
+            const std::vector<FramePoint> points =
+                noisy_points(t, colours, rng, index, f == 1 ? std::vector<int>{elbow} : std::vector<int>{}, 0.14);
+            const TrackedFrame labels = tracker.track(points);
+            bool any_wrong = false;
+            for (int m : {elbow, wrist}) {
+                const int p = labels.point_of_marker[static_cast<std::size_t>(m)];
+                if (p < 0) continue;
+                ++labelled;
+                const bool w = p != index[static_cast<std::size_t>(m)];
+                wrong += w;
+                any_wrong = any_wrong || w;
+            }
+            run = any_wrong ? run + 1 : 0;
+            longest = std::max(longest, run);
+        }
+    }
+    std::printf("left elbow and wrist: %d of %d labelled wrong, longest run %d frames\n", wrong, labelled, longest);
+    // (0 of 176; with the rest pose's lengths until five frames were learnt, 52 of 180 and 7 frames.)
+    EXPECT_LE(longest, 1);
+    EXPECT_LE(wrong, 0.05 * labelled);
+}
