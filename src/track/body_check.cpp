@@ -11,9 +11,8 @@ namespace huecap {
 
 namespace {
 
-// A marker hangs off the trunk when its parent sits on the body's midline (|x| below this in
-// the rest pose, x the actor's left) and it sits clearly to one side.
-constexpr double kMidline_m = 0.05;
+// A marker hangs off the trunk when its parent sits on the body's midline
+// (TrackerMarker::on_midline) and it sits clearly (this far) to one side.
 constexpr double kSideOffset_m = 0.07;
 constexpr double kWrongSide_m = 0.03;  // how far across its midline marker a sided marker may be
 
@@ -46,21 +45,32 @@ BodyCheck::BodyCheck(TrackerModel model, BodyCheckOptions options) : model_(std:
     // Leaves first.
     std::stable_sort(order_.begin(), order_.end(),
                      [&](int a, int b) { return depth[static_cast<std::size_t>(a)] > depth[static_cast<std::size_t>(b)]; });
+    // Markers of one colour near each other on the tree: parent, grandparent, children,
+    // grandchildren and siblings.
+    same_colour_kin_.resize(n);
+    for (std::size_t m = 0; m < n; ++m)
+        for (std::size_t k = 0; k < n; ++k) {
+            if (k == m || model_.markers[k].colour_class != model_.markers[m].colour_class) continue;
+            const int pm = model_.markers[m].parent, pk = model_.markers[k].parent;
+            const bool kin = pm == static_cast<int>(k) || pk == static_cast<int>(m) || grandparent_[m] == static_cast<int>(k) ||
+                             grandparent_[k] == static_cast<int>(m) || (pm >= 0 && pm == pk);
+            if (kin) same_colour_kin_[m].push_back(static_cast<int>(k));
+        }
     // The trunk: midline markers and the markers hanging off them (shoulders, hips), where the
     // rest pose placed on the body puts them within a few centimetres in any pose.
     on_trunk_.assign(n, 0);
     for (std::size_t m = 0; m < n; ++m) {
         const int p = model_.markers[m].parent;
-        const auto midline = [&](int k) { return std::abs(model_.markers[static_cast<std::size_t>(k)].rest_position.x()) < kMidline_m; };
+        const auto midline = [&](int k) { return model_.markers[static_cast<std::size_t>(k)].on_midline(); };
         on_trunk_[m] = midline(static_cast<int>(m)) || (p >= 0 && midline(p));
     }
     // Markers within two bones of a midline marker (shoulders, elbows, hips, knees) keep to their
     // side of it; the ends of the limbs (wrists, ankles) may cross over.
     for (std::size_t m = 0; m < n; ++m) {
         int anchor = model_.markers[m].parent;
-        if (anchor >= 0 && std::abs(model_.markers[static_cast<std::size_t>(anchor)].rest_position.x()) >= kMidline_m)
+        if (anchor >= 0 && !model_.markers[static_cast<std::size_t>(anchor)].on_midline())
             anchor = model_.markers[static_cast<std::size_t>(anchor)].parent;
-        if (anchor < 0 || std::abs(model_.markers[static_cast<std::size_t>(anchor)].rest_position.x()) >= kMidline_m) continue;
+        if (anchor < 0 || !model_.markers[static_cast<std::size_t>(anchor)].on_midline()) continue;
         const double offset = model_.markers[m].rest_position.x() - model_.markers[static_cast<std::size_t>(anchor)].rest_position.x();
         if (std::abs(offset) < kSideOffset_m) continue;
         side_[m] = offset > 0 ? 1 : -1;
@@ -74,17 +84,26 @@ void BodyCheck::bone(std::size_t m, const FramePoint& a, const FramePoint& b, do
     if (l.frames >= options_.learn_min_frames) {
         length = l.mean;
         tolerance = std::max(options_.bone_tolerance_m, 3.0 * l.std_dev());
-    } else {
-        length = scale * rest_length_[m];
-        tolerance = options_.bone_tolerance_m + options_.prior_fraction * length +
-                    options_.depth_sigma_px * (a.depth_resolution_m + b.depth_resolution_m);
+        return;
     }
+    length = scale * rest_length_[m];
+    tolerance = options_.bone_tolerance_m + options_.prior_fraction * length +
+                options_.depth_sigma_px * (a.depth_resolution_m + b.depth_resolution_m);
+    if (l.frames == 0) return;
+    // Fewer samples than learn_min_frames: the rest pose's length and the samples so far, each
+    // weighed by the inverse of its variance (the prior's tolerance, bone_tolerance_m a sample),
+    // so one frame that saw the whole limb already holds the next frames near its bone.
+    const double prior_weight = 1.0 / (tolerance * tolerance);
+    const double sample_weight = l.frames / (options_.bone_tolerance_m * options_.bone_tolerance_m);
+    length = (prior_weight * length + sample_weight * l.mean) / (prior_weight + sample_weight);
+    tolerance = std::sqrt(1.0 / (prior_weight + sample_weight) + options_.bone_tolerance_m * options_.bone_tolerance_m);
 }
 
-double BodyCheck::bone_cost(std::size_t m, const FramePoint& a, const FramePoint& b, double scale) const {
+double BodyCheck::bone_cost(std::size_t m, const FramePoint& a, const FramePoint& b, double scale,
+                            double extra_tolerance) const {
     double length = 0, tolerance = 1;
     bone(m, a, b, scale, length, tolerance);
-    const double r = ((a.position - b.position).norm() - length) / tolerance;
+    const double r = ((a.position - b.position).norm() - length) / (tolerance + extra_tolerance);
     return std::min(r * r, options_.max_bone_cost);
 }
 
@@ -97,10 +116,7 @@ double BodyCheck::gap_parent_cost(std::size_t m, const FramePoint& a, const std:
         return c;
     FramePoint parent = a;
     parent.position = placed[static_cast<std::size_t>(p)];
-    double length = 0, tolerance = 1;
-    bone(m, a, parent, scale, length, tolerance);
-    const double r = ((a.position - parent.position).norm() - length) / (tolerance + options_.placed_tolerance_m);
-    return c + std::min(r * r, options_.max_bone_cost);
+    return c + bone_cost(m, a, parent, scale, options_.placed_tolerance_m);
 }
 
 double BodyCheck::unary_cost(std::size_t m, int point, const std::vector<FramePoint>& points,
@@ -163,7 +179,7 @@ double BodyCheck::chain_cost(std::size_t m, int point, int parent_point, int gra
     if (stand_in(p, parent_point, points, placed, xp)) {
         // A limb bends at its middle joint (an elbow, a knee); the trunk's chains barely bend.
         const double middle = (xp - xg).norm();
-        const double bend = std::abs(model_.markers[p].rest_position.x()) >= kMidline_m ? options_.order_fraction * middle : 0.0;
+        const double bend = model_.markers[p].on_midline() ? 0.0 : options_.order_fraction * middle;
         const double r = std::max(0.0, middle - (x - xg).norm()) / (options_.order_tolerance_m + bend);
         c += options_.order_cost * std::min(r * r, options_.max_bone_cost);
     }
@@ -315,9 +331,17 @@ void BodyCheck::learn(const std::vector<FramePoint>& points, const std::vector<i
     }
     left.y() = 0;
     if (left.norm() > 0.05) lateral_ = left.normalized();
+    // A bone is learnt only where its ends' same-colour kin are labelled too: with one of them a
+    // gap, the point may be that one's (a hidden neck's label on the head's point), and a length
+    // learnt from it would hold the swap.
+    const auto kin_labelled = [&](std::size_t k) {
+        return std::all_of(same_colour_kin_[k].begin(), same_colour_kin_[k].end(),
+                           [&](int q) { return labels[static_cast<std::size_t>(q)] >= 0; });
+    };
     for (std::size_t m = 0; m < model_.markers.size(); ++m) {
         const int p = model_.markers[m].parent;
         if (p < 0 || labels[m] < 0 || labels[static_cast<std::size_t>(p)] < 0) continue;
+        if (!kin_labelled(m) || !kin_labelled(static_cast<std::size_t>(p))) continue;
         const FramePoint& a = points[static_cast<std::size_t>(labels[m])];
         const FramePoint& b = points[static_cast<std::size_t>(labels[static_cast<std::size_t>(p)])];
         double length = 0, tolerance = 1;

@@ -51,6 +51,22 @@ Cell run(const WalkSettings& s, const std::vector<int>& colours, bool body_check
     return {score(sc, seq, false)};
 }
 
+// Each truth marker but those `hidden` as a point of its colour with 1 cm of noise, in marker
+// order; `index` gets each marker's point (-1 for a hidden one).
+std::vector<FramePoint> noisy_points(const std::vector<Eigen::Vector3d>& truth, const std::vector<int>& colours,
+                                     std::mt19937& rng, std::vector<int>& index, const std::vector<int>& hidden = {},
+                                     double depth_resolution_m = 0.05) {
+    std::normal_distribution<double> noise(0, 0.01);
+    std::vector<FramePoint> points;
+    index.assign(truth.size(), -1);
+    for (std::size_t m = 0; m < truth.size(); ++m) {
+        if (std::find(hidden.begin(), hidden.end(), static_cast<int>(m)) != hidden.end()) continue;
+        index[m] = static_cast<int>(points.size());
+        points.push_back({truth[m] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)), colours[m], depth_resolution_m, 0.9});
+    }
+    return points;
+}
+
 }  // namespace
 
 // Three colours (left side, right side, midline: skeletons/README.md's minimum) hold at every
@@ -113,7 +129,6 @@ TEST(BodyCheck, AHiddenShoulderPlacedByTheBodyTellsElbowFromWrist) {
     const TrackerModel model = walk_tracker_model(colours);
     const int shoulder = index_of("l_shoulder"), elbow = index_of("l_elbow"), wrist = index_of("l_wrist");
     std::mt19937 rng(3);  // 1 cm noise on the points; the placement 4.7 cm off
-    std::normal_distribution<double> noise(0, 0.01);
     int repaired = 0, repaired_without = 0, frames = 0;
     for (std::size_t f = 0; f < truth.size(); ++f) {
         // Frames where the wrist is clearly (20 cm) further from the shoulder than the elbow.
@@ -121,14 +136,8 @@ TEST(BodyCheck, AHiddenShoulderPlacedByTheBodyTellsElbowFromWrist) {
         const double to_wrist = (truth[f][wrist] - truth[f][shoulder]).norm();
         if (to_wrist - to_elbow < 0.2) continue;
         ++frames;
-        std::vector<FramePoint> points;
-        std::vector<int> swapped(16, -1);
-        for (int m = 0; m < 16; ++m) {
-            if (m == shoulder) continue;
-            swapped[static_cast<std::size_t>(m)] = static_cast<int>(points.size());
-            points.push_back({truth[f][static_cast<std::size_t>(m)] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)),
-                              colours[static_cast<std::size_t>(m)], 0.05, 0.9});
-        }
+        std::vector<int> swapped;
+        const std::vector<FramePoint> points = noisy_points(truth[f], colours, rng, swapped, {shoulder});
         std::vector<int> correct = swapped;
         std::swap(swapped[static_cast<std::size_t>(elbow)], swapped[static_cast<std::size_t>(wrist)]);
         std::vector<Eigen::Vector3d> placed(16, Eigen::Vector3d::Constant(std::nan("")));
@@ -140,7 +149,7 @@ TEST(BodyCheck, AHiddenShoulderPlacedByTheBodyTellsElbowFromWrist) {
     std::printf("%d frames: the swap repaired in %d with the shoulder placed, in %d without\n", frames, repaired,
                 repaired_without);
     ASSERT_GE(frames, 10);
-    // (26 frames: 26 with, 13 without.)
+    // (26 frames: 26 with, 12 without.)
     EXPECT_GE(repaired, 0.85 * frames);
     EXPECT_LE(repaired_without, 0.5 * frames);
 }
@@ -160,15 +169,10 @@ TEST(BodyCheck, ANeckAsFarFromTheChestAsTheHeadFromTheNeckIsToldByTheChainOrder)
     const BodyCheck check(walk_tracker_model(colours));
     const int neck = index_of("neck"), head = index_of("head");
     std::mt19937 rng(11);
-    std::normal_distribution<double> noise(0, 0.01);
     int repaired = 0;
     for (const std::vector<Eigen::Vector3d>& frame : truth) {
-        std::vector<FramePoint> points;
         std::vector<int> correct;
-        for (std::size_t m = 0; m < frame.size(); ++m) {
-            correct.push_back(static_cast<int>(points.size()));
-            points.push_back({frame[m] + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)), colours[m], 0.05, 0.9});
-        }
+        const std::vector<FramePoint> points = noisy_points(frame, colours, rng, correct);
         std::vector<int> swapped = correct;
         std::swap(swapped[static_cast<std::size_t>(neck)], swapped[static_cast<std::size_t>(head)]);
         repaired += check.check(points, swapped, 1.0) == correct;
@@ -176,4 +180,59 @@ TEST(BodyCheck, ANeckAsFarFromTheChestAsTheHeadFromTheNeckIsToldByTheChainOrder)
     std::printf("neck and head swapped by the tracker: repaired in %d of %zu frames\n", repaired, truth.size());
     // (58 of 60 frames; with the order judged against the tracker's labels, 0.)
     EXPECT_GE(repaired, 0.8 * static_cast<double>(truth.size()));
+}
+
+// A bow at 3 frames per second on the limb-colour suit: the left arm, straight in the first
+// frame, folds within one frame interval (the wrist about 40 cm from the shoulder, the elbow 29)
+// while its elbow is hidden, leaving the arm's one point of that colour, the wrist's, about as
+// near the elbow's last place as the wrist's; it stays folded for two seconds. The bones seen in
+// the first frame, where the whole arm showed, keep that point off the elbow. With the rest
+// pose's lengths alone (a tenth of a bone's length and a quarter of the depth step at each end
+// either way) the elbow took it, and the swap held while the arm stayed folded.
+TEST(BodyCheck, AnElbowHiddenAsItsArmFoldsDoesNotTakeItsWrist) {
+    const std::vector<int> colours = limb_colours();
+    const TrackerModel model = walk_tracker_model(colours);
+    const int shoulder = index_of("l_shoulder"), elbow = index_of("l_elbow"), wrist = index_of("l_wrist");
+    const std::vector<double> bend_deg = {10, 80, 95, 100, 95, 90, 95, 90, 60, 20, 15, 10};
+    int wrong = 0, labelled = 0, longest = 0;
+    for (int take = 0; take < 8; ++take) {
+        WalkSettings s;
+        s.rate = 3.0;
+        s.speed_m_s = 0.1;
+        s.heading_rad = 0.35 * take - 1.2;
+        std::vector<std::vector<Eigen::Vector3d>> truth = synthetic_walk(static_cast<int>(bend_deg.size()), s);
+        std::mt19937 rng(60 + take);
+        int run = 0;
+        TrackerOptions options;
+        options.rate = s.rate;
+        MarkerTracker tracker(model, options);
+        for (std::size_t f = 0; f < truth.size(); ++f) {
+            // The upper arm forwards by 20 degrees and the forearm bent up from it in the body's
+            // sagittal plane (forwards: the walk's heading).
+            const Eigen::Vector3d forward(std::sin(s.heading_rad), 0, std::cos(s.heading_rad));
+            const double swing = 20 * M_PI / 180, bend = (bend_deg[f] + 1.5 * take) * M_PI / 180;
+            std::vector<Eigen::Vector3d>& t = truth[f];
+            t[elbow] = t[shoulder] + 0.29 * (std::sin(swing) * forward - std::cos(swing) * Eigen::Vector3d::UnitY());
+            t[wrist] = t[elbow] + 0.25 * (std::sin(swing + bend) * forward - std::cos(swing + bend) * Eigen::Vector3d::UnitY());
+            std::vector<int> index;
+            const std::vector<FramePoint> points =
+                noisy_points(t, colours, rng, index, f == 1 ? std::vector<int>{elbow} : std::vector<int>{}, 0.14);
+            const TrackedFrame labels = tracker.track(points);
+            bool any_wrong = false;
+            for (int m : {elbow, wrist}) {
+                const int p = labels.point_of_marker[static_cast<std::size_t>(m)];
+                if (p < 0) continue;
+                ++labelled;
+                const bool w = p != index[static_cast<std::size_t>(m)];
+                wrong += w;
+                any_wrong = any_wrong || w;
+            }
+            run = any_wrong ? run + 1 : 0;
+            longest = std::max(longest, run);
+        }
+    }
+    std::printf("left elbow and wrist: %d of %d labelled wrong, longest run %d frames\n", wrong, labelled, longest);
+    // (0 of 176; with the rest pose's lengths until five frames were learnt, 52 of 180 and 7 frames.)
+    EXPECT_LE(longest, 1);
+    EXPECT_LE(wrong, 0.05 * labelled);
 }
