@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <random>
 
 #include "huecap/stereo/triangulate.hpp"
@@ -228,36 +229,38 @@ TEST(CaptureSession, KeepsLinksTheSizeTestDropsAsUnlabelledPoints) {
         if (f >= 40 && f < 52) return {r_elbow, 0.3};
         return {-1, 1.0};
     };
+    // The take's blobs, left and right per frame: one walk, captured with and without keeping.
+    std::vector<std::array<std::vector<Blob>, 2>> take(static_cast<std::size_t>(frames));
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> noise(-0.2, 0.2);
+    for (int f = 0; f < frames; ++f) {
+        auto& views = take[static_cast<std::size_t>(f)];
+        for (std::size_t m = 0; m < 16; ++m) {
+            const StereoProjection p = project(rig, truth[static_cast<std::size_t>(f)][m]);
+            for (int v = 0; v < 2; ++v) {
+                Blob b = whole_disc(rig, m, (v == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng)), p.depth_m);
+                const auto [which, scale] = altered(f);
+                if (which == static_cast<int>(m) && scale == 1.2) {
+                    if (v == 0) {
+                        const Eigen::Vector2d off(0.4 * b.radius, 0);  // along the row: still linked
+                        b.area *= scale;
+                        b.centre += off;
+                        b.centroid_offset = -off * 0.6;
+                        b.radius *= 1.4;
+                        b.visible_fraction = 0.6;
+                    }
+                } else if (which == static_cast<int>(m)) {
+                    b.area *= scale;
+                }
+                views[static_cast<std::size_t>(v)].push_back(b);
+            }
+        }
+    }
     for (const bool keep : {true, false}) {
-        std::mt19937 rng(3);
-        std::uniform_real_distribution<double> noise(-0.2, 0.2);
         CaptureOptions options;
         options.keep_dropped_as_unlabelled = keep;
         CaptureSession session(rig, walk_tracker_model(), options);
-        for (int f = 0; f < frames; ++f) {
-            std::vector<Blob> views[2];
-            for (std::size_t m = 0; m < 16; ++m) {
-                const StereoProjection p = project(rig, truth[static_cast<std::size_t>(f)][m]);
-                for (int v = 0; v < 2; ++v) {
-                    Blob b = whole_disc(rig, m, (v == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng)), p.depth_m);
-                    const auto [which, scale] = altered(f);
-                    if (which == static_cast<int>(m) && scale == 1.2) {
-                        if (v == 0) {
-                            const Eigen::Vector2d off(0.4 * b.radius, 0);  // along the row: still linked
-                            b.area *= scale;
-                            b.centre += off;
-                            b.centroid_offset = -off * 0.6;
-                            b.radius *= 1.4;
-                            b.visible_fraction = 0.6;
-                        }
-                    } else if (which == static_cast<int>(m)) {
-                        b.area *= scale;
-                    }
-                    views[v].push_back(b);
-                }
-            }
-            session.add_frame(views[0], views[1]);
-        }
+        for (const auto& views : take) session.add_frame(views[0], views[1]);
         const MarkerSequence seq = session.result();
         int altered_frames = 0, labelled = 0, kept_near = 0, merged_frames = 0, hidden_kept = 0;
         for (int f = 0; f < frames; ++f) {
