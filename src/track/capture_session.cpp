@@ -10,6 +10,8 @@ namespace huecap {
 
 namespace {
 
+constexpr double kPi = 3.14159265358979323846;
+
 double size_of(const Blob& b, double z) { return std::sqrt(std::max(b.area, 0.0)) * z; }
 
 // Every marker has the same physical size, so sqrt(area) * depth is about the same for all of
@@ -134,6 +136,47 @@ Eigen::Vector2d front_disc_centre(const Blob& b, double radius_px) {
     return b.centre + (b.radius - radius_px) / lean * b.centroid_offset;
 }
 
+// A ball the view sees whole: no partial-disc fit, round, and no larger than one marker at depth
+// `z` (`max_size`, sqrt(area) x depth).
+bool seen_whole(const Blob& o, double z, double max_size) {
+    return o.visible_fraction >= 0.95 && o.roundness >= 0.9 && o.centroid_offset == Eigen::Vector2d::Zero() &&
+           size_of(o, z) <= max_size;
+}
+
+// The front marker of blob `b`, a marker with a sliver of a same-colour one behind it, whose
+// partial-disc circle (Blob::radius) is the circle round both, when the other view sees that
+// marker whole with radius `radius_px` on image row `row` (in b's pixels): the disc of that
+// radius inside b's circle and touching it, centred on that row (a rectified rig sees a point on
+// one row in both views), on the side b's visible centroid leans to. The sliver pulls b's
+// circle and centroid towards it; the row and the other view's radius leave one place for the
+// disc. False when b's circle is not larger than the disc or b has no partial-disc circle.
+bool front_disc_on_row(const Blob& b, double radius_px, double row, Eigen::Vector2d& out) {
+    const double reach = b.radius - radius_px;
+    if (!(reach > 0) || b.centroid_offset == Eigen::Vector2d::Zero()) return false;
+    const double dy = row - b.centre.y();
+    const double dx = std::sqrt(std::max(0.0, reach * reach - dy * dy));
+    const Eigen::Vector2d right(b.centre.x() + dx, row), left(b.centre.x() - dx, row);
+    out = (right - b.centre).dot(b.centroid_offset) >= (left - b.centre).dot(b.centroid_offset) ? right : left;
+    return true;
+}
+
+// Row `row_of` of side `from` in side `to`'s raw pixels about `near`: rectified rows agree
+// (the parallel model's raw rows are rectified).
+double matching_row(const StereoRig& rig, StereoSide from, const Eigen::Vector2d& row_of, StereoSide to, const Eigen::Vector2d& near) {
+    return rig.rectify(from, row_of).y() - (rig.rectify(to, near).y() - near.y());
+}
+
+// A link's left blob `a` and right blob `b`, one of which sees the marker whole, the other (the
+// left one when `sliver_in_left`) it with a sliver behind it: that view's front disc
+// (front_disc_on_row) on the whole view's row, replacing `at_a` or `at_b`. False when the
+// blob's circle is not larger than the whole disc.
+bool place_front_disc(const StereoRig& rig, const Blob& a, const Blob& b, bool sliver_in_left, Eigen::Vector2d& at_a,
+                      Eigen::Vector2d& at_b) {
+    if (sliver_in_left)
+        return front_disc_on_row(a, b.radius, matching_row(rig, StereoSide::right, b.centre, StereoSide::left, a.centre), at_a);
+    return front_disc_on_row(b, a.radius, matching_row(rig, StereoSide::left, a.centre, StereoSide::right, b.centre), at_b);
+}
+
 // Each blob's linked depth (NaN when unlinked), for one side.
 std::vector<double> linked_depths(std::size_t blobs, const std::vector<StereoLink>& links, bool left_side) {
     std::vector<double> depth(blobs, std::numeric_limits<double>::quiet_NaN());
@@ -154,6 +197,33 @@ bool triangulate_within(const StereoRig& rig, const Eigen::Vector2d& left, const
     } catch (const Error&) {
         return false;  // no positive disparity there
     }
+}
+
+// Both views see a marker with a sliver of a same-colour one behind it, each blob's circle round
+// both: the two front discs (the marker's radius at the point's depth `z`, from the frame's typical
+// size) each where its view's visible centroid leans (front_disc_centre), then both moved onto
+// the mean of their rows (front_disc_on_row); the depth they give sets the radius again, three
+// rounds. False when they do not triangulate (at_a, at_b then unchanged).
+bool front_discs_on_one_row(const StereoRig& rig, const Blob& a, const Blob& b, double typical_size, double z,
+                            double row_tolerance_px, Eigen::Vector2d& at_a, Eigen::Vector2d& at_b) {
+    const double shift_a = rig.rectify(StereoSide::left, a.centre).y() - a.centre.y();
+    const double shift_b = rig.rectify(StereoSide::right, b.centre).y() - b.centre.y();
+    Eigen::Vector2d placed_a = at_a, placed_b = at_b;
+    for (int round = 0; round < 3; ++round) {
+        const double radius = typical_size / (std::sqrt(kPi) * z);
+        Eigen::Vector2d pa = front_disc_centre(a, radius), pb = front_disc_centre(b, radius);
+        const double row = 0.5 * (pa.y() + shift_a + pb.y() + shift_b);
+        front_disc_on_row(a, radius, row - shift_a, pa);
+        front_disc_on_row(b, radius, row - shift_b, pb);
+        StereoPoint p;
+        if (!triangulate_within(rig, pa, pb, row_tolerance_px, p)) return false;
+        placed_a = pa;
+        placed_b = pb;
+        z = p.rig.z();
+    }
+    at_a = placed_a;
+    at_b = placed_b;
+    return true;
 }
 
 bool any_split(const std::vector<Blob>& blobs) {
@@ -231,6 +301,26 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
         // disc was recovered wrongly in one view (too little of its outline showed) does not.
         const bool radii_disagree = options_.max_radius_mismatch > 0 && a.radius > 0 && b.radius > 0 &&
                                     std::abs(a.radius - b.radius) > options_.max_radius_mismatch * std::max(a.radius, b.radius);
+        // One view sees the marker whole and the other it with a sliver of a same-colour marker
+        // behind it (an elbow behind the other, side-on): that blob's circle and centroid lean to
+        // the sliver, its area is larger than the whole disc's (a ball only blurred or shaded at
+        // its rim is not), and the front marker is placed on the whole view's row instead
+        // (front_disc_on_row).
+        const double z_linked = l.point.rig.z(), max_size = options_.max_size_ratio * typical_size;
+        const bool a_whole = typical_size > 0 && seen_whole(a, z_linked, max_size);
+        const bool b_whole = typical_size > 0 && seen_whole(b, z_linked, max_size);
+        const auto with_sliver = [&](const Blob& o, const Blob& whole) {
+            return o.centroid_offset != Eigen::Vector2d::Zero() && o.radius > (1 + options_.max_radius_mismatch) * whole.radius &&
+                   o.area >= options_.min_sliver_area_ratio * whole.area;
+        };
+        const bool sliver_in_left = options_.min_sliver_area_ratio > 0 && b_whole && !a_whole && with_sliver(a, b);
+        const bool sliver_in_right = options_.min_sliver_area_ratio > 0 && a_whole && !b_whole && with_sliver(b, a);
+        bool front_placed = false;
+        if (sliver_in_left || sliver_in_right) {
+            Eigen::Vector2d at_a = a.centre, at_b = b.centre;
+            front_placed = place_front_disc(rig_, a, b, sliver_in_left, at_a, at_b) &&
+                           triangulate_within(rig_, at_a, at_b, options_.link.row_tolerance_px, l.point);
+        }
         // Views that see as much of the ball as each other see the same part of it (the cameras
         // are a baseline apart, metres away): their visible centroids carry the same bias, which
         // cancels in the disparity, where a disc recovered from a soft, blurred outline in one
@@ -238,7 +328,7 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
         // shading or blur) and rescues a link whose discs disagree; a ball half hidden by a limb
         // near it is seen with parallax, and two sharp disc fits are closer there.
         const bool same_part =
-            area_agreement >= options_.same_part_min_area_ratio &&
+            !front_placed && area_agreement >= options_.same_part_min_area_ratio &&
             (a.centroid_offset != Eigen::Vector2d::Zero() || b.centroid_offset != Eigen::Vector2d::Zero()) &&
             (radii_disagree || std::min(a.visible_fraction, b.visible_fraction) >= options_.same_part_min_visible_fraction);
         if (same_part)
@@ -247,15 +337,17 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
         FramePoint p;
         if (typical_size > 0) {
             const double z = l.point.rig.z();
-            const double big = std::max(size_of(a, z), size_of(b, z)) / typical_size;
-            const double small = std::min(size_of(a, z), size_of(b, z)) / typical_size;
+            // A front marker placed beside a sliver is one marker's size in the view that sees it whole.
+            const Blob& whole = sliver_in_left ? b : a;
+            const double big = front_placed ? size_of(whole, z) / typical_size : std::max(size_of(a, z), size_of(b, z)) / typical_size;
+            const double small = front_placed ? size_of(whole, z) / typical_size : std::min(size_of(a, z), size_of(b, z)) / typical_size;
             p.size_ratio = big;
             if (options_.max_size_ratio > 0 && big > options_.max_size_ratio)
                 fates_[li] = LinkFate::too_large;
             else if (small < options_.min_size_ratio)
                 fates_[li] = LinkFate::too_small;
         }
-        if (fates_[li] == LinkFate::kept && !same_part && radii_disagree) fates_[li] = LinkFate::radii_disagree;
+        if (fates_[li] == LinkFate::kept && !same_part && !front_placed && radii_disagree) fates_[li] = LinkFate::radii_disagree;
         p.position = l.point.world;
         p.colour_class = l.colour_class;
         p.depth_resolution_m = l.point.depth_resolution_m;
@@ -268,20 +360,18 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
         const bool merged =
             fates_[li] == LinkFate::too_large ||
             (fates_[li] == LinkFate::radii_disagree && typical_size > 0 &&
-             std::max(a.radius, b.radius) * l.point.rig.z() * std::sqrt(3.14159265358979323846) > options_.max_size_ratio * typical_size);
+             std::max(a.radius, b.radius) * l.point.rig.z() * std::sqrt(kPi) > options_.max_size_ratio * typical_size);
         if (merged && !same_part) {
-            // Kept as a merged point: at the blobs' visible centroids, which a sliver of another
-            // marker moves less than it moves the circle round both (the partial-disc fit); where
-            // one view sees a whole disc, the other's front marker (front_disc_centre) instead,
-            // since there a sliver in one view only moves the disparity by all of its pull.
-            const double z = l.point.rig.z();
-            const auto whole = [&](const Blob& o) {
-                return o.visible_fraction >= 0.95 && o.roundness >= 0.9 && o.centroid_offset == Eigen::Vector2d::Zero() &&
-                       size_of(o, z) <= options_.max_size_ratio * typical_size;
-            };
+            // Kept as a merged point: where one view sees a whole disc, at the other's front marker
+            // (place_front_disc), since there a sliver in one view only moves the disparity by all
+            // of its pull; where both see a sliver, different ones (their areas disagree), at both
+            // front discs on one row (front_discs_on_one_row); else at the blobs' visible
+            // centroids, which a sliver seen alike in both views moves alike.
             Eigen::Vector2d at_a = a.centre + a.centroid_offset, at_b = b.centre + b.centroid_offset;
-            if (typical_size > 0 && whole(a) && !whole(b)) at_b = front_disc_centre(b, a.radius);
-            else if (typical_size > 0 && whole(b) && !whole(a)) at_a = front_disc_centre(a, b.radius);
+            if (a_whole != b_whole)
+                place_front_disc(rig_, a, b, b_whole, at_a, at_b);
+            else if (typical_size > 0 && !a_whole && area_agreement < options_.same_part_min_area_ratio)
+                front_discs_on_one_row(rig_, a, b, typical_size, l.point.rig.z(), options_.link.row_tolerance_px, at_a, at_b);
             StereoPoint kept_at;
             if (triangulate_within(rig_, at_a, at_b, options_.link.row_tolerance_px, kept_at)) p.position = kept_at.world;
         }

@@ -3,6 +3,7 @@
 // tracked.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <random>
@@ -217,15 +218,11 @@ TEST(CaptureSession, KeepsLinksTheSizeTestDropsAsUnlabelledPoints) {
     const SideOnWalk walk = side_on_walk(frames);
     const StereoRig& rig = walk.rig;
     const auto& truth = walk.truth;
-    const int chest = 1, r_elbow = 8, l_wrist = 6;
+    const int chest = 1, r_elbow = 8;
     // Per frame, the marker whose blobs are scaled and by how much (of its disc's area); above 1
-    // merged. 1.2: in the left view only, with a sliver of another marker: a partial-disc circle
-    // round both, 1.4 times the marker's radius, centred 0.4 radii off along the row, its centroid
-    // leaning back 0.24 radii (the radius test drops it; kept at the front disc, which that
-    // circle touches, rather than at the centroids, 1.3 pixels of disparity and 18 cm off).
+    // merged. (A sliver in one view only: AMarkerWithASliverBehindItInOneViewIsPlacedOnTheWholeViewsRow.)
     const auto altered = [&](int f) -> std::pair<int, double> {
         if (f >= 15 && f < 30) return {chest, 1.7};
-        if (f >= 32 && f < 38) return {l_wrist, 1.2};
         if (f >= 40 && f < 52) return {r_elbow, 0.3};
         return {-1, 1.0};
     };
@@ -240,18 +237,7 @@ TEST(CaptureSession, KeepsLinksTheSizeTestDropsAsUnlabelledPoints) {
             for (int v = 0; v < 2; ++v) {
                 Blob b = whole_disc(rig, m, (v == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng)), p.depth_m);
                 const auto [which, scale] = altered(f);
-                if (which == static_cast<int>(m) && scale == 1.2) {
-                    if (v == 0) {
-                        const Eigen::Vector2d off(0.4 * b.radius, 0);  // along the row: still linked
-                        b.area *= scale;
-                        b.centre += off;
-                        b.centroid_offset = -off * 0.6;
-                        b.radius *= 1.4;
-                        b.visible_fraction = 0.6;
-                    }
-                } else if (which == static_cast<int>(m)) {
-                    b.area *= scale;
-                }
+                if (which == static_cast<int>(m)) b.area *= scale;
                 views[static_cast<std::size_t>(v)].push_back(b);
             }
         }
@@ -346,4 +332,147 @@ TEST(CaptureSession, KeepsAMergedPointAtTheVisibleCentroids) {
     std::printf("merged head: %d of %d frames kept within 10 cm (worst %.3f m), %d labelled\n", near, frames, worst, labelled);
     EXPECT_EQ(labelled, 0);
     EXPECT_EQ(near, frames);
+}
+
+namespace {
+
+// A marker's disc (radius r at `at`) with a sliver of a same-colour ball behind it showing past
+// its edge (radius 0.92 r, `reach` radii away in direction `angle_rad` from the image row), as one
+// blob the way the detector reports it: coverage area, centroid and roundness of the union
+// (sampled on a 0.1-pixel grid), and the partial-disc circle through the two balls' far edges
+// (the circle round both), the visible centroid measured from its centre.
+Blob with_sliver(const Blob& front, double reach, double angle_rad) {
+    const double r = front.radius, r_far = 0.92 * r;
+    const Eigen::Vector2d u(std::cos(angle_rad), std::sin(angle_rad));
+    const Eigen::Vector2d far = front.centre + reach * r * u;
+    double n = 0;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d second = Eigen::Matrix2d::Zero();
+    const double step = 0.1, box = 3 * r;
+    for (double y = -box; y <= box; y += step)
+        for (double x = -box; x <= box; x += step) {
+            const Eigen::Vector2d q = front.centre + Eigen::Vector2d(x, y);
+            if ((q - front.centre).norm() > r && (q - far).norm() > r_far) continue;
+            n += 1;
+            sum += q;
+            second += q * q.transpose();
+        }
+    Blob b = front;
+    const Eigen::Vector2d centroid = sum / n;
+    const Eigen::Matrix2d cov = second / n - centroid * centroid.transpose();
+    const Eigen::Vector2d eig = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvalues();
+    b.area = n * step * step;
+    b.roundness = std::sqrt(eig.minCoeff() / eig.maxCoeff());
+    b.radius = 0.5 * (r + reach * r + r_far);
+    b.centre = front.centre + (b.radius - r) * u;
+    b.centroid_offset = centroid - b.centre;
+    b.visible_fraction = b.area / (M_PI * b.radius * b.radius);
+    return b;
+}
+
+struct SliverFigures {
+    int sliver_samples = 0, labelled = 0;
+    int found = 0;                // labelled, or an unlabelled point, within 10 cm of the truth
+    double worst_labelled_m = 0.0, labelled_rms_m = 0.0;  // labelled samples against the truth
+};
+
+// The side-on walk as whole discs, except for r_elbow in frames 10-49: a same-colour ball 0.5 m
+// behind it shows past its edge (with_sliver). Alone, in the left view on even frames and the
+// right on odd ones (0.35-0.9 radii past it, up to 35 degrees off the row; the other view sees
+// the far ball wholly hidden). With `both_views`, in both: 0.3-0.5 radii past it along the row
+// in the left view and, in the right, that offset plus the parallax of 0.5 m of depth (about
+// 0.45 radii), so each view sees a sliver of another size on the same side.
+SliverFigures run_sliver_walk(const CaptureOptions& options, bool both_views, unsigned seed) {
+    const int frames = 60, r_elbow = 8;
+    const SideOnWalk walk = side_on_walk(frames);
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> noise(-0.2, 0.2), reach(0.35, 0.9), near_reach(0.3, 0.5), angle(-35, 35), side(0, 1);
+    CaptureSession session(walk.rig, walk_tracker_model(), options);
+    SliverFigures out;
+    std::vector<char> sliver(frames, 0);
+    double sum_sq = 0;
+    for (int f = 0; f < frames; ++f) {
+        sliver[static_cast<std::size_t>(f)] = f >= 10 && f < 50;
+        const double sign = side(rng) < 0.5 ? 1.0 : -1.0;  // the far ball's side along the row
+        std::vector<Blob> views[2];
+        for (std::size_t m = 0; m < 16; ++m) {
+            const StereoProjection p = project(walk.rig, walk.truth[static_cast<std::size_t>(f)][m]);
+            // The far ball's offset in the left view and the right's, in pixels along the row.
+            const double r = walk.rig.focal_px() * 0.045 / p.depth_m;
+            const double parallax = walk.rig.disparity_constant() * (1 / p.depth_m - 1 / (p.depth_m + 0.5));
+            const double left_offset = near_reach(rng) * r;
+            for (int v = 0; v < 2; ++v) {
+                Blob b = whole_disc(walk.rig, m, (v == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng)), p.depth_m);
+                if (m != static_cast<std::size_t>(r_elbow) || !sliver[static_cast<std::size_t>(f)]) {
+                    views[v].push_back(b);
+                    continue;
+                }
+                if (both_views) {
+                    const double offset = v == 0 ? left_offset : left_offset + parallax;
+                    b = with_sliver(b, std::abs(offset) / r, offset > 0 ? 0.0 : M_PI);
+                } else if (v == f % 2) {
+                    b = with_sliver(b, reach(rng), (sign > 0 ? 0.0 : M_PI) + angle(rng) * M_PI / 180);
+                }
+                views[v].push_back(b);
+            }
+        }
+        session.add_frame(views[0], views[1]);
+    }
+    const MarkerSequence seq = session.result();
+    for (int f = 0; f < frames; ++f) {
+        if (!sliver[static_cast<std::size_t>(f)]) continue;
+        ++out.sliver_samples;
+        const Eigen::Vector3d t = walk.truth[static_cast<std::size_t>(f)][static_cast<std::size_t>(r_elbow)];
+        bool found = false;
+        if (!seq.is_missing(f, r_elbow)) {
+            const double e = (seq.at(f, r_elbow).cast<double>() - t).norm();
+            ++out.labelled;
+            found = e < 0.10;
+            sum_sq += e * e;
+            out.worst_labelled_m = std::max(out.worst_labelled_m, e);
+        }
+        for (int c = 0; c < seq.marker_count() && !found; ++c)
+            found = seq.names[static_cast<std::size_t>(c)].front() == '*' && !seq.is_missing(f, c) &&
+                    (seq.at(f, c).cast<double>() - t).norm() < 0.10;
+        out.found += found;
+    }
+    out.labelled_rms_m = out.labelled > 0 ? std::sqrt(sum_sq / out.labelled) : 0.0;
+    return out;
+}
+
+}  // namespace
+
+// An elbow with a sliver of the other elbow behind it in one view (side-on), whole in the other:
+// the sliver view's circle and centroid lean to the sliver, so the link's radii disagree and its
+// disparity is off. The front disc is placed on the whole view's row inside that circle and the
+// elbow labelled there; with the placement off, the link is dropped or kept unlabelled.
+TEST(CaptureSession, AMarkerWithASliverBehindItInOneViewIsPlacedOnTheWholeViewsRow) {
+    const double step = depth_resolution(side_on_walk(1).rig, 6.0);
+    for (unsigned seed : {1u, 2u, 3u}) {
+        const SliverFigures on = run_sliver_walk({}, false, seed);
+        CaptureOptions off_options;
+        off_options.min_sliver_area_ratio = 0;
+        const SliverFigures off = run_sliver_walk(off_options, false, seed);
+        std::printf("seed %u: sliver in one view, %d samples: labelled %d (RMS %.0f mm, worst %.0f), found %d; placement off: "
+                    "labelled %d, found %d; eq. 11 step %.0f mm\n",
+                    seed, on.sliver_samples, on.labelled, 1000 * on.labelled_rms_m, 1000 * on.worst_labelled_m, on.found,
+                    off.labelled, off.found, 1000 * step);
+        // (In one frame of seed 3 the linker pairs the sliver blob with the other elbow's.)
+        EXPECT_EQ(on.labelled, on.sliver_samples);
+        EXPECT_GE(on.found, on.sliver_samples - 1);
+        EXPECT_LT(on.labelled_rms_m, 0.25 * step);
+        EXPECT_LT(off.labelled, on.sliver_samples / 2);
+    }
+}
+
+// Both views see a sliver of the ball behind the elbow, of other sizes (parallax): found (labelled,
+// or an unlabelled point, within 10 cm) in nearly every frame, where the circles round both or
+// the visible centroids would put it off by the slivers' difference.
+TEST(CaptureSession, AMarkerWithSliversOfOtherSizesInBothViewsIsFound) {
+    for (unsigned seed : {1u, 2u, 3u}) {
+        const SliverFigures f = run_sliver_walk({}, true, seed);
+        std::printf("seed %u: slivers in both views, %d samples: labelled %d (RMS %.0f mm), found %d\n", seed, f.sliver_samples,
+                    f.labelled, 1000 * f.labelled_rms_m, f.found);
+        EXPECT_GE(f.found, f.sliver_samples * 9 / 10);
+    }
 }

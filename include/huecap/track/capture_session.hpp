@@ -36,6 +36,12 @@ struct CaptureOptions {
     // -> 1.85 deg; the Cycles walk: 0.20 -> 0.33 of the eq. 11 step).
     double same_part_min_area_ratio = 0.9;
     double same_part_min_visible_fraction = 0.95;
+    // A link whose one view sees its ball whole and whose other view's blob is larger than that
+    // (at least this times its area) with a partial-disc circle larger than its radius is a
+    // marker with a sliver of a same-colour marker behind it in that view (an elbow behind the
+    // other, side-on): the front marker is placed on the whole view's row, inside that circle,
+    // and kept as one marker (capture_session.cpp, front_disc_on_row). 0 turns it off.
+    double min_sliver_area_ratio = 1.05;
     // The two halves of a blob the detector split (Blob::split) are put back into one blob when
     // together they cover at most this times one marker's area (the frame's typical size) at
     // their depth: one marker smeared by motion blur, not two merged (whose union covers 1.28
