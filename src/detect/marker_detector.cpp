@@ -222,14 +222,19 @@ void MarkerDetector::detect_components(const cv::Mat& bgr, const ImageTiles* whe
                 continue;
             }
         }
-        if (!clipped && shape.roundness < options_.min_roundness) continue;
+        // Less round than one marker and not split: markers merged, kept only as such when it
+        // covers at least two discs of the smallest radius the split resolves.
+        const bool merged = !clipped && shape.roundness < options_.min_roundness;
+        const double two_discs = 2 * kPi * options_.merged_split.min_radius_px * options_.merged_split.min_radius_px;
+        if (merged && (shape.roundness < options_.min_merged_roundness || shape.weight < two_discs)) continue;
 
         Blob blob;
         blob.centre = shape.centre;
         blob.radius = std::sqrt(shape.weight / kPi);
         blob.visible_fraction = 1.0;
+        blob.merged = merged;
         // A blob this round is whole enough for its centroid.
-        if (clipped || shape.roundness < options_.partial_disc_max_roundness) {
+        if (!merged && (clipped || shape.roundness < options_.partial_disc_max_roundness)) {
             const PartialDisc disc = recover_partial_disc(window, shape, options_.partial_disc_min_hidden_rays, ws, split_tried);
             if (disc.ok) {
                 blob.centre = disc.centre;

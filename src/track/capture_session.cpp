@@ -15,14 +15,16 @@ constexpr double kPi = 3.14159265358979323846;
 double size_of(const Blob& b, double z) { return std::sqrt(std::max(b.area, 0.0)) * z; }
 
 // Every marker has the same physical size, so sqrt(area) * depth is about the same for all of
-// them: the median over the links (0 with fewer than 5).
+// them: the median over the links of single markers (0 with fewer than 5; merged blobs are
+// more than one marker).
 double typical_marker_size(const std::vector<Blob>& left, const std::vector<Blob>& right, const std::vector<StereoLink>& links) {
-    if (links.size() < 5) return 0.0;
     std::vector<double> sizes;
     for (const StereoLink& l : links) {
+        if (left[static_cast<std::size_t>(l.left)].merged || right[static_cast<std::size_t>(l.right)].merged) continue;
         const double z = l.point.rig.z();
         sizes.push_back(0.5 * (size_of(left[static_cast<std::size_t>(l.left)], z) + size_of(right[static_cast<std::size_t>(l.right)], z)));
     }
+    if (sizes.size() < 5) return 0.0;
     std::nth_element(sizes.begin(), sizes.begin() + static_cast<std::ptrdiff_t>(sizes.size() / 2), sizes.end());
     return sizes[sizes.size() / 2];
 }
@@ -76,6 +78,7 @@ int split_like_other_view(std::vector<Blob>& whole_view, const std::vector<Blob>
             piece->radius = from->radius;
             piece->visible_fraction = from->visible_fraction;
             piece->split = true;
+            piece->merged = false;
         }
         cut[w] = 1;
         added.push_back(second);
@@ -347,6 +350,8 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
             else if (small < options_.min_size_ratio)
                 fates_[li] = LinkFate::too_small;
         }
+        // A blob the detector found merged (Blob::merged) is more than one marker, whatever its size.
+        if (a.merged || b.merged) fates_[li] = LinkFate::too_large;
         if (fates_[li] == LinkFate::kept && !same_part && !front_placed && radii_disagree) fates_[li] = LinkFate::radii_disagree;
         p.position = l.point.world;
         p.colour_class = l.colour_class;

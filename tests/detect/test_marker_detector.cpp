@@ -234,3 +234,41 @@ TEST(MarkerDetector, ClassRunsMatchThePerPixelTable) {
             ASSERT_EQ(direct.at<std::uint8_t>(y, x), k < 0 ? MarkerClassLut::kNoClass : k);
         }
 }
+
+// A blob less round than one marker (min_roundness) that the merged split does not separate is
+// same-colour markers merged (a head and neck one above the other): kept as merged, at its
+// visible centroid, down to min_merged_roundness; flatter ones are dropped, and with
+// min_merged_roundness at min_roundness all of them are, as before.
+TEST(MarkerDetector, KeepsBlobsTooFlatForOneMarkerAsMerged) {
+    const auto& red = shipped_colours().classes[0].display_srgb;
+    const cv::Scalar bgr(red[2], red[1], red[0]);
+    DetectorOptions off;
+    off.min_merged_roundness = off.min_roundness;
+    MarkerDetector detector(shared_lut()), detector_off(shared_lut(), off);
+    for (int length = 16; length <= 60; length += 4) {
+        cv::Mat image(100, 120, CV_8UC3, cv::Scalar(128, 128, 128));
+        const int height = 8, x0 = 20, y0 = 40;
+        cv::rectangle(image, {x0, y0}, {x0 + length - 1, y0 + height - 1}, bgr, cv::FILLED);
+        const double roundness = static_cast<double>(height) / length;  // sqrt of the moments' ratio
+        const auto blobs = detector.detect(image);
+        SCOPED_TRACE("length " + std::to_string(length));
+        EXPECT_TRUE(detector_off.detect(image).empty() || roundness >= off.min_roundness);
+        if (roundness >= detector.options().min_roundness) continue;  // one marker's roundness (or split)
+        if (roundness < detector.options().min_merged_roundness - 0.02) {
+            EXPECT_TRUE(blobs.empty());
+            continue;
+        }
+        if (roundness < detector.options().min_merged_roundness + 0.02) continue;  // at the gate
+        ASSERT_EQ(blobs.size(), 1u);
+        EXPECT_TRUE(blobs[0].merged);
+        EXPECT_FALSE(blobs[0].split);
+        EXPECT_NEAR(blobs[0].centre.x(), x0 + 0.5 * (length - 1), 0.2);
+        EXPECT_NEAR(blobs[0].centre.y(), y0 + 0.5 * (height - 1), 0.2);
+    }
+    // A round marker is never merged.
+    cv::Mat image(60, 60, CV_8UC3, cv::Scalar(128, 128, 128));
+    cv::circle(image, {30, 30}, 7, bgr, cv::FILLED);
+    const auto blobs = detector.detect(image);
+    ASSERT_EQ(blobs.size(), 1u);
+    EXPECT_FALSE(blobs[0].merged);
+}

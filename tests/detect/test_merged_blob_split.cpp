@@ -160,7 +160,8 @@ TEST(MergedBlobSplit, DetectorSplitsTwoOverlappingMarkersOfOneColour) {
                 for (const Blob& blob : blobs) {
                     for (std::size_t i = 0; i < 2; ++i) nearest[i] = std::min(nearest[i], (blob.centre - pair[i]).norm());
                     const Eigen::Vector2d mid = 0.5 * (pair[0] + pair[1]);
-                    near_both += (blob.centre - mid).norm() < 0.25 * (pair[0] - pair[1]).norm();
+                    // (A blob flagged merged is kept as such, never as one marker.)
+                    near_both += !blob.merged && (blob.centre - mid).norm() < 0.25 * (pair[0] - pair[1]).norm();
                 }
                 if (nearest[0] < 1.0 && nearest[1] < 1.0) {
                     ++split;

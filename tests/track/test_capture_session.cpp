@@ -476,3 +476,66 @@ TEST(CaptureSession, AMarkerWithSliversOfOtherSizesInBothViewsIsFound) {
         EXPECT_GE(f.found, f.sliver_samples * 9 / 10);
     }
 }
+
+// Blobs the detector kept as merged (Blob::merged: less round than one marker, not split) are
+// more than one marker whatever their size: written as unlabelled points at their centroids,
+// never labelled, whether one view or both flag them. Nine of them in a frame, three times a
+// marker's area, leave the frame's typical marker size and so every other marker's label as
+// they were (taken into its median, they would make the others look mostly hidden).
+TEST(CaptureSession, MergedBlobsAreUnlabelledPointsNeverMarkers) {
+    const int frames = 40, head = 3;
+    const SideOnWalk walk = side_on_walk(frames);
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<double> noise(-0.2, 0.2);
+    CaptureSession session(walk.rig, walk_tracker_model(), {});
+    // Frames 10-29: the head's blob merged in both views (even frames) or the left only (odd);
+    // frames 30-34: nine markers' blobs merged and three times a marker's area in both views.
+    const auto merged_in = [&](int f, std::size_t m, int v) {
+        if (f >= 10 && f < 30) return m == static_cast<std::size_t>(head) && (f % 2 == 0 || v == 0);
+        return f >= 30 && f < 35 && m >= 7;
+    };
+    for (int f = 0; f < frames; ++f) {
+        std::vector<Blob> views[2];
+        for (std::size_t m = 0; m < 16; ++m) {
+            const StereoProjection p = project(walk.rig, walk.truth[static_cast<std::size_t>(f)][m]);
+            for (int v = 0; v < 2; ++v) {
+                Blob b = whole_disc(walk.rig, m, (v == 0 ? p.left : p.right) + Eigen::Vector2d(noise(rng), noise(rng)), p.depth_m);
+                if (merged_in(f, m, v)) {
+                    b.merged = true;
+                    b.roundness = 0.4;
+                    if (f >= 30) b.area *= 3;
+                }
+                views[v].push_back(b);
+            }
+        }
+        session.add_frame(views[0], views[1]);
+    }
+    const MarkerSequence seq = session.result();
+    int head_labelled = 0, head_near = 0, others = 0, others_labelled = 0;
+    for (int f = 10; f < 35; ++f)
+        for (int m = 0; m < 16; ++m) {
+            const bool flagged = merged_in(f, static_cast<std::size_t>(m), 0);
+            const Eigen::Vector3d t = walk.truth[static_cast<std::size_t>(f)][static_cast<std::size_t>(m)];
+            if (!flagged) {
+                ++others;
+                others_labelled += !seq.is_missing(f, m);
+                continue;
+            }
+            if (m != head) {
+                EXPECT_TRUE(seq.is_missing(f, m)) << "frame " << f << " marker " << m;
+                continue;
+            }
+            head_labelled += !seq.is_missing(f, m);
+            for (int c = 0; c < seq.marker_count(); ++c)
+                if (seq.names[static_cast<std::size_t>(c)].front() == '*' && !seq.is_missing(f, c) &&
+                    (seq.at(f, c).cast<double>() - t).norm() < 0.10) {
+                    ++head_near;
+                    break;
+                }
+        }
+    std::printf("merged head: %d of 20 frames labelled, %d kept within 10 cm; other markers: %d of %d labelled\n", head_labelled,
+                head_near, others_labelled, others);
+    EXPECT_EQ(head_labelled, 0);
+    EXPECT_EQ(head_near, 20);
+    EXPECT_EQ(others_labelled, others);
+}

@@ -24,6 +24,10 @@ struct Blob {
     bool clipped = false;
     // One of two same-colour markers that were merged into one blob, separated by shape.
     bool split = false;
+    // Less round than one marker and not separated by the split: same-colour markers merged (a
+    // head and neck one above the other). Its centre is the visible centroid; a point the
+    // cameras saw, never one marker (CaptureSession keeps it as an unlabelled point).
+    bool merged = false;
 };
 
 }  // namespace huecap

@@ -38,6 +38,11 @@ struct DetectorOptions {
     double min_area = 4.0;        // class-mask pixels; fewer is noise
     double max_area = 200000.0;   // class-mask pixels; more is a coloured wall, not a marker
     double min_roundness = 0.5;   // sqrt(minor / major second moment); not applied to clipped blobs
+    // A blob less round than min_roundness but at least this round that the merged split (below)
+    // does not separate, covering at least two discs of merged_split.min_radius_px, is kept as
+    // merged (Blob::merged), never as one marker; less round or smaller ones are dropped.
+    // min_roundness or above turns it off.
+    double min_merged_roundness = 0.3;
     int fringe_px = 2;            // how far outside the mask partial coverage is looked for
     // Mean colour difference of the blob from its local background in the opponent plane
     // (8-bit units): below it a "blob" is noise on a surface of nearly the class's hue.
