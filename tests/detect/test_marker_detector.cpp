@@ -245,9 +245,10 @@ TEST(MarkerDetector, KeepsBlobsTooFlatForOneMarkerAsMerged) {
     DetectorOptions off;
     off.min_merged_roundness = off.min_roundness;
     MarkerDetector detector(shared_lut()), detector_off(shared_lut(), off);
-    for (int length = 16; length <= 60; length += 4) {
+    int kept = 0;
+    for (int length = 30; length <= 90; ++length) {
         cv::Mat image(100, 120, CV_8UC3, cv::Scalar(128, 128, 128));
-        const int height = 8, x0 = 20, y0 = 40;
+        const int height = 16, x0 = 15, y0 = 40;
         cv::rectangle(image, {x0, y0}, {x0 + length - 1, y0 + height - 1}, bgr, cv::FILLED);
         const double roundness = static_cast<double>(height) / length;  // sqrt of the moments' ratio
         const auto blobs = detector.detect(image);
@@ -264,7 +265,9 @@ TEST(MarkerDetector, KeepsBlobsTooFlatForOneMarkerAsMerged) {
         EXPECT_FALSE(blobs[0].split);
         EXPECT_NEAR(blobs[0].centre.x(), x0 + 0.5 * (length - 1), 0.2);
         EXPECT_NEAR(blobs[0].centre.y(), y0 + 0.5 * (height - 1), 0.2);
+        ++kept;
     }
+    EXPECT_GE(kept, 1);
     // A round marker is never merged.
     cv::Mat image(60, 60, CV_8UC3, cv::Scalar(128, 128, 128));
     cv::circle(image, {30, 30}, 7, bgr, cv::FILLED);
