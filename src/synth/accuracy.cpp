@@ -39,11 +39,7 @@ MarkerAccuracy compare_markers(const MarkerSequence& captured, const MarkerSeque
             ++count[m];
             ++a.samples;
             a.max_mm = std::max(a.max_mm, 1000 * e);
-            for (int k = 0; k < truth.marker_count(); ++k)
-                if (k != m && !truth.is_missing(f, k) && (c - truth.at(f, k)).cast<double>().norm() < e) {
-                    ++a.mislabelled;
-                    break;
-                }
+            a.mislabelled += nearer_another_marker(truth, f, m, c);
         }
     a.rms_mm = a.samples ? 1000 * std::sqrt(total / a.samples) : std::numeric_limits<double>::quiet_NaN();
     for (int m = 0; m < truth.marker_count(); ++m)

@@ -1,6 +1,7 @@
 #include "huecap/synth/visibility.hpp"
 
 #include "huecap/error.hpp"
+#include "huecap/solve/marker_set.hpp"
 
 namespace huecap::synth {
 
@@ -52,16 +53,20 @@ void count_outside_image_as_hidden(render::MarkerVisibility& v, double share_in_
     if (share_in_image <= 0) v.visible_pixels = 0.0;
 }
 
+bool nearer_another_marker(const MarkerSequence& truth, int frame, int own, const Eigen::Vector3f& at) {
+    const double e = (at - truth.at(frame, own)).cast<double>().norm();
+    for (int o = 0; o < truth.marker_count(); ++o)
+        if (o != own && !truth.is_missing(frame, o) && (at - truth.at(frame, o)).cast<double>().norm() < e) return true;
+    return false;
+}
+
 bool unlabelled_at(const MarkerSequence& captured, const MarkerSequence& truth, int frame, int marker) {
     if (frame >= captured.frame_count()) return false;
     for (int u = 0; u < captured.marker_count(); ++u) {
-        const std::string& name = captured.names[static_cast<std::size_t>(u)];
-        if (name.empty() || name[0] != '*' || captured.is_missing(frame, u)) continue;
-        const double e = (captured.at(frame, u) - truth.at(frame, marker)).norm();
-        bool nearest = e < 0.10;
-        for (int o = 0; o < truth.marker_count() && nearest; ++o)
-            nearest = o == marker || truth.is_missing(frame, o) || (captured.at(frame, u) - truth.at(frame, o)).norm() >= e;
-        if (nearest) return true;
+        if (!is_unlabelled(captured.names[static_cast<std::size_t>(u)]) || captured.is_missing(frame, u)) continue;
+        const Eigen::Vector3f at = captured.at(frame, u);
+        if ((at - truth.at(frame, marker)).cast<double>().norm() < 0.10 && !nearer_another_marker(truth, frame, marker, at))
+            return true;
     }
     return false;
 }

@@ -40,7 +40,7 @@ struct CellResult {
     double rms_ratio = 0;
 };
 
-// A sample is wrong when it is nearer another truth marker than its own (compare_markers' rule).
+// A sample is wrong when it is nearer another truth marker than its own (synth::nearer_another_marker).
 int longest_wrong_run(const MarkerSequence& captured, const MarkerSequence& truth) {
     int longest = 0;
     for (int c = 0; c < captured.marker_count(); ++c) {
@@ -48,12 +48,7 @@ int longest_wrong_run(const MarkerSequence& captured, const MarkerSequence& trut
         if (own < 0) continue;  // an unlabelled trajectory
         int run = 0;
         for (int f = 0; f < captured.frame_count() && f < truth.frame_count(); ++f) {
-            bool wrong = false;
-            if (!captured.is_missing(f, c)) {
-                const double e = (captured.at(f, c) - truth.at(f, own)).norm();
-                for (int o = 0; o < truth.marker_count() && !wrong; ++o)
-                    wrong = o != own && (captured.at(f, c) - truth.at(f, o)).norm() < e;
-            }
+            const bool wrong = !captured.is_missing(f, c) && synth::nearer_another_marker(truth, f, own, captured.at(f, c));
             run = wrong ? run + 1 : 0;
             longest = std::max(longest, run);
         }
@@ -88,12 +83,7 @@ void print_detail(const MarkerSequence& captured, const MarkerSequence& truth, c
                 }
             }
             labelled += has;
-            bool w = false;
-            if (has) {
-                const double e = (captured.at(f, c) - truth.at(f, m)).norm();
-                for (int o = 0; o < truth.marker_count() && !w; ++o)
-                    w = o != m && (captured.at(f, c) - truth.at(f, o)).norm() < e;
-            }
+            const bool w = has && synth::nearer_another_marker(truth, f, m, captured.at(f, c));
             wrong += w;
             if (w && !was_wrong) runs += " " + std::to_string(f);
             was_wrong = w;

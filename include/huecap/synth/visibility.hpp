@@ -39,9 +39,11 @@ struct VisibleCount {
     long found = 0;    // of those, captured under their own name
     long unlabelled = 0;  // of the others, left as an unlabelled point (*N) at the marker (unlabelled_at)
     double found_fraction() const { return visible > 0 ? double(found) / visible : 0.0; }
-    // Found as the label bound reads: labelled, or kept as an unlabelled point.
-    double kept_fraction() const { return visible > 0 ? double(found + unlabelled) / visible : 0.0; }
 };
+
+// Whether `at` lies nearer another truth marker of `frame` than marker `own` (the truth's
+// missing samples left out): a captured sample of `own` there is mislabelled.
+bool nearer_another_marker(const MarkerSequence& truth, int frame, int own, const Eigen::Vector3f& at);
 
 // Whether an unlabelled point (*N) of `captured` lies at truth marker `marker` in `frame`: within
 // 10 cm of it and nearer it than any other truth marker.
