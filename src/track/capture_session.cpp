@@ -337,14 +337,14 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
         if (same_part)
             triangulate_within(rig_, a.centre + a.centroid_offset, b.centre + b.centroid_offset, options_.link.row_tolerance_px,
                                l.point);
-        FramePoint p;
+        double size_ratio = 1.0;  // FramePoint::size_ratio
         if (typical_size > 0) {
             const double z = l.point.rig.z();
             // A front marker placed beside a sliver is one marker's size in the view that sees it whole.
             const Blob& whole = sliver_in_left ? b : a;
             const double big = front_placed ? size_of(whole, z) / typical_size : std::max(size_of(a, z), size_of(b, z)) / typical_size;
             const double small = front_placed ? size_of(whole, z) / typical_size : std::min(size_of(a, z), size_of(b, z)) / typical_size;
-            p.size_ratio = big;
+            size_ratio = big;
             if (options_.max_size_ratio > 0 && big > options_.max_size_ratio)
                 fates_[li] = LinkFate::too_large;
             else if (small < options_.min_size_ratio)
@@ -353,12 +353,6 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
         // A blob the detector found merged (Blob::merged) is more than one marker, whatever its size.
         if (a.merged || b.merged) fates_[li] = LinkFate::too_large;
         if (fates_[li] == LinkFate::kept && !same_part && !front_placed && radii_disagree) fates_[li] = LinkFate::radii_disagree;
-        p.position = l.point.world;
-        p.colour_class = l.colour_class;
-        p.depth_resolution_m = l.point.depth_resolution_m;
-        p.confidence = std::clamp(std::min(a.confidence, b.confidence), 0.0, 1.0) * area_agreement *
-                       (a.clipped || b.clipped ? 0.5 : 1.0);
-        if (!(p.confidence > 0)) p.confidence = 0.01;
         // Merged: too large, or dropped by the radius test where one view's disc is larger than
         // one marker (a marker with a sliver of a same-colour one behind it in that view only:
         // the circle the partial-disc fit puts round both).
@@ -366,6 +360,18 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
             fates_[li] == LinkFate::too_large ||
             (fates_[li] == LinkFate::radii_disagree && typical_size > 0 &&
              std::max(a.radius, b.radius) * l.point.rig.z() * std::sqrt(kPi) > options_.max_size_ratio * typical_size);
+        const bool kept = fates_[li] == LinkFate::kept;
+        if (!kept) ++stats_.rejected_size;
+        // A dropped link is a point only when it is kept as merged.
+        if (!kept && !(options_.keep_dropped_as_unlabelled && merged)) continue;
+        FramePoint p;
+        p.size_ratio = size_ratio;
+        p.position = l.point.world;
+        p.colour_class = l.colour_class;
+        p.depth_resolution_m = l.point.depth_resolution_m;
+        p.confidence = std::clamp(std::min(a.confidence, b.confidence), 0.0, 1.0) * area_agreement *
+                       (a.clipped || b.clipped ? 0.5 : 1.0);
+        if (!(p.confidence > 0)) p.confidence = 0.01;
         if (merged && !same_part) {
             // Kept as a merged point: where one view sees a whole disc, at the other's front marker
             // (place_front_disc), since there a sliver in one view only moves the disparity by all
@@ -380,9 +386,8 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
             StereoPoint kept_at;
             if (triangulate_within(rig_, at_a, at_b, options_.link.row_tolerance_px, kept_at)) p.position = kept_at.world;
         }
-        if (fates_[li] != LinkFate::kept) {
-            ++stats_.rejected_size;
-            if (options_.keep_dropped_as_unlabelled && merged) dropped.push_back(p);
+        if (!kept) {
+            dropped.push_back(p);
             continue;
         }
         points.push_back(p);
