@@ -238,28 +238,34 @@ TEST(MarkerDetector, ClassRunsMatchThePerPixelTable) {
 // A blob less round than one marker (min_roundness) that the merged split does not separate is
 // same-colour markers merged (a head and neck one above the other): kept as merged, at its
 // visible centroid, down to min_merged_roundness; flatter ones are dropped, and with
-// min_merged_roundness at min_roundness all of them are, as before.
+// min_merged_roundness at min_roundness all of them are, as before. Rectangles 20 px high and
+// 36-70 long, each judged by the roundness a detector keeping every merged blob measures.
 TEST(MarkerDetector, KeepsBlobsTooFlatForOneMarkerAsMerged) {
     const auto& red = shipped_colours().classes[0].display_srgb;
     const cv::Scalar bgr(red[2], red[1], red[0]);
-    DetectorOptions off;
+    DetectorOptions off, all;
     off.min_merged_roundness = off.min_roundness;
-    MarkerDetector detector(shared_lut()), detector_off(shared_lut(), off);
-    int kept = 0;
-    for (int length = 30; length <= 90; ++length) {
+    all.min_merged_roundness = 0;
+    MarkerDetector detector(shared_lut()), detector_off(shared_lut(), off), detector_all(shared_lut(), all);
+    const double gate = detector.options().min_merged_roundness;
+    int kept = 0, dropped = 0;
+    for (int length = 36; length <= 70; ++length) {
         cv::Mat image(100, 120, CV_8UC3, cv::Scalar(128, 128, 128));
-        const int height = 16, x0 = 15, y0 = 40;
+        const int height = 20, x0 = 15, y0 = 40;
         cv::rectangle(image, {x0, y0}, {x0 + length - 1, y0 + height - 1}, bgr, cv::FILLED);
-        const double roundness = static_cast<double>(height) / length;  // sqrt of the moments' ratio
-        const auto blobs = detector.detect(image);
         SCOPED_TRACE("length " + std::to_string(length));
-        EXPECT_TRUE(detector_off.detect(image).empty() || roundness >= off.min_roundness);
-        if (roundness >= detector.options().min_roundness) continue;  // one marker's roundness (or split)
-        if (roundness < detector.options().min_merged_roundness - 0.02) {
+        const auto measured = detector_all.detect(image);
+        ASSERT_EQ(measured.size(), 1u);
+        const double roundness = measured[0].roundness;
+        if (roundness >= detector.options().min_roundness) continue;  // one marker's roundness
+        ASSERT_TRUE(measured[0].merged);
+        EXPECT_TRUE(detector_off.detect(image).empty());
+        const auto blobs = detector.detect(image);
+        if (roundness < gate) {
             EXPECT_TRUE(blobs.empty());
+            ++dropped;
             continue;
         }
-        if (roundness < detector.options().min_merged_roundness + 0.02) continue;  // at the gate
         ASSERT_EQ(blobs.size(), 1u);
         EXPECT_TRUE(blobs[0].merged);
         EXPECT_FALSE(blobs[0].split);
@@ -268,6 +274,7 @@ TEST(MarkerDetector, KeepsBlobsTooFlatForOneMarkerAsMerged) {
         ++kept;
     }
     EXPECT_GE(kept, 1);
+    EXPECT_GE(dropped, 10);
     // A round marker is never merged.
     cv::Mat image(60, 60, CV_8UC3, cv::Scalar(128, 128, 128));
     cv::circle(image, {30, 30}, 7, bgr, cv::FILLED);

@@ -42,8 +42,9 @@ struct DetectorOptions {
     // does not separate, covering at least two discs of merged_split.min_radius_px, is kept as
     // merged (Blob::merged), never as one marker; less round or smaller ones are dropped.
     // min_roundness or above turns it off. (At 0.3 huecap demo's knee flexion RMS went from 1.85
-    // to 2.97 deg: the solve took the points of flatter merged blobs into knee gaps.)
-    double min_merged_roundness = 0.45;
+    // to 2.97 deg, at 0.45 to 2.81: the solve took the points of flatter merged blobs into knee
+    // gaps.)
+    double min_merged_roundness = 0.48;
     int fringe_px = 2;            // how far outside the mask partial coverage is looked for
     // Mean colour difference of the blob from its local background in the opponent plane
     // (8-bit units): below it a "blob" is noise on a surface of nearly the class's hue.
