@@ -40,8 +40,11 @@ struct CaptureOptions {
     // (at least this times its area) with a partial-disc circle larger than its radius is a
     // marker with a sliver of a same-colour marker behind it in that view (an elbow behind the
     // other, side-on): the front marker is placed on the whole view's row, inside that circle,
-    // and kept as one marker (capture_session.cpp, front_disc_on_row). 0 turns it off.
-    double min_sliver_area_ratio = 1.05;
+    // and kept as one marker (capture_session.cpp, front_disc_on_row). 0 turns it off. Above
+    // 1 / same_part_min_area_ratio, so views whose areas agree that well keep the same-part rule:
+    // at 1.05 the Cycles footage's blurred, shaded balls passed as slivers (FootageTakes, limb
+    // suit at 10 fps: 1.0 -> 2.9% mislabelled).
+    double min_sliver_area_ratio = 1.12;
     // The two halves of a blob the detector split (Blob::split) are put back into one blob when
     // together they cover at most this times one marker's area (the frame's typical size) at
     // their depth: one marker smeared by motion blur, not two merged (whose union covers 1.28
