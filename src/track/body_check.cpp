@@ -45,17 +45,6 @@ BodyCheck::BodyCheck(TrackerModel model, BodyCheckOptions options) : model_(std:
     // Leaves first.
     std::stable_sort(order_.begin(), order_.end(),
                      [&](int a, int b) { return depth[static_cast<std::size_t>(a)] > depth[static_cast<std::size_t>(b)]; });
-    // Markers of one colour near each other on the tree: parent, grandparent, children,
-    // grandchildren and siblings.
-    same_colour_kin_.resize(n);
-    for (std::size_t m = 0; m < n; ++m)
-        for (std::size_t k = 0; k < n; ++k) {
-            if (k == m || model_.markers[k].colour_class != model_.markers[m].colour_class) continue;
-            const int pm = model_.markers[m].parent, pk = model_.markers[k].parent;
-            const bool kin = pm == static_cast<int>(k) || pk == static_cast<int>(m) || grandparent_[m] == static_cast<int>(k) ||
-                             grandparent_[k] == static_cast<int>(m) || (pm >= 0 && pm == pk);
-            if (kin) same_colour_kin_[m].push_back(static_cast<int>(k));
-        }
     // The trunk: midline markers and the markers hanging off them (shoulders, hips), where the
     // rest pose placed on the body puts them within a few centimetres in any pose.
     on_trunk_.assign(n, 0);
@@ -84,19 +73,11 @@ void BodyCheck::bone(std::size_t m, const FramePoint& a, const FramePoint& b, do
     if (l.frames >= options_.learn_min_frames) {
         length = l.mean;
         tolerance = std::max(options_.bone_tolerance_m, 3.0 * l.std_dev());
-        return;
+    } else {
+        length = scale * rest_length_[m];
+        tolerance = options_.bone_tolerance_m + options_.prior_fraction * length +
+                    options_.depth_sigma_px * (a.depth_resolution_m + b.depth_resolution_m);
     }
-    length = scale * rest_length_[m];
-    tolerance = options_.bone_tolerance_m + options_.prior_fraction * length +
-                options_.depth_sigma_px * (a.depth_resolution_m + b.depth_resolution_m);
-    if (l.frames == 0) return;
-    // Fewer samples than learn_min_frames: the rest pose's length and the samples so far, each
-    // weighed by the inverse of its variance (the prior's tolerance, bone_tolerance_m a sample),
-    // so one frame that saw the whole limb already holds the next frames near its bone.
-    const double prior_weight = 1.0 / (tolerance * tolerance);
-    const double sample_weight = l.frames / (options_.bone_tolerance_m * options_.bone_tolerance_m);
-    length = (prior_weight * length + sample_weight * l.mean) / (prior_weight + sample_weight);
-    tolerance = std::sqrt(1.0 / (prior_weight + sample_weight) + options_.bone_tolerance_m * options_.bone_tolerance_m);
 }
 
 double BodyCheck::bone_cost(std::size_t m, const FramePoint& a, const FramePoint& b, double scale,
@@ -331,17 +312,9 @@ void BodyCheck::learn(const std::vector<FramePoint>& points, const std::vector<i
     }
     left.y() = 0;
     if (left.norm() > 0.05) lateral_ = left.normalized();
-    // A bone is learnt only where its ends' same-colour kin are labelled too: with one of them a
-    // gap, the point may be that one's (a hidden neck's label on the head's point), and a length
-    // learnt from it would hold the swap.
-    const auto kin_labelled = [&](std::size_t k) {
-        return std::all_of(same_colour_kin_[k].begin(), same_colour_kin_[k].end(),
-                           [&](int q) { return labels[static_cast<std::size_t>(q)] >= 0; });
-    };
     for (std::size_t m = 0; m < model_.markers.size(); ++m) {
         const int p = model_.markers[m].parent;
         if (p < 0 || labels[m] < 0 || labels[static_cast<std::size_t>(p)] < 0) continue;
-        if (!kin_labelled(m) || !kin_labelled(static_cast<std::size_t>(p))) continue;
         const FramePoint& a = points[static_cast<std::size_t>(labels[m])];
         const FramePoint& b = points[static_cast<std::size_t>(labels[static_cast<std::size_t>(p)])];
         double length = 0, tolerance = 1;

@@ -274,7 +274,6 @@ TrackedFrame MarkerTracker::start(const std::vector<FramePoint>& points) {
     }
     for (int m : ambiguous) fit.point_of_marker[static_cast<std::size_t>(m)] = -1;
     fit.point_of_marker = body_check_.check(points, fit.point_of_marker, scale_);
-    body_check_.learn(points, fit.point_of_marker, scale_);
     for (std::size_t m = 0; m < n; ++m) {
         const int p = fit.point_of_marker[m];
         if (p < 0) {

@@ -24,9 +24,7 @@ struct BodyCheckOptions {
     bool enabled = true;
     // A bone's tolerance: before it is learnt, bone_tolerance_m plus depth_sigma_px eq. 11 steps
     // of each end plus prior_fraction of its length; once learnt (learn_min_frames samples),
-    // the larger of bone_tolerance_m and 3 standard deviations of the learnt length; in between,
-    // the rest length and the samples so far weighed by their variances (bone_tolerance_m a
-    // sample), so the first frame that shows a whole limb already holds the next ones to it.
+    // the larger of bone_tolerance_m and 3 standard deviations of the learnt length.
     double bone_tolerance_m = 0.04;
     double depth_sigma_px = 0.25;
     double prior_fraction = 0.10;
@@ -87,10 +85,8 @@ public:
                            double scale, const std::vector<char>& steady = {},
                            const std::vector<Eigen::Vector3d>& placed = {}) const;
 
-    // Learns bone lengths from a frame's final labels (bones within twice their tolerance whose
-    // ends' same-colour neighbours on the tree are labelled too: with one of them a gap, the
-    // point may be that one's) and the body's facing from its trunk (the markers hanging off the
-    // midline: shoulders, hips).
+    // Learns bone lengths from a frame's final labels (bones within twice their tolerance) and
+    // the body's facing from its trunk (the markers hanging off the midline: shoulders, hips).
     void learn(const std::vector<FramePoint>& points, const std::vector<int>& point_of_marker, double scale);
     // The facing when there is no history yet: the rest pose turned by yaw_rad about +Y (as the
     // start alignment found it).
@@ -144,7 +140,6 @@ private:
     BodyCheckOptions options_;
     std::vector<int> grandparent_;     // per marker, or -1
     std::vector<std::vector<int>> children_;  // per marker
-    std::vector<std::vector<int>> same_colour_kin_;  // per marker: its colour's parent, grandparent, children, grandchildren, siblings
     std::vector<int> order_;           // markers, leaves first
     std::vector<char> on_trunk_;       // per marker: on the midline or hanging off it
     std::vector<int> side_;            // per marker: +1 left, -1 right, 0 not sided
