@@ -14,6 +14,11 @@ constexpr double kPi = 3.14159265358979323846;
 
 double size_of(const Blob& b, double z) { return std::sqrt(std::max(b.area, 0.0)) * z; }
 
+// The same measure for a whole disc of radius `radius_px` at depth `z` (its area pi r^2), and
+// back: the radius a marker of that size shows at that depth.
+double disc_size(double radius_px, double z) { return radius_px * z * std::sqrt(kPi); }
+double disc_radius(double size, double z) { return size / (std::sqrt(kPi) * z); }
+
 // Every marker has the same physical size, so sqrt(area) * depth is about the same for all of
 // them: the median over the links of single markers (0 with fewer than 5; merged blobs are
 // more than one marker).
@@ -113,7 +118,7 @@ int rejoin_single_marker_splits(std::vector<Blob>& blobs, const std::vector<doub
         one.centre = (one.area * one.centre + half.area * half.centre) / area;
         one.centroid_offset = Eigen::Vector2d::Zero();
         one.area = area;
-        one.radius = std::sqrt(area / 3.14159265358979323846);
+        one.radius = std::sqrt(area / kPi);
         one.visible_fraction = 1.0;
         one.confidence = std::min(one.confidence, half.confidence);
         one.split = false;
@@ -213,7 +218,7 @@ bool front_discs_on_one_row(const StereoRig& rig, const Blob& a, const Blob& b, 
     const double shift_b = rig.rectify(StereoSide::right, b.centre).y() - b.centre.y();
     Eigen::Vector2d placed_a = at_a, placed_b = at_b;
     for (int round = 0; round < 3; ++round) {
-        const double radius = typical_size / (std::sqrt(kPi) * z);
+        const double radius = disc_radius(typical_size, z);
         Eigen::Vector2d pa = front_disc_centre(a, radius), pb = front_disc_centre(b, radius);
         const double row = 0.5 * (pa.y() + shift_a + pb.y() + shift_b);
         front_disc_on_row(a, radius, row - shift_a, pa);
@@ -359,7 +364,7 @@ const TrackedFrame& CaptureSession::add_frame(const std::vector<Blob>& left_blob
         const bool merged =
             fates_[li] == LinkFate::too_large ||
             (fates_[li] == LinkFate::radii_disagree && typical_size > 0 &&
-             std::max(a.radius, b.radius) * l.point.rig.z() * std::sqrt(kPi) > options_.max_size_ratio * typical_size);
+             disc_size(std::max(a.radius, b.radius), l.point.rig.z()) > options_.max_size_ratio * typical_size);
         const bool kept = fates_[li] == LinkFate::kept;
         if (!kept) ++stats_.rejected_size;
         // A dropped link is a point only when it is kept as merged.
